@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.25)
+project(utexgen VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(UTEXGEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UTEXGEN_BUILD_TESTS "Build the test suite" ON)
+option(UTEXGEN_BUILD_BENCH "Build the benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(UTEXGEN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(UtexgenDependencies)
+
+# Plugins land next to the executable so `utexgen` finds them without configuration.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(UTEXGEN_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
+
+if(UTEXGEN_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(graph)
+add_subdirectory(scene)
+add_subdirectory(nodes)
+add_subdirectory(plugins)
+add_subdirectory(apps/utexgen)
+if(UTEXGEN_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(UTEXGEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

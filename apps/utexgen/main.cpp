@@ -1,0 +1,27 @@
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/utexgen/commands.h"
+
+#ifndef UTEXGEN_VERSION
+#define UTEXGEN_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  CLI::App app{"utexgen: seamless texture reconstruction for tiled photogrammetry scenes"};
+  app.set_version_flag("--version", std::string("utexgen ") + UTEXGEN_VERSION);
+  app.require_subcommand(1);
+
+  utx::app::CommandStatus status;
+  // --- command groups (one line each) ---
+  // --- end command groups ---
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;  // usage errors are "invalid input"
+  }
+  return status.exit_code;
+}

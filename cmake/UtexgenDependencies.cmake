@@ -1,0 +1,35 @@
+# Every third-party package, found once. See BUILD-NOTES for the pitfalls worked around here.
+find_package(TBB 2021 CONFIG REQUIRED)
+find_package(embree 3 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS graph)
+
+find_package(OpenImageIO 2.4 CONFIG REQUIRED)
+# Debian's OIIO target names /usr/include/opencv4, absent without OpenCV's dev files; OIIO's
+# headers never include OpenCV.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_includes)
+  list(FILTER _oiio_includes EXCLUDE REGEX "opencv")
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
+endif()
+
+# OpenVDB only ships a Find module whose folder also shadows FindTBB/FindOpenEXR, and it forces
+# BUILD_SHARED_LIBS on in our scope: confine both effects.
+set(_saved_module_path ${CMAKE_MODULE_PATH})
+set(_openvdb_module_dirs /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+list(APPEND CMAKE_MODULE_PATH ${_openvdb_module_dirs})
+find_package(OpenVDB REQUIRED)
+set(CMAKE_MODULE_PATH ${_saved_module_path})
+unset(BUILD_SHARED_LIBS)
+unset(BUILD_SHARED_LIBS CACHE)
+
+if(UTEXGEN_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+  include(GoogleTest)
+endif()
+if(UTEXGEN_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+endif()

@@ -1,0 +1,139 @@
+#pragma once
+// The contract of a node implementation: its descriptor (declared once, the source of validation,
+// listings and docs) and the Node interface the executor and NodeHarness call.
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <stdexcept>
+#include <vector>
+
+#include "graph/packet.h"
+#include "graph/param.h"
+
+namespace utx::graph {
+
+struct PortSpec {
+  std::string name;
+  std::string type;  // PortTypeName<T>::value
+  std::string doc;
+  bool optional = false;  // inputs only: may be left unconnected
+
+  template <class T>
+  static PortSpec of(std::string name, std::string doc, bool optional = false) {
+    return PortSpec{std::move(name), PortTypeName<T>::value, std::move(doc), optional};
+  }
+};
+
+// Global nodes run once per run, before any tile; their outputs are shared read-only with every
+// tile. PerTile nodes run once per tile.
+enum class Scope { Global, PerTile };
+
+class Node;
+
+// Unlimited concurrency: the node may process any number of tiles at once.
+inline constexpr int kUnlimited = 0;
+
+struct NodeDescriptor {
+  std::string type;  // user-facing node type, e.g. "CoarseVisibility"
+  std::string impl;  // implementation name, e.g. "depth_map"
+  int version = 1;   // bump when results change; part of cache keys
+  std::string doc;   // one paragraph
+  Scope scope = Scope::PerTile;
+  std::vector<PortSpec> inputs;
+  std::vector<PortSpec> outputs;
+  std::vector<ParamSpec> params;
+  int concurrency = kUnlimited;  // at most this many tiles inside process() at once
+  bool default_impl = false;     // chosen when the pipeline names the type without "impl"
+  // Builds one instance from validated parameters. The instance is shared by all tiles, so
+  // process() must be safe to call concurrently (up to `concurrency` calls at once).
+  std::function<std::unique_ptr<Node>(const Params&)> create;
+};
+
+// Thrown by NodeContext::check_cancelled(); the executor treats it as "stopped", not "failed".
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+// Progress of long work: node, tile, fraction in [0, 1].
+struct ProgressEvent {
+  std::string node;  // instance name in the pipeline
+  std::string tile;  // empty for global nodes
+  double fraction = 0;
+  std::string message;
+};
+using ProgressFn = std::function<void(const ProgressEvent&)>;
+
+// What one process() call sees: its inputs, parameters, tile, and where its outputs, statistics
+// and warnings go.
+class NodeContext {
+ public:
+  NodeContext(std::string node_name, std::string tile_id, const Params* params,
+              std::map<std::string, Packet> inputs, ProgressFn progress = {},
+              const std::atomic<bool>* cancel_flag = nullptr)
+      : node_name_(std::move(node_name)),
+        tile_id_(std::move(tile_id)),
+        params_(params),
+        inputs_(std::move(inputs)),
+        progress_(std::move(progress)),
+        cancel_flag_(cancel_flag) {}
+
+  const std::string& node_name() const { return node_name_; }
+  const std::string& tile_id() const { return tile_id_; }  // empty for global nodes
+  const Params& params() const { return *params_; }
+
+  bool has_input(std::string_view port) const;
+  const Packet& input(std::string_view port) const;  // throws std::out_of_range naming the port
+  template <class T>
+  const T& in(std::string_view port) const {
+    return input(port).get<T>();
+  }
+  template <class T>
+  std::shared_ptr<const T> in_ptr(std::string_view port) const {
+    return input(port).ptr<T>();
+  }
+
+  void set_output(std::string port, Packet packet) { outputs_[std::move(port)] = std::move(packet); }
+  template <class T>
+  void out(std::string port, T value) {
+    set_output(std::move(port), Packet::make<T>(std::move(value)));
+  }
+
+  // Counts and timings that end up in run.json ("faces": 12034, "undecided_pairs": 311, ...).
+  void stat(std::string key, double value) { stats_[std::move(key)] = value; }
+  void warn(std::string message) { warnings_.push_back(std::move(message)); }
+
+  void progress(double fraction, std::string message = {}) const;
+  bool cancelled() const { return cancel_flag_ != nullptr && cancel_flag_->load(std::memory_order_relaxed); }
+  void check_cancelled() const {
+    if (cancelled()) throw Cancelled();
+  }
+
+  std::map<std::string, Packet>& outputs() { return outputs_; }
+  const std::map<std::string, double>& stats() const { return stats_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  std::string node_name_;
+  std::string tile_id_;
+  const Params* params_;
+  std::map<std::string, Packet> inputs_;
+  std::map<std::string, Packet> outputs_;
+  std::map<std::string, double> stats_;
+  std::vector<std::string> warnings_;
+  ProgressFn progress_;
+  const std::atomic<bool>* cancel_flag_;
+};
+
+class Node {
+ public:
+  virtual ~Node() = default;
+  // Reads inputs from ctx, sets every declared output. Throwing fails this tile only.
+  virtual void process(NodeContext& ctx) const = 0;
+};
+
+}  // namespace utx::graph

@@ -1,0 +1,17 @@
+# Packet types shared between nodes (header-only).
+add_library(utexgen_node_types INTERFACE)
+target_include_directories(utexgen_node_types INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_node_types INTERFACE utexgen_graph utexgen_scene Eigen3::Eigen)
+
+# One folder per node type; each adds a static library utexgen_node_<folder> exposing
+# `void register_<folder>(utx::graph::Registry&)` in <folder>/register.h.
+# --- node folders (one line each) ---
+# --- end node folders ---
+
+# All built-in implementations, registered by one explicit call (nodes/builtin.h).
+add_library(utexgen_nodes builtin.cpp)
+target_include_directories(utexgen_nodes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
+  # --- node libraries (one line each) ---
+  # --- end node libraries ---
+)

@@ -1,0 +1,40 @@
+#pragma once
+// Texture patches (connected faces with the same view) and their per-vertex colour adjustments.
+// VertexAdjust fills the boundary vertices; MVCInterpolate fills the inner ones.
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "graph/packet.h"
+
+namespace utx::nodes {
+
+struct TexturePatch {
+  std::int32_t view = -1;               // the patch's photo (never kNoView: untextured faces form no patch)
+  std::vector<std::uint32_t> faces;     // tile face indices
+  std::vector<std::uint32_t> vertices;  // tile vertex indices used by the patch, sorted ascending
+  std::vector<std::uint8_t> boundary;   // per patch vertex: 1 if on the patch boundary
+  // Per patch vertex: linear RGB to add to the photo's colour. A vertex shared by several patches
+  // has one adjustment in each.
+  std::vector<Eigen::Vector3f> adjustment;
+  // Index of a tile vertex in `vertices`, or -1 (binary search; vertices is sorted).
+  std::int64_t local_index(std::uint32_t tile_vertex) const;
+};
+
+struct TexturePatches {
+  std::vector<TexturePatch> patches;
+  std::vector<std::uint32_t> face_patch;  // per tile face: patch index, or UINT32_MAX if untextured
+  bool adjustments_complete = false;      // true once every vertex (inner ones too) has its adjustment
+};
+
+inline std::int64_t TexturePatch::local_index(std::uint32_t tile_vertex) const {
+  auto it = std::lower_bound(vertices.begin(), vertices.end(), tile_vertex);
+  return (it != vertices.end() && *it == tile_vertex) ? static_cast<std::int64_t>(it - vertices.begin()) : -1;
+}
+
+}  // namespace utx::nodes
+
+UTX_PORT_TYPE(utx::nodes::TexturePatches, "TexturePatches");

@@ -1,0 +1,95 @@
+#pragma once
+// All photo and depth-map access: OpenImageIO's ImageCache behind a memory cap, so thousands of
+// large photos can be referenced while only the tiles of them in use are resident. OIIO headers
+// stay in image_store.cpp.
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace utx::scene {
+
+struct PixelRect {  // half-open: [x0, x1) x [y0, y1)
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+// A rectangle of a photo in linear RGB, addressed in the photo's own pixel coordinates.
+class ImageRegion {
+ public:
+  ImageRegion() = default;
+  ImageRegion(PixelRect rect, int channels, std::vector<float> pixels)
+      : rect_(rect), channels_(channels), pixels_(std::move(pixels)) {}
+
+  const PixelRect& rect() const { return rect_; }
+  int channels() const { return channels_; }
+  bool contains_pixel(int x, int y) const { return x >= rect_.x0 && y >= rect_.y0 && x < rect_.x1 && y < rect_.y1; }
+  // Pixel (x, y) of the photo; must lie inside rect().
+  const float* pixel(int x, int y) const {
+    return &pixels_[(static_cast<std::size_t>(y - rect_.y0) * rect_.width() + (x - rect_.x0)) * channels_];
+  }
+  Eigen::Vector3f rgb(int x, int y) const {
+    const float* p = pixel(x, y);
+    return channels_ >= 3 ? Eigen::Vector3f(p[0], p[1], p[2]) : Eigen::Vector3f::Constant(p[0]);
+  }
+  // Bilinear lookup at continuous COLMAP coordinates (pixel centres at +0.5), clamped to the rect.
+  Eigen::Vector3f bilinear(double x, double y) const;
+  const std::vector<float>& data() const { return pixels_; }
+
+ private:
+  PixelRect rect_;
+  int channels_ = 0;
+  std::vector<float> pixels_;
+};
+
+struct ImageInfo {
+  int width = 0, height = 0, channels = 0;
+  int bits = 8;
+  bool linear = false;  // EXR/float data are linear; 8/16-bit files are taken as sRGB
+};
+
+class ImageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;  // message names the file and the problem
+};
+
+class ImageStore {
+ public:
+  struct Options {
+    std::size_t cache_mib = 1024;  // ImageCache memory cap
+  };
+  ImageStore();
+  explicit ImageStore(Options options);
+  ~ImageStore();
+  ImageStore(const ImageStore&) = delete;
+  ImageStore& operator=(const ImageStore&) = delete;
+
+  ImageInfo info(const std::filesystem::path& path) const;  // throws ImageError
+  // The part of `rect` inside the image, as linear RGB (3 channels) float; sRGB inputs are
+  // linearised. Thread-safe.
+  ImageRegion read_rgb(const std::filesystem::path& path, PixelRect rect) const;
+  ImageRegion read_rgb(const std::filesystem::path& path) const;  // whole image
+  // First channel only, no colour conversion (depth maps).
+  ImageRegion read_channel(const std::filesystem::path& path, PixelRect rect) const;
+  // Drops a file from the cache (after it was rewritten).
+  void invalidate(const std::filesystem::path& path) const;
+
+  std::size_t cache_mib() const;
+  std::size_t peak_cache_bytes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// sRGB transfer functions on [0, 1].
+float srgb_to_linear(float v);
+float linear_to_srgb(float v);
+
+}  // namespace utx::scene

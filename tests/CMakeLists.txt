@@ -1,0 +1,17 @@
+# Test binaries: one per folder or node (a process that links OIIO costs ~0.4 s to start, so test
+# cases are grouped into binaries, each one ctest entry).
+set(UTEXGEN_TEST_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+
+function(utexgen_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    UTEXGEN_TEST_DATA_DIR="${UTEXGEN_TEST_DATA_DIR}"
+    UTEXGEN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+# --- test folders (one line each) ---
+# --- end test folders ---
