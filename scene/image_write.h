@@ -1,0 +1,21 @@
+#pragma once
+// Writing images: photos and atlas pages (8/16-bit, sRGB-encoded) and float maps (EXR, linear).
+// Every write is atomic: a temporary file in the same folder, then a rename.
+
+#include <filesystem>
+#include <vector>
+
+namespace utx::scene {
+
+enum class Encoding {
+  Srgb8,     // linear input encoded with the sRGB curve into 8 bits (PNG, JPEG, TIFF)
+  Srgb16,    // same, 16 bits (PNG, TIFF)
+  LinearFloat,  // 32-bit float, no conversion (EXR, TIFF)
+};
+
+// `pixels` holds width*height*channels floats, row-major, top row first. The format follows the
+// extension. Throws ImageError naming the file on failure; no partial file remains.
+void write_image(const std::filesystem::path& path, int width, int height, int channels,
+                 const std::vector<float>& pixels, Encoding encoding);
+
+}  // namespace utx::scene
