@@ -14,4 +14,5 @@ function(utexgen_add_test name)
 endfunction()
 
 # --- test folders (one line each) ---
+add_subdirectory(nodes)
 # --- end test folders ---
