@@ -39,6 +39,8 @@ endif()
 
 add_subdirectory(graph)
 add_subdirectory(scene)
+# --- more library folders (one line each) ---
+# --- end more library folders ---
 add_subdirectory(nodes)
 add_subdirectory(plugins)
 add_subdirectory(apps/utexgen)
