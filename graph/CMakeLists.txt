@@ -1,0 +1,16 @@
+# The framework: ports, parameters, descriptors, registry, pipeline loading and validation, the TBB
+# executor, plugins, progress, dot export, cache keys, NodeHarness. No photogrammetry, no heavy
+# libraries: shared, so that plugins and the executable use one registry implementation.
+add_library(utexgen_graph SHARED
+  diagnostics.cpp
+  edit_distance.cpp
+  harness.cpp
+  json_location.cpp
+  node.cpp
+  param.cpp
+  pipeline.cpp
+  pipeline_validate.cpp
+  registry.cpp
+)
+target_include_directories(utexgen_graph PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_graph PUBLIC TBB::tbb nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})

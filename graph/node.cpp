@@ -1,0 +1,22 @@
+#include "graph/node.h"
+
+namespace utx::graph {
+
+bool NodeContext::has_input(std::string_view port) const {
+  auto it = inputs_.find(std::string(port));
+  return it != inputs_.end() && !it->second.empty();
+}
+
+const Packet& NodeContext::input(std::string_view port) const {
+  auto it = inputs_.find(std::string(port));
+  if (it == inputs_.end())
+    throw std::out_of_range("node '" + node_name_ + "': input port '" + std::string(port) + "' is not connected");
+  return it->second;
+}
+
+void NodeContext::progress(double fraction, std::string message) const {
+  if (!progress_) return;
+  progress_(ProgressEvent{node_name_, tile_id_, fraction, std::move(message)});
+}
+
+}  // namespace utx::graph

@@ -1,0 +1,222 @@
+#include "graph/pipeline.h"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "graph/edit_distance.h"
+#include "graph/json_location.h"
+
+namespace utx::graph {
+
+namespace {
+
+using nlohmann::json;
+
+// nlohmann keeps the last of duplicate keys silently; its parser callback sees every key, so we
+// track the pointer of each open container and report repeats.
+class DuplicateKeyFinder {
+ public:
+  explicit DuplicateKeyFinder(Diagnostics& diagnostics) : diagnostics_(diagnostics) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: open(true); break;
+      case json::parse_event_t::array_start: open(false); break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        element_done();
+        break;
+      case json::parse_event_t::key: on_key(parsed.get<std::string>()); break;
+      case json::parse_event_t::value: element_done(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool is_object = false;
+    std::string pointer;
+    std::set<std::string> keys;
+    std::string last_key;
+    std::size_t next_index = 0;
+  };
+
+  void open(bool is_object) {
+    Frame frame;
+    frame.is_object = is_object;
+    if (!frames_.empty()) {
+      const Frame& parent = frames_.back();
+      frame.pointer = pointer_append(parent.pointer, parent.is_object ? parent.last_key
+                                                                      : std::to_string(parent.next_index));
+    }
+    frames_.push_back(std::move(frame));
+  }
+  void element_done() {
+    if (!frames_.empty() && !frames_.back().is_object) ++frames_.back().next_index;
+  }
+  void on_key(const std::string& key) {
+    Frame& frame = frames_.back();
+    frame.last_key = key;
+    if (frame.keys.insert(key).second) return;
+    if (frame.pointer == "/nodes")
+      diagnostics_.error(pointer_append(frame.pointer, key), "duplicate node name '" + key + "'");
+    else
+      diagnostics_.error(pointer_append(frame.pointer, key), "duplicate key '" + key + "'");
+  }
+
+  Diagnostics& diagnostics_;
+  std::vector<Frame> frames_;
+};
+
+// nlohmann's message already names a position; we give our own, computed from the byte offset.
+std::string parse_error_reason(const json::parse_error& e) {
+  const std::string what = e.what();
+  const auto column = what.find("column");
+  const auto colon = what.find(": ", column == std::string::npos ? 0 : column);
+  return colon == std::string::npos ? what : what.substr(colon + 2);
+}
+
+std::string unknown_key_message(const std::string& what, const std::string& key,
+                                const std::vector<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  return "unknown " + what + " '" + key + "'" + did_you_mean(key, allowed) + "; allowed: " + list;
+}
+
+void parse_node(const std::string& name, const json& value, const std::string& pointer, PipelineDocument& doc,
+                Diagnostics& diagnostics) {
+  if (!value.is_object()) {
+    diagnostics.error(pointer, "node '" + name + "' must be an object");
+    return;
+  }
+  static const std::vector<std::string> kNodeKeys = {"type", "impl", "params", "inputs", "doc"};
+  PipelineNodeDoc node;
+  for (const auto& [key, item] : value.items()) {
+    const std::string at = pointer_append(pointer, key);
+    if (key == "type" || key == "impl" || key == "doc") {
+      if (!item.is_string()) {
+        diagnostics.error(at, "'" + key + "' must be a string");
+        continue;
+      }
+      if (key == "type") node.type = item.get<std::string>();
+      if (key == "impl") node.impl = item.get<std::string>();
+    } else if (key == "params") {
+      if (item.is_object()) node.params = item;
+      else diagnostics.error(at, "'params' must be an object");
+    } else if (key == "inputs") {
+      if (!item.is_object()) {
+        diagnostics.error(at, "'inputs' must be an object mapping port to \"source\" or \"node.port\"");
+        continue;
+      }
+      for (const auto& [port, connection] : item.items()) {
+        if (connection.is_string()) node.inputs[port] = connection.get<std::string>();
+        else diagnostics.error(pointer_append(at, port), "a connection must be a string (\"source\" or \"node.port\")");
+      }
+    } else {
+      diagnostics.error(at, unknown_key_message("node key", key, kNodeKeys));
+    }
+  }
+  if (!value.contains("type")) diagnostics.error(pointer, "node '" + name + "' has no 'type'");
+  doc.nodes[name] = std::move(node);
+}
+
+}  // namespace
+
+std::optional<ParamOverride> parse_override(const std::string& text, Diagnostics& diagnostics) {
+  const auto eq = text.find('=');
+  const auto dot = text.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
+    diagnostics.error("--set " + text, "expected NODE.PARAM=VALUE");
+    return std::nullopt;
+  }
+  ParamOverride o;
+  o.node = text.substr(0, dot);
+  o.param = text.substr(dot + 1, eq - dot - 1);
+  const std::string value = text.substr(eq + 1);
+  o.value = json::parse(value, nullptr, /*allow_exceptions=*/false);
+  if (o.value.is_discarded()) o.value = value;  // bare words are strings: --set bake.format=png
+  return o;
+}
+
+PipelineDocument parse_pipeline_text(std::string_view text, const std::filesystem::path& base_dir,
+                                     Diagnostics& diagnostics) {
+  PipelineDocument doc;
+  doc.base_dir = base_dir;
+  json root;
+  try {
+    DuplicateKeyFinder duplicates(diagnostics);
+    root = json::parse(text.begin(), text.end(), std::ref(duplicates));
+  } catch (const json::parse_error& e) {
+    diagnostics.error(format_position(position_of_byte(text, e.byte)), "invalid JSON: " + parse_error_reason(e));
+    return doc;
+  }
+  if (!root.is_object()) {
+    diagnostics.error("", "a pipeline must be a JSON object");
+    return doc;
+  }
+  static const std::vector<std::string> kTopKeys = {"name", "doc", "plugins", "on_error", "max_tiles_in_flight",
+                                                    "nodes"};
+  for (const auto& [key, value] : root.items()) {
+    const std::string at = pointer_append("", key);
+    if (key == "name" || key == "doc") {
+      if (!value.is_string()) diagnostics.error(at, "'" + key + "' must be a string");
+      else if (key == "name") doc.name = value.get<std::string>();
+    } else if (key == "plugins") {
+      if (!value.is_array()) {
+        diagnostics.error(at, "'plugins' must be an array of paths");
+        continue;
+      }
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        if (value[i].is_string()) doc.plugins.push_back(value[i].get<std::string>());
+        else diagnostics.error(pointer_append(at, std::to_string(i)), "a plugin must be a path string");
+      }
+    } else if (key == "on_error") {
+      if (value == "continue") doc.on_error = OnError::Continue;
+      else if (value == "stop") doc.on_error = OnError::Stop;
+      else diagnostics.error(at, "'on_error' must be \"continue\" or \"stop\" (got " + value.dump() + ")");
+    } else if (key == "max_tiles_in_flight") {
+      if (value.is_number_integer() && value.get<std::int64_t>() >= 1 && value.get<std::int64_t>() <= 1 << 20)
+        doc.max_tiles_in_flight = value.get<int>();
+      else diagnostics.error(at, "'max_tiles_in_flight' must be an integer >= 1 (got " + value.dump() + ")");
+    } else if (key == "nodes") {
+      if (!value.is_object()) {
+        diagnostics.error(at, "'nodes' must be an object mapping node name to node");
+        continue;
+      }
+      for (const auto& [name, node] : value.items()) parse_node(name, node, pointer_append(at, name), doc, diagnostics);
+    } else {
+      diagnostics.error(at, unknown_key_message("key", key, kTopKeys));
+    }
+  }
+  if (!root.contains("nodes")) diagnostics.error("", "a pipeline needs a 'nodes' object");
+  return doc;
+}
+
+PipelineDocument read_pipeline_file(const std::filesystem::path& file, Diagnostics& diagnostics) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    diagnostics.error("", "cannot read the file");
+    PipelineDocument doc;
+    doc.base_dir = file.parent_path();
+    return doc;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_pipeline_text(text.str(), file.parent_path(), diagnostics);
+}
+
+const PipelineNode* Pipeline::find(const std::string& node_name) const {
+  for (const auto& n : nodes)
+    if (n.name == node_name) return &n;
+  return nullptr;
+}
+
+const RunSource* Pipeline::find_source(const std::string& source_name) const {
+  for (const auto& s : sources)
+    if (s.name == source_name) return &s;
+  return nullptr;
+}
+
+}  // namespace utx::graph
