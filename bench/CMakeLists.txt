@@ -7,4 +7,6 @@ function(utexgen_add_bench name)
 endfunction()
 
 # --- benchmarks (one block each) ---
+utexgen_add_bench(utexgen_colour_bench SOURCES colour_bench.cpp
+  LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 # --- end benchmarks ---

@@ -6,6 +6,8 @@ target_link_libraries(utexgen_node_types INTERFACE utexgen_graph utexgen_scene E
 # One folder per node type; each adds a static library utexgen_node_<folder> exposing
 # `void register_<folder>(utx::graph::Registry&)` in <folder>/register.h.
 # --- node folders (one line each) ---
+add_subdirectory(vertex_adjust)
+add_subdirectory(mvc_interpolate)
 # --- end node folders ---
 
 # All built-in implementations, registered by one explicit call (nodes/builtin.h).
@@ -13,5 +15,7 @@ add_library(utexgen_nodes builtin.cpp)
 target_include_directories(utexgen_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
   # --- node libraries (one line each) ---
+  utexgen_node_vertex_adjust
+  utexgen_node_mvc_interpolate
   # --- end node libraries ---
 )

@@ -1,12 +1,16 @@
 #include "nodes/builtin.h"
 
 // --- node registration headers (one line each) ---
+#include "nodes/mvc_interpolate/register.h"
+#include "nodes/vertex_adjust/register.h"
 // --- end node registration headers ---
 
 namespace utx::nodes {
 
 void register_builtin_nodes(graph::Registry& registry) {
   // --- node registration calls (one line each) ---
+  register_vertex_adjust(registry);
+  register_mvc_interpolate(registry);
   // --- end node registration calls ---
   (void)registry;
 }

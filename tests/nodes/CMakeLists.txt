@@ -1,3 +1,7 @@
 # One test binary per node folder: utexgen_<folder>_tests.
 # --- node tests (one block each) ---
+utexgen_add_test(utexgen_vertex_adjust_tests SOURCES vertex_adjust_test.cpp
+  LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
+utexgen_add_test(utexgen_mvc_interpolate_tests SOURCES mvc_interpolate_test.cpp
+  LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 # --- end node tests ---

@@ -1,0 +1,64 @@
+#include "nodes/mvc_interpolate/register.h"
+
+#include <memory>
+#include <stdexcept>
+
+#include "graph/registry.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/common/texture_patches.h"
+#include "nodes/mvc_interpolate/mean_value_interpolation.h"
+
+namespace utx::nodes {
+
+namespace {
+
+class MeanValueNode final : public graph::Node {
+ public:
+  void process(graph::NodeContext& ctx) const override {
+    const graph::Packet& input = ctx.input("patches");
+    const auto& patches = input.get<TexturePatches>();
+    if (patches.adjustments_complete) {
+      ctx.stat("inner_vertices", 0);
+      ctx.set_output("patches", input);  // already complete (e.g. tile_leveling): shared, not copied
+      return;
+    }
+    const auto& scene_context = ctx.in<SceneContext>("scene");
+    const auto& tile = ctx.in<TileInput>("tile");
+    if (!scene_context.scene) throw std::invalid_argument("scene packet holds no scene");
+    if (!tile.mesh) throw std::invalid_argument("tile '" + tile.id + "' holds no mesh");
+    TexturePatches result = patches;
+    const MeanValueStats stats = interpolate_inner_adjustments(*scene_context.scene, *tile.mesh, result);
+    ctx.stat("patches_interpolated", static_cast<double>(stats.patches_solved));
+    ctx.stat("inner_vertices", static_cast<double>(stats.inner_vertices));
+    ctx.stat("surface_embeddings", static_cast<double>(stats.surface_embeddings));
+    if (stats.patches_without_boundary > 0)
+      ctx.warn(std::to_string(stats.patches_without_boundary) +
+               " closed patches have no boundary to interpolate from and stay unadjusted");
+    ctx.out("patches", std::move(result));
+  }
+};
+
+}  // namespace
+
+void register_mvc_interpolate(graph::Registry& registry) {
+  graph::NodeDescriptor d;
+  d.type = "MVCInterpolate";
+  d.impl = "mvc";
+  d.default_impl = true;
+  d.doc =
+      "Interpolates the colour adjustment of every inner vertex of a texture patch from the patch's "
+      "boundary vertices with Floater's mean value coordinates, using the patch's projection into its "
+      "own photo as planar embedding (sparse mean-value system, sparse LU per patch; holes and any "
+      "boundary size). Input that is already complete passes through unchanged.";
+  d.scope = graph::Scope::PerTile;
+  d.inputs = {
+      graph::PortSpec::of<SceneContext>("scene", "cameras (the embedding is the projection into the patch's photo)"),
+      graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
+      graph::PortSpec::of<TexturePatches>("patches", "patches with boundary adjustments"),
+  };
+  d.outputs = {graph::PortSpec::of<TexturePatches>("patches", "patches with every vertex adjusted")};
+  d.create = [](const graph::Params&) { return std::make_unique<MeanValueNode>(); };
+  registry.add(std::move(d));
+}
+
+}  // namespace utx::nodes

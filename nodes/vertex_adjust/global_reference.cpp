@@ -1,0 +1,106 @@
+#include "nodes/vertex_adjust/global_reference.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "nodes/vertex_adjust/window_sampler.h"
+
+namespace utx::nodes {
+
+namespace {
+
+void check_candidates(const Candidates& candidates, const scene::TriangleMesh& mesh, std::size_t num_views) {
+  if (candidates.num_vertices() != mesh.num_vertices())
+    throw std::invalid_argument("candidates list " + std::to_string(candidates.num_vertices()) +
+                                " vertices but the tile mesh has " + std::to_string(mesh.num_vertices()));
+  for (std::size_t i = 0; i < candidates.vertex_views.size(); ++i)
+    if (candidates.vertex_views[i] >= num_views)
+      throw std::invalid_argument("vertex candidate entry " + std::to_string(i) + " names view " +
+                                  std::to_string(candidates.vertex_views[i]) + ", but the scene has " +
+                                  std::to_string(num_views) + " views");
+}
+
+struct VertexView {
+  std::uint32_t view, vertex;
+  auto operator<=>(const VertexView&) const = default;
+};
+
+}  // namespace
+
+GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
+                                                           const scene::ImageStore& images,
+                                                           const scene::TriangleMesh& mesh,
+                                                           const Candidates& candidates, int window,
+                                                           TexturePatches& patches) {
+  check_candidates(candidates, mesh, scene.views.size());
+  GlobalReferenceStats stats;
+
+  std::vector<std::uint8_t> on_boundary(mesh.num_vertices(), 0);
+  for (const auto& patch : patches.patches)
+    for (std::size_t i = 0; i < patch.vertices.size(); ++i)
+      if (patch.boundary[i]) on_boundary[patch.vertices[i]] = 1;
+
+  // Every (view, vertex) window the targets and the own-photo colours need, each once.
+  std::vector<VertexView> keys;
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) {
+    if (!on_boundary[v]) continue;
+    ++stats.boundary_vertices;
+    for (std::uint32_t view : candidates.of_vertex(v)) keys.push_back({view, v});
+  }
+  for (const auto& patch : patches.patches)
+    for (std::size_t i = 0; i < patch.vertices.size(); ++i)
+      if (patch.boundary[i]) keys.push_back({static_cast<std::uint32_t>(patch.view), patch.vertices[i]});
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+
+  std::vector<WindowRequest> requests(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    requests[i] = {keys[i].view, mesh.vertices[keys[i].vertex].cast<double>()};
+  const std::vector<WindowSample> samples = sample_windows(scene, images, requests, window);
+  stats.samples = samples.size();
+  auto sample_of = [&](std::uint32_t view, std::uint32_t vertex) -> const WindowSample& {
+    auto it = std::lower_bound(keys.begin(), keys.end(), VertexView{view, vertex});
+    return samples[static_cast<std::size_t>(it - keys.begin())];
+  };
+
+  // Target per boundary vertex; views are summed in ascending order, so the mean is the same in
+  // every tile that holds this position with this candidate set.
+  std::vector<Eigen::Vector3f> target(mesh.num_vertices(), Eigen::Vector3f::Zero());
+  std::vector<std::uint8_t> has_target(mesh.num_vertices(), 0);
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) {
+    if (!on_boundary[v]) continue;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (std::uint32_t view : candidates.of_vertex(v)) {
+      const WindowSample& s = sample_of(view, v);
+      if (!s.valid) continue;
+      sum += s.mean.cast<double>();
+      ++count;
+    }
+    if (count == 0) {
+      ++stats.vertices_without_target;
+      continue;
+    }
+    target[v] = (sum / count).cast<float>();
+    has_target[v] = 1;
+  }
+
+  tbb::parallel_for(std::size_t{0}, patches.patches.size(), [&](std::size_t p) {
+    TexturePatch& patch = patches.patches[p];
+    for (std::size_t i = 0; i < patch.vertices.size(); ++i) {
+      if (!patch.boundary[i]) continue;
+      const std::uint32_t v = patch.vertices[i];
+      const WindowSample& own = sample_of(static_cast<std::uint32_t>(patch.view), v);
+      patch.adjustment[i] = (has_target[v] && own.valid) ? Eigen::Vector3f(target[v] - own.mean)
+                                                          : Eigen::Vector3f::Zero();
+    }
+  });
+  return stats;
+}
+
+}  // namespace utx::nodes

@@ -1,0 +1,31 @@
+#pragma once
+// The paper's colour adjustment (seed 000, section 4.3, equation 1): at every patch-boundary
+// vertex, target = mean over the vertex's global candidate views of the n x n window around its
+// projection; adjustment = target - the same window in the patch's own photo. The candidate set of
+// a position is the same in every tile (visibility is global), so two tiles meeting at a vertex
+// aim at the same colour there.
+
+#include <cstddef>
+
+#include "nodes/common/candidates.h"
+#include "nodes/common/texture_patches.h"
+#include "scene/image_store.h"
+#include "scene/scene.h"
+
+namespace utx::nodes {
+
+struct GlobalReferenceStats {
+  std::size_t boundary_vertices = 0;        // tile vertices on the boundary of at least one patch
+  std::size_t vertices_without_target = 0;  // no candidate view sees the vertex's window: left unadjusted
+  std::size_t samples = 0;                  // window means computed
+};
+
+// Fills the adjustments of the boundary vertices of every patch; inner vertices are left as they
+// are. Throws std::invalid_argument when the candidates do not fit the mesh or the scene.
+GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
+                                                           const scene::ImageStore& images,
+                                                           const scene::TriangleMesh& mesh,
+                                                           const Candidates& candidates, int window,
+                                                           TexturePatches& patches);
+
+}  // namespace utx::nodes

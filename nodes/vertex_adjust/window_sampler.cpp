@@ -1,0 +1,107 @@
+#include "nodes/vertex_adjust/window_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include <tbb/parallel_for.h>
+
+namespace utx::nodes {
+
+namespace {
+
+// Image blocks of this side bound how much of a photo one read brings into memory at once.
+inline constexpr int kBlockSide = 256;
+
+struct WindowPlan {
+  scene::PixelRect rect;  // clipped to the photo; empty when nothing of the window is visible
+  std::uint32_t view = 0;
+  int block_x = 0, block_y = 0;
+};
+
+WindowPlan plan_window(const scene::Scene& scene, const WindowRequest& request, int window) {
+  WindowPlan plan;
+  plan.view = request.view;
+  const scene::Camera& camera = scene.views[request.view].camera;
+  Eigen::Vector2d pixel;
+  if (!camera.project(request.position, pixel) || !std::isfinite(pixel.x()) || !std::isfinite(pixel.y()))
+    return plan;
+  // First pixel whose centre is among the n nearest: floor(p - n/2 + 0.5).
+  const double half = 0.5 * window;
+  const double fx0 = std::floor(pixel.x() - half + 0.5), fy0 = std::floor(pixel.y() - half + 0.5);
+  if (fx0 > camera.width() || fy0 > camera.height() || fx0 + window < 0 || fy0 + window < 0) return plan;
+  const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+  plan.rect = {std::max(x0, 0), std::max(y0, 0), std::min(x0 + window, camera.width()),
+               std::min(y0 + window, camera.height())};
+  if (plan.rect.empty()) {
+    plan.rect = {};
+    return plan;
+  }
+  plan.block_x = plan.rect.x0 / kBlockSide;
+  plan.block_y = plan.rect.y0 / kBlockSide;
+  return plan;
+}
+
+WindowSample window_mean(const scene::ImageRegion& region, const scene::PixelRect& rect) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int y = rect.y0; y < rect.y1; ++y)
+    for (int x = rect.x0; x < rect.x1; ++x) sum += region.rgb(x, y).cast<double>();
+  const double count = static_cast<double>(rect.width()) * rect.height();
+  return {(sum / count).cast<float>(), true};
+}
+
+}  // namespace
+
+std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene::ImageStore& images,
+                                         std::span<const WindowRequest> requests, int window) {
+  if (window < 1) throw std::invalid_argument("window size must be at least 1 pixel, got " + std::to_string(window));
+  std::vector<WindowPlan> plans(requests.size());
+  tbb::parallel_for(std::size_t{0}, requests.size(), [&](std::size_t i) {
+    if (requests[i].view >= scene.views.size())
+      throw std::invalid_argument("window request names view " + std::to_string(requests[i].view) +
+                                  ", but the scene has " + std::to_string(scene.views.size()) + " views");
+    plans[i] = plan_window(scene, requests[i], window);
+  });
+
+  std::vector<std::size_t> order;
+  order.reserve(requests.size());
+  for (std::size_t i = 0; i < requests.size(); ++i)
+    if (!plans[i].rect.empty()) order.push_back(i);
+  auto group_key = [&](std::size_t i) { return std::tie(plans[i].view, plans[i].block_y, plans[i].block_x); };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::make_tuple(group_key(a), a) < std::make_tuple(group_key(b), b);
+  });
+  std::vector<std::size_t> group_begin;
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (k == 0 || group_key(order[k]) != group_key(order[k - 1])) group_begin.push_back(k);
+  group_begin.push_back(order.size());
+
+  std::vector<WindowSample> samples(requests.size());
+  tbb::parallel_for(std::size_t{0}, group_begin.size() - 1, [&](std::size_t g) {
+    const std::size_t begin = group_begin[g], end = group_begin[g + 1];
+    scene::PixelRect bounds = plans[order[begin]].rect;
+    for (std::size_t k = begin + 1; k < end; ++k) {
+      const scene::PixelRect& r = plans[order[k]].rect;
+      bounds = {std::min(bounds.x0, r.x0), std::min(bounds.y0, r.y0), std::max(bounds.x1, r.x1),
+                std::max(bounds.y1, r.y1)};
+    }
+    const scene::ImageRegion region = images.read_rgb(scene.views[plans[order[begin]].view].image_path, bounds);
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::size_t i = order[k];
+      const scene::PixelRect& r = plans[i].rect;
+      // read_rgb returns only the part inside the file; a photo smaller than its camera says
+      // would otherwise be read out of bounds.
+      if (!region.contains_pixel(r.x0, r.y0) || !region.contains_pixel(r.x1 - 1, r.y1 - 1))
+        throw scene::ImageError(scene.views[plans[i].view].image_path.string() + ": photo is smaller than its camera (" +
+                                std::to_string(scene.views[plans[i].view].camera.width()) + "x" +
+                                std::to_string(scene.views[plans[i].view].camera.height()) + ")");
+      samples[i] = window_mean(region, r);
+    }
+  });
+  return samples;
+}
+
+}  // namespace utx::nodes

@@ -1,0 +1,34 @@
+#pragma once
+// Mean linear colour of an n x n pixel window around the projection of a 3D point into a photo
+// (paper, equation 1). Requests are grouped by photo and image block so that each region of a
+// photo is read once per call through the shared image cache; groups run in parallel and every
+// result depends only on its own request, so the output does not depend on the thread count.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scene/image_store.h"
+#include "scene/scene.h"
+
+namespace utx::nodes {
+
+struct WindowRequest {
+  std::uint32_t view = 0;  // index into Scene::views
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+struct WindowSample {
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  bool valid = false;  // false when the point is behind the camera or the window lies outside the photo
+};
+
+// `window` is the side n of the square window in pixels: the n pixels per axis whose centres are
+// nearest to the projection (COLMAP convention: pixel i's centre is at i + 0.5). Pixels outside
+// the photo are left out of the mean.
+std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene::ImageStore& images,
+                                         std::span<const WindowRequest> requests, int window);
+
+}  // namespace utx::nodes
