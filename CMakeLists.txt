@@ -40,6 +40,9 @@ endif()
 add_subdirectory(graph)
 add_subdirectory(scene)
 # --- more library folders (one line each) ---
+add_subdirectory(synth)
+add_subdirectory(eval)
+add_subdirectory(scene/index)
 # --- end more library folders ---
 add_subdirectory(nodes)
 add_subdirectory(plugins)

@@ -1,0 +1,22 @@
+#pragma once
+// The record of a finished depth-map set (global_dir/depth/manifest.json): the fingerprint of the
+// inputs and parameters it was rendered from, and what a reader needs without opening any EXR.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "nodes/depth_render/depth_maps.h"
+
+namespace utx::nodes {
+
+// Written atomically, after every depth map is in place, so a crash mid-render leaves no manifest.
+void write_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint,
+                          const DepthMaps& maps);
+
+// The maps recorded in `manifest` if it exists, was written with `fingerprint` and every map file
+// is present; nullopt otherwise (stale or missing: render again). Paths are resolved against the
+// manifest's folder.
+std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint);
+
+}  // namespace utx::nodes

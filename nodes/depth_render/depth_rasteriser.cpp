@@ -1,0 +1,49 @@
+#include "nodes/depth_render/depth_rasteriser.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace utx::nodes {
+
+DepthBuffer::DepthBuffer(int w, int h, Eigen::Vector2d s)
+    : width(w), height(h), scale(s),
+      depth(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), std::numeric_limits<float>::infinity()) {}
+
+DepthBuffer make_depth_buffer(const scene::Camera& camera, double resolution) {
+  const int w = std::max(1, static_cast<int>(std::lround(camera.width() * resolution)));
+  const int h = std::max(1, static_cast<int>(std::lround(camera.height() * resolution)));
+  return DepthBuffer(w, h, Eigen::Vector2d(double(w) / camera.width(), double(h) / camera.height()));
+}
+
+std::size_t rasterise_depth(const scene::TriangleMesh& mesh, const scene::Camera& camera, DepthBuffer& buffer) {
+  std::vector<ProjectedVertex> projected(mesh.vertices.size());
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+    projected[v] = project_vertex(camera, mesh.vertices[v], buffer.scale);
+
+  std::size_t drawn = 0;
+  for (const scene::Face& face : mesh.faces) {
+    const ScreenTriangle tri(projected[face[0]], projected[face[1]], projected[face[2]]);
+    if (!tri.valid()) continue;
+    const Eigen::Vector2d lo = tri.min(), hi = tri.max();
+    // Pixel centres (x + 0.5) inside [lo, hi].
+    const int x0 = std::max(0, static_cast<int>(std::ceil(lo.x() - 0.5)));
+    const int x1 = std::min(buffer.width - 1, static_cast<int>(std::floor(hi.x() - 0.5)));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(lo.y() - 0.5)));
+    const int y1 = std::min(buffer.height - 1, static_cast<int>(std::floor(hi.y() - 0.5)));
+    if (x0 > x1 || y0 > y1) continue;
+    ++drawn;
+    for (int y = y0; y <= y1; ++y) {
+      float* row = buffer.depth.data() + static_cast<std::size_t>(y) * buffer.width;
+      for (int x = x0; x <= x1; ++x) {
+        const Eigen::Vector2d p(x + 0.5, y + 0.5);
+        const Eigen::Vector3d w = tri.weights(p);
+        if (w.minCoeff() < 0) continue;
+        row[x] = std::min(row[x], tri.depth_at(p));
+      }
+    }
+  }
+  return drawn;
+}
+
+}  // namespace utx::nodes

@@ -1,0 +1,147 @@
+// DepthRender/raster: one global depth map per view from every tile mesh, one tile in memory at a
+// time, by CPU rasterisation (see docs/visibility.md for why not Embree rays).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <tbb/parallel_for.h>
+
+#include "graph/registry.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/depth_render/depth_manifest.h"
+#include "nodes/depth_render/depth_maps.h"
+#include "nodes/depth_render/depth_rasteriser.h"
+#include "nodes/depth_render/register.h"
+#include "scene/image_write.h"
+#include "scene/index/scene_fingerprint.h"
+
+namespace utx::nodes {
+namespace {
+
+constexpr int kVersion = 1;
+
+class DepthRenderNode : public graph::Node {
+ public:
+  explicit DepthRenderNode(const graph::Params& params)
+      : resolution_(params.get_float("resolution")), memory_mib_(params.get_int("memory_mib")) {}
+
+  void process(graph::NodeContext& ctx) const override {
+    const auto start = std::chrono::steady_clock::now();
+    const SceneContext& sc = ctx.in<SceneContext>("scene");
+    const scene::Scene& scene = *sc.scene;
+    const std::filesystem::path dir = sc.global_dir / "depth";
+    std::filesystem::create_directories(dir);
+
+    scene::Fingerprint fp;
+    fp.add("DepthRender").add(std::int64_t{kVersion}).add(resolution_);
+    scene::add_cameras(fp, scene);
+    scene::add_tile_meshes(fp, scene);
+    const std::filesystem::path manifest = dir / "manifest.json";
+
+    std::optional<DepthMaps> maps = read_depth_manifest(manifest, fp.hex());
+    ctx.stat("recomputed", maps ? 0.0 : 1.0);
+    if (!maps) {
+      maps = render(ctx, scene, dir);
+      write_depth_manifest(manifest, fp.hex(), *maps);
+    }
+    maps->images = sc.images;
+    ctx.stat("views", static_cast<double>(maps->views.size()));
+    ctx.stat("min_depth", maps->min_depth);
+    ctx.stat("max_depth", maps->max_depth);
+    ctx.stat("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    ctx.out<DepthMaps>("depth", std::move(*maps));
+  }
+
+ private:
+  DepthMaps render(graph::NodeContext& ctx, const scene::Scene& scene, const std::filesystem::path& dir) const {
+    DepthMaps maps;
+    maps.resolution = resolution_;
+    const std::size_t num_views = scene.views.size();
+    maps.views.resize(num_views);
+
+    // Cameras in batches whose buffers fit the memory budget; every tile mesh is streamed once per
+    // batch, so neither all depth maps nor all meshes are ever resident together.
+    std::size_t largest = 1;
+    for (const auto& view : scene.views) {
+      const DepthBuffer probe_size = make_depth_buffer(view.camera, resolution_);
+      largest = std::max(largest, probe_size.depth.size() * sizeof(float));
+    }
+    const std::size_t budget = static_cast<std::size_t>(memory_mib_) << 20;
+    const std::size_t batch = std::clamp<std::size_t>(budget / largest, 1, std::max<std::size_t>(num_views, 1));
+    const std::size_t passes = (num_views + batch - 1) / batch;
+    ctx.stat("camera_batches", static_cast<double>(passes));
+
+    std::size_t triangles_drawn = 0;
+    for (std::size_t first = 0; first < num_views; first += batch) {
+      const std::size_t last = std::min(num_views, first + batch);
+      std::vector<DepthBuffer> buffers(last - first);
+      for (std::size_t v = first; v < last; ++v) buffers[v - first] = make_depth_buffer(scene.views[v].camera, resolution_);
+
+      for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
+        ctx.check_cancelled();
+        const scene::TriangleMesh mesh = scene::load_mesh(scene.tiles[t].mesh_path);
+        std::vector<std::size_t> drawn(last - first, 0);
+        tbb::parallel_for(std::size_t{0}, last - first, [&](std::size_t i) {
+          drawn[i] = rasterise_depth(mesh, scene.views[first + i].camera, buffers[i]);
+        });
+        for (std::size_t d : drawn) triangles_drawn += d;
+        ctx.progress((double(first) + double(last - first) * double(t + 1) / scene.tiles.size()) / num_views,
+                     "tile " + scene.tiles[t].id);
+      }
+
+      for (std::size_t v = first; v < last; ++v) {
+        DepthBuffer& buffer = buffers[v - first];
+        for (float d : buffer.depth)
+          if (std::isfinite(d)) {
+            maps.min_depth = std::min(maps.min_depth, d);
+            maps.max_depth = std::max(maps.max_depth, d);
+          }
+        char name[32];
+        std::snprintf(name, sizeof name, "view_%05zu.exr", v);
+        DepthMapInfo& info = maps.views[v];
+        info.path = dir / name;
+        info.width = buffer.width;
+        info.height = buffer.height;
+        info.scale = buffer.scale;
+        scene::write_image(info.path, buffer.width, buffer.height, 1, buffer.depth, scene::Encoding::LinearFloat);
+        buffer = DepthBuffer();  // release as soon as written
+      }
+    }
+    ctx.stat("triangles_drawn", static_cast<double>(triangles_drawn));
+    return maps;
+  }
+
+  double resolution_;
+  std::int64_t memory_mib_;
+};
+
+}  // namespace
+
+void register_depth_render(graph::Registry& registry) {
+  graph::NodeDescriptor d;
+  d.type = "DepthRender";
+  d.impl = "raster";
+  d.version = kVersion;
+  d.default_impl = true;
+  d.scope = graph::Scope::Global;
+  d.doc =
+      "Renders one global depth map per view from all tile meshes (one tile in memory at a time, "
+      "per-pixel minimum) by CPU rasterisation, stores them as float EXR (camera-z, +inf = no "
+      "surface) in global_dir/depth and reuses them while cameras, meshes and parameters are unchanged.";
+  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: views and tile meshes")};
+  d.outputs = {graph::PortSpec::of<DepthMaps>("depth", "one depth map per view, read through the image cache")};
+  d.params = {
+      graph::ParamSpec::real("resolution", 0.5, 0.05, 1.0,
+                             "depth-map size relative to the photo (0.5: a depth pixel spans 2x2 photo pixels)"),
+      graph::ParamSpec::integer("memory_mib", 512, 16, 1 << 20,
+                                "memory for depth buffers held at once; more cameras per tile pass")
+          .not_affecting_result(),
+  };
+  d.concurrency = 1;
+  d.create = [](const graph::Params& p) { return std::make_unique<DepthRenderNode>(p); };
+  registry.add(std::move(d));
+}
+
+}  // namespace utx::nodes

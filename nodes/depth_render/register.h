@@ -1,0 +1,10 @@
+#pragma once
+
+#include "graph/registry.h"
+
+namespace utx::nodes {
+
+// DepthRender/raster (default).
+void register_depth_render(graph::Registry& registry);
+
+}  // namespace utx::nodes

@@ -1,0 +1,66 @@
+#pragma once
+// A triangle projected into a depth map, with perspective-correct depth. DepthRender rasterises
+// with it and CoarseVisibility evaluates a face's depth with it, so a face that won a pixel
+// reproduces the stored depth bit for bit and the depth test needs no slack for its own surface.
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "scene/camera.h"
+
+namespace utx::nodes {
+
+struct ProjectedVertex {
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();  // depth-map pixel coordinates (centres at +0.5)
+  double z = 0;                                 // camera-z depth
+  bool valid = false;                           // in front of the camera and projectable
+};
+
+inline ProjectedVertex project_vertex(const scene::Camera& camera, const Eigen::Vector3f& vertex,
+                                      const Eigen::Vector2d& scale) {
+  const Eigen::Vector3d world = vertex.cast<double>();
+  ProjectedVertex out;
+  out.z = camera.depth(world);
+  Eigen::Vector2d pixel;
+  if (out.z > 0 && camera.project(world, pixel)) {
+    out.q = pixel.cwiseProduct(scale);
+    out.valid = true;
+  }
+  return out;
+}
+
+class ScreenTriangle {
+ public:
+  ScreenTriangle(const ProjectedVertex& a, const ProjectedVertex& b, const ProjectedVertex& c)
+      : q0_(a.q), q1_(b.q), q2_(c.q) {
+    const double area2 = cross(q1_ - q0_, q2_ - q0_);
+    valid_ = a.valid && b.valid && c.valid && std::abs(area2) > 1e-12;
+    if (!valid_) return;
+    inv_area2_ = 1.0 / area2;
+    inv_z_ = Eigen::Vector3d(1.0 / a.z, 1.0 / b.z, 1.0 / c.z);
+  }
+  bool valid() const { return valid_; }
+
+  // Barycentric weights of p; all >= 0 inside (either winding).
+  Eigen::Vector3d weights(const Eigen::Vector2d& p) const {
+    const double w0 = cross(q1_ - p, q2_ - p) * inv_area2_;
+    const double w1 = cross(q2_ - p, q0_ - p) * inv_area2_;
+    return {w0, w1, 1.0 - w0 - w1};
+  }
+  // Depth of the triangle's plane at p (extrapolated outside the triangle): 1/z is affine on screen.
+  float depth_at(const Eigen::Vector2d& p) const { return static_cast<float>(1.0 / weights(p).dot(inv_z_)); }
+
+  Eigen::Vector2d min() const { return q0_.cwiseMin(q1_).cwiseMin(q2_); }
+  Eigen::Vector2d max() const { return q0_.cwiseMax(q1_).cwiseMax(q2_); }
+  double area() const { return 0.5 * std::abs(cross(q1_ - q0_, q2_ - q0_)); }
+
+ private:
+  static double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
+  Eigen::Vector2d q0_, q1_, q2_;
+  Eigen::Vector3d inv_z_ = Eigen::Vector3d::Zero();
+  double inv_area2_ = 0;
+  bool valid_ = false;
+};
+
+}  // namespace utx::nodes
