@@ -1,0 +1,108 @@
+// CoarseVisibility/depth_map (default): geometric tests, then the global depth map decides
+// Visible / Occluded, leaving the pairs inside the zone of uncertainty Undecided for RayRefine.
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <tbb/parallel_for.h>
+
+#include "graph/registry.h"
+#include "nodes/coarse_visibility/candidate_table.h"
+#include "nodes/coarse_visibility/depth_test.h"
+#include "nodes/coarse_visibility/face_view_test.h"
+#include "nodes/coarse_visibility/register.h"
+#include "nodes/coarse_visibility/visibility_stats.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/depth_render/depth_maps.h"
+
+namespace utx::nodes {
+namespace {
+
+class DepthMapVisibility : public graph::Node {
+ public:
+  explicit DepthMapVisibility(const graph::Params& p)
+      : cos_limit_(std::cos(p.get_float("angle_limit_deg") * std::numbers::pi / 180.0)),
+        uncertainty_(p.get_float("uncertainty")) {}
+
+  void process(graph::NodeContext& ctx) const override {
+    const auto start = std::chrono::steady_clock::now();
+    const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
+    const TileInput& tile = ctx.in<TileInput>("tile");
+    const DepthMaps& depth = ctx.in<DepthMaps>("depth");
+    if (depth.views.size() != scene.views.size())
+      throw std::invalid_argument("CoarseVisibility: tile " + tile.id + ": " + std::to_string(depth.views.size()) +
+                                  " depth maps for " + std::to_string(scene.views.size()) + " views");
+    const scene::TriangleMesh& mesh = *tile.mesh;
+    const TileFaceFrames frames(mesh);
+    const std::vector<std::uint32_t> views = sorted_views(tile.views);
+    const float zone = static_cast<float>(uncertainty_ * depth.depth_range());
+    std::vector<ViewResult> results(views.size());
+    std::atomic<std::size_t> geometric{0};
+
+    tbb::parallel_for(std::size_t{0}, views.size(), [&](std::size_t i) {
+      ctx.check_cancelled();
+      ViewResult& out = results[i];
+      out.view = views[i];
+      const scene::Camera& camera = scene.views.at(out.view).camera;
+      const DepthMapInfo& info = depth.views[out.view];
+      const std::vector<ProjectedVertex> projected = project_vertices(mesh, camera, info.scale);
+      const scene::PixelRect rect = depth_window(projected, info.width, info.height);
+      if (rect.empty()) return;
+      const scene::ImageRegion region = depth.read(out.view, rect);
+      const DepthMapWindow map{&region, info.width, info.height, zone};
+      std::size_t passed = 0;
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+        std::optional<Candidate> cand = test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
+        if (!cand) continue;
+        ++passed;
+        const scene::Face& face = mesh.faces[f];
+        const DepthVerdict verdict =
+            face_depth_verdict(projected[face[0]], projected[face[1]], projected[face[2]], cand->depth, map);
+        if (verdict == DepthVerdict::Occluded) continue;
+        if (verdict == DepthVerdict::Undecided) cand->status = PairStatus::Undecided;
+        out.faces.push_back(static_cast<std::uint32_t>(f));
+        out.entries.push_back(*cand);
+      }
+      for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
+        if (vertex_in_image(projected[v], camera) && vertex_depth_visible(projected[v], map))
+          out.vertices.push_back(static_cast<std::uint32_t>(v));
+      geometric += passed;
+    });
+
+    Candidates cands = assemble_candidates(mesh.num_faces(), mesh.num_vertices(), results);
+    report_visibility_stats(ctx, geometric.load(), cands, start);
+    ctx.stat("zone_of_uncertainty", zone);
+    ctx.out<Candidates>("candidates", std::move(cands));
+  }
+
+ private:
+  double cos_limit_;
+  double uncertainty_;
+};
+
+}  // namespace
+
+void register_depth_map_visibility(graph::Registry& registry) {
+  graph::NodeDescriptor d;
+  d.type = "CoarseVisibility";
+  d.impl = "depth_map";
+  d.default_impl = true;
+  d.doc =
+      "Per face and view: in front, inside the photo, facing the camera within the angle limit, then "
+      "the global depth map: clearly in front -> Visible, clearly behind -> rejected, inside the zone "
+      "of uncertainty -> Undecided (for RayRefine). Vertex candidate sets use only the vertex position "
+      "and the global depth map, so they are the same in every tile.";
+  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
+              graph::PortSpec::of<TileInput>("tile", "the tile's mesh and views"),
+              graph::PortSpec::of<DepthMaps>("depth", "global depth maps (DepthRender)")};
+  d.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidate views per face and vertex")};
+  d.params = {visibility_angle_param(),
+              graph::ParamSpec::real("uncertainty", 0.001, 0.0, 0.1,
+                                     "zone of uncertainty as a fraction of the global depth range (paper: 0.1%)")};
+  d.create = [](const graph::Params& p) { return std::make_unique<DepthMapVisibility>(p); };
+  registry.add(std::move(d));
+}
+
+}  // namespace utx::nodes

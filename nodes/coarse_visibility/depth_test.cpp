@@ -1,0 +1,73 @@
+#include "nodes/coarse_visibility/depth_test.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace utx::nodes {
+namespace {
+
+// The 2x2 depth-map pixels whose centres surround q (clamped at the map's border).
+std::array<std::array<int, 2>, 4> surrounding_pixels(const Eigen::Vector2d& q, int width, int height) {
+  const int x0 = static_cast<int>(std::clamp(std::floor(q.x() - 0.5), 0.0, double(width - 1)));
+  const int y0 = static_cast<int>(std::clamp(std::floor(q.y() - 0.5), 0.0, double(height - 1)));
+  const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
+  return {{{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}}};
+}
+
+// Float rounding between the rasteriser's and our evaluation is the only slack "in front" needs.
+bool at_or_in_front(float face, float map) { return face <= map + 1e-6f * map; }
+
+}  // namespace
+
+DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex& b, const ProjectedVertex& c,
+                                float centroid_depth, const DepthMapWindow& map) {
+  const ScreenTriangle tri(a, b, c);
+  const Eigen::Vector2d centroid = (a.q + b.q + c.q) / 3.0;
+  int in_front = 0, behind = 0;
+  for (const auto& [x, y] : surrounding_pixels(centroid, map.width, map.height)) {
+    const float stored = map.depth(x, y);
+    if (!std::isfinite(stored)) {  // nothing rendered there: nothing in front either
+      ++in_front;
+      continue;
+    }
+    const float face = tri.valid() ? tri.depth_at(Eigen::Vector2d(x + 0.5, y + 0.5)) : centroid_depth;
+    if (at_or_in_front(face, stored)) ++in_front;
+    else if (face > stored + map.zone) ++behind;
+  }
+  if (in_front == 4) return DepthVerdict::Visible;
+  if (behind == 4) return DepthVerdict::Occluded;
+  return DepthVerdict::Undecided;
+}
+
+bool vertex_depth_visible(const ProjectedVertex& v, const DepthMapWindow& map) {
+  float deepest = 0;
+  for (const auto& [x, y] : surrounding_pixels(v.q, map.width, map.height)) {
+    const float stored = map.depth(x, y);
+    if (!std::isfinite(stored)) return true;
+    deepest = std::max(deepest, stored);
+  }
+  return static_cast<float>(v.z) <= deepest + map.zone + 1e-6f * deepest;
+}
+
+scene::PixelRect depth_window(const std::vector<ProjectedVertex>& projected, int width, int height) {
+  double x_lo = std::numeric_limits<double>::infinity(), y_lo = x_lo, x_hi = -x_lo, y_hi = -x_lo;
+  for (const ProjectedVertex& v : projected) {
+    if (!v.valid) continue;
+    x_lo = std::min(x_lo, v.q.x());
+    y_lo = std::min(y_lo, v.q.y());
+    x_hi = std::max(x_hi, v.q.x());
+    y_hi = std::max(y_hi, v.q.y());
+  }
+  if (!(x_lo <= x_hi)) return {};
+  // Clamped as doubles first: a vertex close to the camera plane projects arbitrarily far.
+  auto clamp_x = [&](double x) { return static_cast<int>(std::clamp(std::floor(x), 0.0, double(width))); };
+  auto clamp_y = [&](double y) { return static_cast<int>(std::clamp(std::floor(y), 0.0, double(height))); };
+  scene::PixelRect rect{clamp_x(x_lo - 1), clamp_y(y_lo - 1), std::min(width, clamp_x(x_hi + 1) + 1),
+                        std::min(height, clamp_y(y_hi + 1) + 1)};
+  return rect;
+}
+
+}  // namespace utx::nodes

@@ -1,0 +1,34 @@
+#pragma once
+// The depth-map half of the coarse test. A face is compared with the global depth map at the four
+// depth-map pixel centres around its projected centroid, using its own plane's depth at each
+// centre (exactly what DepthRender stored if the face won that pixel):
+//   all four at or in front of the map           -> Visible
+//   all four behind the map by more than `zone`   -> Occluded
+//   otherwise (inside the zone, or a silhouette)  -> Undecided, for RayRefine.
+
+#include "nodes/depth_render/screen_triangle.h"
+#include "scene/image_store.h"
+
+namespace utx::nodes {
+
+enum class DepthVerdict { Visible, Undecided, Occluded };
+
+struct DepthMapWindow {
+  const scene::ImageRegion* region = nullptr;  // must cover every pixel asked for
+  int width = 0, height = 0;                   // of the whole depth map
+  float zone = 0;                              // zone of uncertainty, scene units
+  float depth(int x, int y) const { return *region->pixel(x, y); }
+};
+
+DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex& b, const ProjectedVertex& c,
+                                float centroid_depth, const DepthMapWindow& map);
+
+// Tile-independent: uses only the vertex's position and the global depth map. Visible unless the
+// vertex lies behind all four surrounding depth samples by more than the zone (on a plane, a
+// point's depth never exceeds the largest of the four, since 1/z is affine on screen).
+bool vertex_depth_visible(const ProjectedVertex& v, const DepthMapWindow& map);
+
+// The window of depth-map pixels covering these projections, plus a one-pixel border.
+scene::PixelRect depth_window(const std::vector<ProjectedVertex>& projected, int width, int height);
+
+}  // namespace utx::nodes

@@ -1,0 +1,121 @@
+// CoarseVisibility/tile_local and /rays_only: the same geometric tests, then one exact ray per
+// face–view pair (from the face centroid to the camera centre) instead of a depth map.
+//   tile_local: rays against the tile's own mesh only — what a per-tile MVS-Texturing run sees;
+//               blind to occluders in neighbour tiles (the baseline the paper improves on).
+//   rays_only:  rays against the tile's mesh plus the SceneIndex outside the tile's box; as
+//               accurate as the two-pass default, and the cost the two-pass scheme avoids.
+// Every output entry is Visible, so RayRefine passes these through unchanged.
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <tbb/parallel_for.h>
+
+#include "graph/registry.h"
+#include "nodes/coarse_visibility/candidate_table.h"
+#include "nodes/coarse_visibility/face_view_test.h"
+#include "nodes/coarse_visibility/register.h"
+#include "nodes/coarse_visibility/visibility_stats.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/scene_index/scene_index_packet.h"
+#include "scene/index/segment_occlusion.h"
+#include "scene/raycaster.h"
+
+namespace utx::nodes {
+namespace {
+
+// A vertex has no normal of its own; its index skip is widened as for a face seen at 60 degrees.
+constexpr double kVertexCosAngle = 0.5;
+
+class RayVisibility : public graph::Node {
+ public:
+  RayVisibility(const graph::Params& p, bool use_index)
+      : cos_limit_(std::cos(p.get_float("angle_limit_deg") * std::numbers::pi / 180.0)), use_index_(use_index) {
+    if (use_index_) options_.index_skip_voxels = p.get_float("index_skip_voxels");
+  }
+
+  void process(graph::NodeContext& ctx) const override {
+    const auto start = std::chrono::steady_clock::now();
+    const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
+    const TileInput& tile = ctx.in<TileInput>("tile");
+    const scene::TriangleMesh& mesh = *tile.mesh;
+    scene::RayCaster tile_rays;
+    tile_rays.add_mesh(mesh);
+    tile_rays.commit();
+    const scene::SceneIndex* index = use_index_ ? ctx.in<SceneIndexPacket>("index").index.get() : nullptr;
+    const scene::Box3 box = tile.tile != nullptr ? tile.tile->box : mesh.bounds();
+    const scene::SegmentOcclusion occlusion(&tile_rays, box, index, options_);
+
+    const TileFaceFrames frames(mesh);
+    const std::vector<std::uint32_t> views = sorted_views(tile.views);
+    std::vector<ViewResult> results(views.size());
+    std::atomic<std::size_t> geometric{0};
+    tbb::parallel_for(std::size_t{0}, views.size(), [&](std::size_t i) {
+      ctx.check_cancelled();
+      ViewResult& out = results[i];
+      out.view = views[i];
+      const scene::Camera& camera = scene.views.at(out.view).camera;
+      const std::vector<ProjectedVertex> projected = project_vertices(mesh, camera, Eigen::Vector2d::Ones());
+      std::size_t passed = 0;
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+        const std::optional<Candidate> cand =
+            test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
+        if (!cand) continue;
+        ++passed;
+        if (occlusion.occluded(frames.centroids[f], camera.center(), cand->cos_angle)) continue;
+        out.faces.push_back(static_cast<std::uint32_t>(f));
+        out.entries.push_back(*cand);
+      }
+      for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
+        if (vertex_in_image(projected[v], camera) &&
+            !occlusion.occluded(mesh.vertices[v].cast<double>(), camera.center(), kVertexCosAngle))
+          out.vertices.push_back(static_cast<std::uint32_t>(v));
+      geometric += passed;
+    });
+
+    Candidates cands = assemble_candidates(mesh.num_faces(), mesh.num_vertices(), results);
+    report_visibility_stats(ctx, geometric.load(), cands, start);
+    ctx.out<Candidates>("candidates", std::move(cands));
+  }
+
+ private:
+  double cos_limit_;
+  bool use_index_;
+  scene::SegmentOcclusionOptions options_;
+};
+
+graph::NodeDescriptor ray_descriptor(std::string impl, std::string doc, bool use_index) {
+  graph::NodeDescriptor d;
+  d.type = "CoarseVisibility";
+  d.impl = std::move(impl);
+  d.doc = std::move(doc);
+  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
+              graph::PortSpec::of<TileInput>("tile", "the tile's mesh and views")};
+  if (use_index)
+    d.inputs.push_back(graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene"));
+  d.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidate views per face and vertex, all Visible")};
+  d.params = {visibility_angle_param()};
+  if (use_index)
+    d.params.push_back(graph::ParamSpec::real("index_skip_voxels", 2.0, 0.0, 64.0,
+                                              "index hits nearer than this many voxels (over the viewing-angle "
+                                              "cosine) are the point's own surface"));
+  d.create = [use_index](const graph::Params& p) { return std::make_unique<RayVisibility>(p, use_index); };
+  return d;
+}
+
+}  // namespace
+
+void register_ray_visibility(graph::Registry& registry) {
+  registry.add(ray_descriptor("tile_local",
+                              "Exact rays against the tile's own mesh only, for every face-view pair (the per-tile "
+                              "MVS-Texturing baseline: blind to occluders in other tiles).",
+                              false));
+  registry.add(ray_descriptor("rays_only",
+                              "Exact rays for every face-view pair: the tile's mesh with Embree, the rest of the "
+                              "scene through the SceneIndex; no depth-map pass.",
+                              true));
+}
+
+}  // namespace utx::nodes

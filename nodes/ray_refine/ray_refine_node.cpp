@@ -1,0 +1,117 @@
+// RayRefine/embree_vdb: exact tests for the Undecided pairs only — Embree against the tile's own
+// mesh, the SceneIndex for the part of the ray outside the tile's box. Visible entries (and the
+// per-vertex sets, decided from global data only) pass through unchanged.
+
+#include <chrono>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "graph/registry.h"
+#include "nodes/common/candidates.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/ray_refine/register.h"
+#include "nodes/scene_index/scene_index_packet.h"
+#include "scene/index/segment_occlusion.h"
+#include "scene/raycaster.h"
+
+namespace utx::nodes {
+namespace {
+
+class RayRefineNode : public graph::Node {
+ public:
+  explicit RayRefineNode(const graph::Params& p) { options_.index_skip_voxels = p.get_float("index_skip_voxels"); }
+
+  void process(graph::NodeContext& ctx) const override {
+    const auto start = std::chrono::steady_clock::now();
+    const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
+    const TileInput& tile = ctx.in<TileInput>("tile");
+    const Candidates& in = ctx.in<Candidates>("candidates");
+    const scene::TriangleMesh& mesh = *tile.mesh;
+    if (in.num_faces() != mesh.num_faces())
+      throw std::invalid_argument("RayRefine: tile " + tile.id + ": candidates for " + std::to_string(in.num_faces()) +
+                                  " faces, mesh has " + std::to_string(mesh.num_faces()));
+
+    std::vector<std::uint8_t> keep(in.entries.size(), 1);
+    std::size_t undecided = 0;
+    for (const Candidate& c : in.entries) undecided += c.status == PairStatus::Undecided;
+    std::size_t refined_visible = 0;
+    if (undecided > 0) {
+      scene::RayCaster tile_rays;  // built only when some pair needs it
+      tile_rays.add_mesh(mesh);
+      tile_rays.commit();
+      const scene::SceneIndex* index = ctx.in<SceneIndexPacket>("index").index.get();
+      const scene::Box3 box = tile.tile != nullptr ? tile.tile->box : mesh.bounds();
+      const scene::SegmentOcclusion occlusion(&tile_rays, box, index, options_);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.num_faces(), 256),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          ctx.check_cancelled();
+                          for (std::size_t f = range.begin(); f != range.end(); ++f) {
+                            const Eigen::Vector3d centroid = mesh.face_centroid(f);
+                            for (std::uint32_t e = in.face_offsets[f]; e < in.face_offsets[f + 1]; ++e) {
+                              const Candidate& c = in.entries[e];
+                              if (c.status != PairStatus::Undecided) continue;
+                              const Eigen::Vector3d& eye = scene.views.at(c.view).camera.center();
+                              keep[e] = occlusion.occluded(centroid, eye, c.cos_angle) ? 0 : 1;
+                            }
+                          }
+                        });
+      for (std::size_t e = 0; e < keep.size(); ++e)
+        refined_visible += in.entries[e].status == PairStatus::Undecided && keep[e];
+    }
+
+    Candidates out;
+    out.face_offsets.resize(in.face_offsets.size());
+    out.entries.reserve(in.entries.size() - (undecided - refined_visible));
+    out.face_offsets[0] = 0;
+    for (std::size_t f = 0; f < in.num_faces(); ++f) {
+      for (std::uint32_t e = in.face_offsets[f]; e < in.face_offsets[f + 1]; ++e) {
+        if (!keep[e]) continue;
+        Candidate c = in.entries[e];
+        c.status = PairStatus::Visible;
+        out.entries.push_back(c);
+      }
+      out.face_offsets[f + 1] = static_cast<std::uint32_t>(out.entries.size());
+    }
+    out.vertex_offsets = in.vertex_offsets;
+    out.vertex_views = in.vertex_views;
+
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ctx.stat("pairs_in", static_cast<double>(in.entries.size()));
+    ctx.stat("undecided_pairs", static_cast<double>(undecided));
+    ctx.stat("refined_visible", static_cast<double>(refined_visible));
+    ctx.stat("refined_occluded", static_cast<double>(undecided - refined_visible));
+    ctx.stat("pairs_out", static_cast<double>(out.entries.size()));
+    ctx.stat("seconds", seconds);
+    ctx.stat("rays_per_second", seconds > 0 ? undecided / seconds : 0.0);
+    ctx.out<Candidates>("candidates", std::move(out));
+  }
+
+ private:
+  scene::SegmentOcclusionOptions options_;
+};
+
+}  // namespace
+
+void register_ray_refine(graph::Registry& registry) {
+  graph::NodeDescriptor d;
+  d.type = "RayRefine";
+  d.impl = "embree_vdb";
+  d.default_impl = true;
+  d.doc =
+      "Decides the Undecided face-view pairs with exact rays: Embree against the tile's own mesh, "
+      "the SceneIndex for the rest of the scene outside the tile's box. Outputs only Visible entries; "
+      "already decided entries pass through unchanged.";
+  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
+              graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
+              graph::PortSpec::of<Candidates>("candidates", "coarse candidates, some Undecided"),
+              graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
+  d.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidates, all Visible")};
+  d.params = {graph::ParamSpec::real("index_skip_voxels", 2.0, 0.0, 64.0,
+                                     "index hits nearer than this many voxels (over the viewing-angle cosine) "
+                                     "are the face's own surface")};
+  d.create = [](const graph::Params& p) { return std::make_unique<RayRefineNode>(p); };
+  registry.add(std::move(d));
+}
+
+}  // namespace utx::nodes
