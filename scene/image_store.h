@@ -88,6 +88,10 @@ class ImageStore {
   std::unique_ptr<Impl> impl_;
 };
 
+// Reads only the header of an image file (no cache involved): size, channels, bit depth.
+// Throws ImageError naming the file when it is missing or unreadable.
+ImageInfo probe_image(const std::filesystem::path& path);
+
 // sRGB transfer functions on [0, 1].
 float srgb_to_linear(float v);
 float linear_to_srgb(float v);

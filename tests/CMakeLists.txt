@@ -15,4 +15,5 @@ endfunction()
 
 # --- test folders (one line each) ---
 add_subdirectory(nodes)
+add_subdirectory(scene)
 # --- end test folders ---

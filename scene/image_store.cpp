@@ -1,0 +1,213 @@
+#include "scene/image_store.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include <OpenImageIO/imagecache.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/typedesc.h>
+#include <OpenImageIO/ustring.h>
+
+namespace utx::scene {
+
+float srgb_to_linear(float v) {
+  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+float linear_to_srgb(float v) {
+  return v <= 0.0031308f ? v * 12.92f : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+
+namespace {
+
+const std::array<float, 256>& srgb8_table() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(static_cast<float>(i) / 255.0f);
+    return t;
+  }();
+  return table;
+}
+
+const std::vector<float>& srgb16_table() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(65536);
+    for (int i = 0; i < 65536; ++i) t[i] = srgb_to_linear(static_cast<float>(i) / 65535.0f);
+    return t;
+  }();
+  return table;
+}
+
+enum class Storage { UInt8, UInt16, Float };
+
+Storage storage_of(const OIIO::TypeDesc& format) {
+  if (format.basetype == OIIO::TypeDesc::UINT8 || format.basetype == OIIO::TypeDesc::INT8) return Storage::UInt8;
+  if (format.basetype == OIIO::TypeDesc::UINT16 || format.basetype == OIIO::TypeDesc::INT16) return Storage::UInt16;
+  return Storage::Float;
+}
+
+PixelRect clip(PixelRect rect, int width, int height) {
+  rect.x0 = std::clamp(rect.x0, 0, width);
+  rect.x1 = std::clamp(rect.x1, rect.x0, width);
+  rect.y0 = std::clamp(rect.y0, 0, height);
+  rect.y1 = std::clamp(rect.y1, rect.y0, height);
+  return rect;
+}
+
+}  // namespace
+
+Eigen::Vector3f ImageRegion::bilinear(double x, double y) const {
+  if (rect_.empty()) return Eigen::Vector3f::Zero();
+  // Continuous COLMAP coordinates: the centre of pixel i is at i + 0.5.
+  const double fx = std::clamp(x - 0.5, static_cast<double>(rect_.x0), static_cast<double>(rect_.x1 - 1));
+  const double fy = std::clamp(y - 0.5, static_cast<double>(rect_.y0), static_cast<double>(rect_.y1 - 1));
+  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  const int x1 = std::min(x0 + 1, rect_.x1 - 1), y1 = std::min(y0 + 1, rect_.y1 - 1);
+  const float ax = static_cast<float>(fx - x0), ay = static_cast<float>(fy - y0);
+  return (1 - ay) * ((1 - ax) * rgb(x0, y0) + ax * rgb(x1, y0)) + ay * ((1 - ax) * rgb(x0, y1) + ax * rgb(x1, y1));
+}
+
+struct ImageStore::Impl {
+  OIIO::ImageCache* cache = nullptr;
+  std::size_t cache_mib = 0;
+  mutable std::atomic<std::size_t> peak_bytes{0};
+
+  void record_peak() const {
+    long long used = 0;
+    if (cache->getattribute("stat:cache_memory_used", OIIO::TypeDesc::INT64, &used)) {
+      std::size_t seen = peak_bytes.load();
+      const auto now = static_cast<std::size_t>(used);
+      while (now > seen && !peak_bytes.compare_exchange_weak(seen, now)) {
+      }
+    }
+  }
+
+  OIIO::ImageSpec spec(const std::filesystem::path& path) const {
+    OIIO::ImageSpec s;
+    if (!cache->get_imagespec(OIIO::ustring(path.string()), s)) {
+      std::string why = cache->geterror();
+      if (!std::filesystem::exists(path)) why = "file does not exist";
+      throw ImageError("image '" + path.string() + "': cannot read (" + why + ")");
+    }
+    return s;
+  }
+};
+
+ImageInfo probe_image(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw ImageError("image '" + path.string() + "': file does not exist");
+  auto input = OIIO::ImageInput::open(path.string());
+  if (!input) throw ImageError("image '" + path.string() + "': cannot read (" + OIIO::geterror() + ")");
+  const OIIO::ImageSpec& s = input->spec();
+  ImageInfo out;
+  out.width = s.width;
+  out.height = s.height;
+  out.channels = s.nchannels;
+  out.bits = static_cast<int>(s.format.size() * 8);
+  out.linear = storage_of(s.format) == Storage::Float;
+  input->close();
+  return out;
+}
+
+ImageStore::ImageStore() : ImageStore(Options{}) {}
+
+ImageStore::ImageStore(Options options) : impl_(std::make_unique<Impl>()) {
+  impl_->cache = OIIO::ImageCache::create(/*shared=*/false);
+  impl_->cache_mib = options.cache_mib;
+  impl_->cache->attribute("max_memory_MB", static_cast<float>(options.cache_mib));
+  // Photos are untiled JPEG/PNG: without autotile one cache entry is a whole decoded photo, so a
+  // handful of 12-Mpixel photos would fill the cap. 256-pixel virtual tiles keep residency
+  // proportional to what is actually read. MIP levels are never used.
+  impl_->cache->attribute("autotile", 256);
+  impl_->cache->attribute("autoscanline", 0);
+  impl_->cache->attribute("automip", 0);
+  impl_->cache->attribute("max_open_files", 64);
+}
+
+ImageStore::~ImageStore() { OIIO::ImageCache::destroy(impl_->cache); }
+
+ImageInfo ImageStore::info(const std::filesystem::path& path) const {
+  const OIIO::ImageSpec s = impl_->spec(path);
+  ImageInfo out;
+  out.width = s.width;
+  out.height = s.height;
+  out.channels = s.nchannels;
+  out.bits = static_cast<int>(s.format.size() * 8);
+  out.linear = storage_of(s.format) == Storage::Float;
+  return out;
+}
+
+ImageRegion ImageStore::read_rgb(const std::filesystem::path& path, PixelRect rect) const {
+  const OIIO::ImageSpec s = impl_->spec(path);
+  const PixelRect r = clip(rect, s.width, s.height);
+  const int channels = std::min(s.nchannels, 3);
+  const std::size_t count = static_cast<std::size_t>(r.width()) * r.height();
+  std::vector<float> rgb(count * 3, 0.0f);
+  if (count == 0) return ImageRegion(r, 3, std::move(rgb));
+
+  const OIIO::ustring name(path.string());
+  auto fetch = [&](OIIO::TypeDesc type, void* out) {
+    if (!impl_->cache->get_pixels(name, 0, 0, r.x0, r.x1, r.y0, r.y1, 0, 1, 0, channels, type, out)) {
+      throw ImageError("image '" + path.string() + "': cannot read pixels (" + impl_->cache->geterror() + ")");
+    }
+  };
+  auto expand = [&](auto&& value_of) {  // value_of(i) -> linear value of sample i
+    for (std::size_t p = 0; p < count; ++p)
+      for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = value_of(p * channels + std::min(c, channels - 1));
+  };
+  switch (storage_of(s.format)) {
+    case Storage::UInt8: {
+      std::vector<std::uint8_t> raw(count * channels);
+      fetch(OIIO::TypeDesc::UINT8, raw.data());
+      const auto& table = srgb8_table();
+      expand([&](std::size_t i) { return table[raw[i]]; });
+      break;
+    }
+    case Storage::UInt16: {
+      std::vector<std::uint16_t> raw(count * channels);
+      fetch(OIIO::TypeDesc::UINT16, raw.data());
+      const auto& table = srgb16_table();
+      expand([&](std::size_t i) { return table[raw[i]]; });
+      break;
+    }
+    case Storage::Float: {
+      std::vector<float> raw(count * channels);
+      fetch(OIIO::TypeDesc::FLOAT, raw.data());
+      expand([&](std::size_t i) { return raw[i]; });
+      break;
+    }
+  }
+  impl_->record_peak();
+  return ImageRegion(r, 3, std::move(rgb));
+}
+
+ImageRegion ImageStore::read_rgb(const std::filesystem::path& path) const {
+  const ImageInfo i = info(path);
+  return read_rgb(path, PixelRect{0, 0, i.width, i.height});
+}
+
+ImageRegion ImageStore::read_channel(const std::filesystem::path& path, PixelRect rect) const {
+  const OIIO::ImageSpec s = impl_->spec(path);
+  const PixelRect r = clip(rect, s.width, s.height);
+  std::vector<float> values(static_cast<std::size_t>(r.width()) * r.height(), 0.0f);
+  if (!values.empty() &&
+      !impl_->cache->get_pixels(OIIO::ustring(path.string()), 0, 0, r.x0, r.x1, r.y0, r.y1, 0, 1, 0, 1, OIIO::TypeDesc::FLOAT,
+                                values.data())) {
+    throw ImageError("image '" + path.string() + "': cannot read pixels (" + impl_->cache->geterror() + ")");
+  }
+  impl_->record_peak();
+  return ImageRegion(r, 1, std::move(values));
+}
+
+void ImageStore::invalidate(const std::filesystem::path& path) const {
+  impl_->cache->invalidate(OIIO::ustring(path.string()), /*force=*/true);
+}
+
+std::size_t ImageStore::cache_mib() const { return impl_->cache_mib; }
+
+std::size_t ImageStore::peak_cache_bytes() const { return impl_->peak_bytes.load(); }
+
+}  // namespace utx::scene

@@ -1,0 +1,354 @@
+// A PLY reader of our own rather than OpenMesh's: OpenMesh builds a half-edge structure while
+// loading and drops faces that would make it non-manifold (we must keep and count them), and it
+// cannot say which element of a broken file is wrong. This reader loads the file into memory in
+// one read and decodes ASCII, binary little- and big-endian.
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scene/image_store.h"
+#include "scene/mesh_readers.h"
+
+namespace utx::scene {
+namespace {
+
+enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+bool scalar_from_name(const std::string& name, Scalar& out) {
+  struct Entry { const char* name; Scalar type; };
+  static const Entry kEntries[] = {
+      {"char", Scalar::Int8},     {"int8", Scalar::Int8},     {"uchar", Scalar::UInt8},   {"uint8", Scalar::UInt8},
+      {"short", Scalar::Int16},   {"int16", Scalar::Int16},   {"ushort", Scalar::UInt16}, {"uint16", Scalar::UInt16},
+      {"int", Scalar::Int32},     {"int32", Scalar::Int32},   {"uint", Scalar::UInt32},   {"uint32", Scalar::UInt32},
+      {"float", Scalar::Float32}, {"float32", Scalar::Float32}, {"double", Scalar::Float64}, {"float64", Scalar::Float64}};
+  for (const Entry& e : kEntries) {
+    if (name == e.name) {
+      out = e.type;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::size_t scalar_size(Scalar s) {
+  switch (s) {
+    case Scalar::Int8: case Scalar::UInt8: return 1;
+    case Scalar::Int16: case Scalar::UInt16: return 2;
+    case Scalar::Int32: case Scalar::UInt32: case Scalar::Float32: return 4;
+    case Scalar::Float64: return 8;
+  }
+  return 0;
+}
+
+struct Property {
+  std::string name;
+  Scalar type = Scalar::Float32;
+  bool is_list = false;
+  Scalar count_type = Scalar::UInt8;
+};
+
+struct Element {
+  std::string name;
+  std::size_t count = 0;
+  std::vector<Property> properties;
+};
+
+enum class Format { Ascii, BinaryLittle, BinaryBig };
+
+class MeshFileError {
+ public:
+  explicit MeshFileError(const std::filesystem::path& path) : file_(path.string()) {}
+  [[noreturn]] void fail(const std::string& what) const { throw MeshError("mesh '" + file_ + "': " + what); }
+
+ private:
+  std::string file_;
+};
+
+// Decodes binary scalars from the in-memory file, checking bounds so a truncated file is reported
+// with the element being read instead of reading past the end.
+class BinaryCursor {
+ public:
+  BinaryCursor(const char* data, std::size_t size, bool swap) : data_(data), size_(size), swap_(swap) {}
+  bool read(Scalar type, double& out) {
+    const std::size_t n = scalar_size(type);
+    if (pos_ + n > size_) return false;
+    unsigned char bytes[8];
+    std::memcpy(bytes, data_ + pos_, n);
+    pos_ += n;
+    if (swap_) {
+      for (std::size_t i = 0; i < n / 2; ++i) std::swap(bytes[i], bytes[n - 1 - i]);
+    }
+    switch (type) {
+      case Scalar::Int8: { std::int8_t v; std::memcpy(&v, bytes, 1); out = v; break; }
+      case Scalar::UInt8: out = bytes[0]; break;
+      case Scalar::Int16: { std::int16_t v; std::memcpy(&v, bytes, 2); out = v; break; }
+      case Scalar::UInt16: { std::uint16_t v; std::memcpy(&v, bytes, 2); out = v; break; }
+      case Scalar::Int32: { std::int32_t v; std::memcpy(&v, bytes, 4); out = v; break; }
+      case Scalar::UInt32: { std::uint32_t v; std::memcpy(&v, bytes, 4); out = v; break; }
+      case Scalar::Float32: { float v; std::memcpy(&v, bytes, 4); out = v; break; }
+      case Scalar::Float64: { double v; std::memcpy(&v, bytes, 8); out = v; break; }
+    }
+    return true;
+  }
+
+ private:
+  const char* data_;
+  std::size_t size_;
+  bool swap_;
+  std::size_t pos_ = 0;
+};
+
+// ASCII PLY holds one element per line; a value missing from a line is an error of that line
+// rather than being taken from the next one.
+class AsciiCursor {
+ public:
+  AsciiCursor(const char* data, std::size_t size, std::size_t first_line) : data_(data), size_(size), line_(first_line) {}
+  bool read(double& out) {
+    while (pos_ < size_ && (data_[pos_] == ' ' || data_[pos_] == '\t' || data_[pos_] == '\r')) ++pos_;
+    if (pos_ >= size_ || data_[pos_] == '\n') return false;
+    std::size_t len = 0;
+    while (pos_ + len < size_ && !std::isspace(static_cast<unsigned char>(data_[pos_ + len]))) ++len;
+    const std::string token(data_ + pos_, len);
+    pos_ += len;
+    char* end = nullptr;
+    out = std::strtod(token.c_str(), &end);
+    return end == token.c_str() + token.size();
+  }
+  // Skips blank lines so that the next read starts an element; returns its line number.
+  std::size_t begin_element() {
+    while (true) {
+      std::size_t p = pos_;
+      while (p < size_ && (data_[p] == ' ' || data_[p] == '\t' || data_[p] == '\r')) ++p;
+      if (p < size_ && data_[p] == '\n') {
+        pos_ = p + 1;
+        ++line_;
+        continue;
+      }
+      return line_;
+    }
+  }
+  void end_element() {
+    while (pos_ < size_ && data_[pos_] != '\n') ++pos_;
+    if (pos_ < size_) {
+      ++pos_;
+      ++line_;
+    }
+  }
+
+ private:
+  const char* data_;
+  std::size_t size_;
+  std::size_t line_;
+  std::size_t pos_ = 0;
+};
+
+std::vector<char> read_whole_file(const std::filesystem::path& path, const MeshFileError& err) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) err.fail("cannot open the file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) err.fail("cannot read the file");
+  in.seekg(0);
+  std::vector<char> bytes(static_cast<std::size_t>(size));
+  if (size > 0 && !in.read(bytes.data(), size)) err.fail("cannot read the file");
+  return bytes;
+}
+
+struct Header {
+  Format format = Format::Ascii;
+  std::vector<Element> elements;
+  std::size_t body_offset = 0;
+  std::size_t body_first_line = 0;
+};
+
+Header parse_header(const std::vector<char>& bytes, const MeshFileError& err) {
+  Header header;
+  std::size_t pos = 0, line_number = 0;
+  bool saw_format = false;
+  auto next_line = [&](std::string& line) {
+    if (pos >= bytes.size()) return false;
+    std::size_t end = pos;
+    while (end < bytes.size() && bytes[end] != '\n') ++end;
+    line.assign(bytes.data() + pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = end < bytes.size() ? end + 1 : end;
+    ++line_number;
+    return true;
+  };
+  std::string line;
+  if (!next_line(line) || line != "ply") err.fail("not a PLY file (first line is not 'ply')");
+  while (true) {
+    if (!next_line(line)) err.fail("header has no 'end_header' line");
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    auto where = [&] { return "header line " + std::to_string(line_number); };
+    if (keyword == "end_header") break;
+    if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+    if (keyword == "format") {
+      std::string name, version;
+      words >> name >> version;
+      if (name == "ascii") header.format = Format::Ascii;
+      else if (name == "binary_little_endian") header.format = Format::BinaryLittle;
+      else if (name == "binary_big_endian") header.format = Format::BinaryBig;
+      else err.fail(where() + ": unknown format '" + name + "'");
+      saw_format = true;
+    } else if (keyword == "element") {
+      Element e;
+      long long count = -1;
+      words >> e.name >> count;
+      if (e.name.empty() || count < 0 || words.fail()) err.fail(where() + ": malformed element line '" + line + "'");
+      e.count = static_cast<std::size_t>(count);
+      header.elements.push_back(std::move(e));
+    } else if (keyword == "property") {
+      if (header.elements.empty()) err.fail(where() + ": property before any element");
+      Property p;
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type >> p.name;
+        p.is_list = true;
+        if (!scalar_from_name(count_type, p.count_type) || !scalar_from_name(item_type, p.type) || p.name.empty())
+          err.fail(where() + ": malformed list property '" + line + "'");
+      } else {
+        words >> p.name;
+        if (!scalar_from_name(type, p.type) || p.name.empty()) err.fail(where() + ": malformed property '" + line + "'");
+      }
+      header.elements.back().properties.push_back(p);
+    } else {
+      err.fail(where() + ": unknown keyword '" + keyword + "'");
+    }
+  }
+  if (!saw_format) err.fail("header has no 'format' line");
+  header.body_offset = pos;
+  header.body_first_line = line_number + 1;
+  return header;
+}
+
+int find_property(const Element& e, const char* name) {
+  for (std::size_t i = 0; i < e.properties.size(); ++i)
+    if (e.properties[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+float colour_channel(double value, Scalar type) {
+  // Integer colours are 8/16-bit sRGB; float colours are taken as already in [0, 1] sRGB.
+  double unit = value;
+  if (type == Scalar::UInt8 || type == Scalar::Int8) unit = value / 255.0;
+  else if (type == Scalar::UInt16 || type == Scalar::Int16) unit = value / 65535.0;
+  return srgb_to_linear(static_cast<float>(std::clamp(unit, 0.0, 1.0)));
+}
+
+}  // namespace
+
+TriangleMesh read_ply(const std::filesystem::path& path) {
+  const MeshFileError err(path);
+  const std::vector<char> bytes = read_whole_file(path, err);
+  const Header header = parse_header(bytes, err);
+
+  const Element* vertex_element = nullptr;
+  const Element* face_element = nullptr;
+  for (const Element& e : header.elements) {
+    if (e.name == "vertex") vertex_element = &e;
+    if (e.name == "face") face_element = &e;
+  }
+  if (!vertex_element) err.fail("no 'vertex' element");
+  const int ix = find_property(*vertex_element, "x"), iy = find_property(*vertex_element, "y"),
+            iz = find_property(*vertex_element, "z");
+  if (ix < 0 || iy < 0 || iz < 0) err.fail("the vertex element lacks x, y or z");
+  int ir = find_property(*vertex_element, "red"), ig = find_property(*vertex_element, "green"),
+      ib = find_property(*vertex_element, "blue");
+  if (ir < 0 || ig < 0 || ib < 0) {
+    ir = find_property(*vertex_element, "r");
+    ig = find_property(*vertex_element, "g");
+    ib = find_property(*vertex_element, "b");
+  }
+  const bool has_colours = ir >= 0 && ig >= 0 && ib >= 0;
+  int index_property = -1;
+  if (face_element) {
+    index_property = find_property(*face_element, "vertex_indices");
+    if (index_property < 0) index_property = find_property(*face_element, "vertex_index");
+    if (index_property < 0 || !face_element->properties[index_property].is_list)
+      err.fail("the face element has no 'vertex_indices' list");
+  }
+
+  TriangleMesh mesh;
+  mesh.vertices.reserve(vertex_element->count);
+  if (has_colours) mesh.vertex_colors.reserve(vertex_element->count);
+  if (face_element) mesh.faces.reserve(face_element->count);
+
+  const bool ascii = header.format == Format::Ascii;
+  const bool swap = (header.format == Format::BinaryBig) == (std::endian::native == std::endian::little);
+  BinaryCursor binary(bytes.data() + header.body_offset, bytes.size() - header.body_offset, swap && !ascii);
+  AsciiCursor text(bytes.data() + header.body_offset, bytes.size() - header.body_offset, header.body_first_line);
+
+  std::vector<double> values;
+  std::vector<std::uint32_t> polygon;
+  for (const Element& e : header.elements) {
+    values.resize(e.properties.size());
+    for (std::size_t item = 0; item < e.count; ++item) {
+      const std::size_t line = ascii ? text.begin_element() : 0;
+      auto where = [&] { return e.name + " " + std::to_string(item) + (ascii ? " (line " + std::to_string(line) + ")" : ""); };
+      auto read_value = [&](Scalar type, double& out) {
+        const bool ok = ascii ? text.read(out) : binary.read(type, out);
+        if (!ok) {
+          err.fail(where() + ": " + (ascii ? "missing or malformed value" : "file is truncated") + " (header declares " +
+                   std::to_string(e.count) + " " + e.name + " elements)");
+        }
+      };
+      polygon.clear();
+      for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {
+        const Property& p = e.properties[pi];
+        if (!p.is_list) {
+          read_value(p.type, values[pi]);
+          continue;
+        }
+        double count_value = 0;
+        read_value(p.count_type, count_value);
+        if (count_value < 0 || count_value > 1e6 || count_value != std::floor(count_value))
+          err.fail(where() + ": bad list length " + std::to_string(count_value));
+        const auto count = static_cast<std::size_t>(count_value);
+        const bool is_index_list = &e == face_element && static_cast<int>(pi) == index_property;
+        for (std::size_t k = 0; k < count; ++k) {
+          double v = 0;
+          read_value(p.type, v);
+          if (!is_index_list) continue;
+          if (!(v >= 0) || v >= static_cast<double>(vertex_element->count) || v != std::floor(v)) {
+            err.fail(where() + ": vertex index " + std::to_string(static_cast<long long>(v)) + " is out of range (the mesh has " +
+                     std::to_string(vertex_element->count) + " vertices)");
+          }
+          polygon.push_back(static_cast<std::uint32_t>(v));
+        }
+      }
+      if (&e == vertex_element) {
+        const Eigen::Vector3d p(values[ix], values[iy], values[iz]);
+        if (!p.allFinite()) err.fail(where() + ": coordinate is NaN or infinite");
+        const Eigen::Vector3f pf = p.cast<float>();
+        if (!pf.allFinite()) err.fail(where() + ": coordinate does not fit a float");
+        mesh.vertices.push_back(pf);
+        if (has_colours) {
+          const auto& props = e.properties;
+          mesh.vertex_colors.emplace_back(colour_channel(values[ir], props[ir].type), colour_channel(values[ig], props[ig].type),
+                                          colour_channel(values[ib], props[ib].type));
+        }
+      } else if (&e == face_element) {
+        if (polygon.size() < 3) err.fail(where() + ": a face needs at least 3 vertices, has " + std::to_string(polygon.size()));
+        for (std::size_t k = 1; k + 1 < polygon.size(); ++k) mesh.faces.push_back({polygon[0], polygon[k], polygon[k + 1]});
+      }
+      if (ascii) text.end_element();
+    }
+  }
+  return mesh;
+}
+
+}  // namespace utx::scene

@@ -1,0 +1,110 @@
+#include "scene/scene.h"
+
+#include <map>
+
+#include <tbb/parallel_for.h>
+
+#include "scene/colmap.h"
+#include "scene/image_store.h"
+#include "scene/scene_json.h"
+#include "scene/texrecon_cam.h"
+#include "scene/tiles_json.h"
+
+namespace utx::scene {
+
+std::optional<std::size_t> Scene::find_view(const std::string& name) const {
+  for (std::size_t i = 0; i < views.size(); ++i)
+    if (views[i].name == name) return i;
+  return std::nullopt;
+}
+
+Box3 Scene::bounds() const {
+  Box3 box;
+  for (const Tile& t : tiles) box.extend(t.box);
+  return box;
+}
+
+std::vector<std::size_t> Scene::tile_views(const Tile& tile) const {
+  std::vector<std::size_t> out;
+  if (tile.cameras.empty()) {
+    for (std::size_t i = 0; i < views.size(); ++i) out.push_back(i);
+    return out;
+  }
+  for (const std::string& name : tile.cameras)
+    if (auto i = find_view(name)) out.push_back(*i);
+  return out;
+}
+
+namespace {
+
+std::filesystem::path scene_file_of(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return path / "scene.json";
+  return path;
+}
+
+// Opens every image header (in parallel: thousands of photos on a network disk) and checks its
+// size against its camera. Problems are kept per view so their order does not depend on threads.
+void check_images(const std::vector<View>& views, std::vector<std::string>& problems) {
+  std::vector<std::string> per_view(views.size());
+  tbb::parallel_for(std::size_t{0}, views.size(), [&](std::size_t i) {
+    const View& v = views[i];
+    try {
+      const ImageInfo info = probe_image(v.image_path);
+      if (info.width != v.camera.width() || info.height != v.camera.height()) {
+        per_view[i] = "image '" + v.image_path.string() + "' is " + std::to_string(info.width) + "x" + std::to_string(info.height) +
+                      " but its camera says " + std::to_string(v.camera.width()) + "x" + std::to_string(v.camera.height());
+      }
+    } catch (const ImageError& e) {
+      per_view[i] = std::string(e.what()) + " (view '" + v.name + "')";
+    }
+  });
+  for (std::string& p : per_view)
+    if (!p.empty()) problems.push_back(std::move(p));
+}
+
+void check_tiles(const Scene& scene, const std::filesystem::path& tiles_file, std::vector<std::string>& problems) {
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < scene.views.size(); ++i) names.emplace(scene.views[i].name, i);
+  for (const Tile& t : scene.tiles) {
+    const std::string where = tiles_file.string() + " (tile '" + t.id + "')";
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(t.mesh_path, ec))
+      problems.push_back(where + ": mesh file '" + t.mesh_path.string() + "' does not exist");
+    for (const std::string& c : t.cameras)
+      if (!names.count(c)) problems.push_back(where + ": names unknown camera '" + c + "'");
+  }
+}
+
+}  // namespace
+
+Scene load_scene(const std::filesystem::path& path) {
+  const std::filesystem::path file = scene_file_of(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) throw SceneError("scene '" + file.string() + "': file does not exist");
+  const SceneDescription d = read_scene_json(file);
+
+  Scene scene;
+  scene.root = file.parent_path();
+  std::vector<std::string> problems;
+  if (d.camera_format == CameraFormat::Colmap) {
+    scene.views = read_colmap_model(d.cameras, d.images, problems);
+  } else {
+    scene.views = read_cam_folder(d.cameras, problems);
+    if (!d.images.empty())
+      for (View& v : scene.views) v.image_path = d.images / v.name;
+  }
+  check_images(scene.views, problems);
+  if (d.tiles) {
+    scene.tiles = read_tiles_json(*d.tiles, problems);
+    check_tiles(scene, *d.tiles, problems);
+  }
+  if (!problems.empty()) {
+    std::string message = "scene '" + file.string() + "' has " + std::to_string(problems.size()) + " problem(s):";
+    for (const std::string& p : problems) message += "\n  " + p;
+    throw SceneError(message);
+  }
+  return scene;
+}
+
+}  // namespace utx::scene

@@ -1,0 +1,81 @@
+#include "scene/scene_json.h"
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/atomic_file.h"
+#include "scene/scene.h"
+
+namespace utx::scene {
+
+std::string path_for_json(const std::filesystem::path& path, const std::filesystem::path& folder) {
+  std::error_code ec;
+  const std::filesystem::path absolute_path = std::filesystem::absolute(path, ec);
+  const std::filesystem::path absolute_folder = std::filesystem::absolute(folder.empty() ? "." : folder, ec);
+  const std::filesystem::path relative = absolute_path.lexically_normal().lexically_relative(absolute_folder.lexically_normal());
+  if (!relative.empty() && *relative.begin() != "..") return relative.generic_string();
+  return absolute_path.lexically_normal().generic_string();
+}
+
+SceneDescription read_scene_json(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw SceneError("scene '" + file.string() + "': cannot open");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw SceneError("scene '" + file.string() + "': invalid JSON (" + e.what() + ")");
+  }
+  const std::filesystem::path folder = file.parent_path();
+  std::vector<std::string> problems;
+  auto fail = [&](const std::string& what) { problems.push_back(file.string() + ": " + what); };
+  SceneDescription d;
+  if (!json.is_object()) {
+    throw SceneError("scene '" + file.string() + "': top level must be an object");
+  }
+  const auto cameras = json.find("cameras");
+  if (cameras == json.end() || !cameras->is_object()) {
+    fail("\"cameras\" must be an object {\"format\": \"colmap\"|\"cam\", \"path\": ...}");
+  } else {
+    const auto format = cameras->find("format");
+    const auto path = cameras->find("path");
+    if (format == cameras->end() || !format->is_string()) fail("\"cameras.format\" must be \"colmap\" or \"cam\"");
+    else if (*format == "colmap") d.camera_format = CameraFormat::Colmap;
+    else if (*format == "cam") d.camera_format = CameraFormat::Cam;
+    else fail("\"cameras.format\" is '" + format->get<std::string>() + "', expected \"colmap\" or \"cam\"");
+    if (path == cameras->end() || !path->is_string()) fail("\"cameras.path\" must be a string");
+    else d.cameras = folder / path->get<std::string>();
+  }
+  const auto images = json.find("images");
+  if (images != json.end()) {
+    if (!images->is_string()) fail("\"images\" must be a string");
+    else d.images = folder / images->get<std::string>();
+  } else if (d.camera_format == CameraFormat::Colmap) {
+    fail("\"images\" (the photo folder) is required with \"format\": \"colmap\"");
+  }
+  const auto tiles = json.find("tiles");
+  if (tiles != json.end()) {
+    if (!tiles->is_string()) fail("\"tiles\" must be a string");
+    else d.tiles = folder / tiles->get<std::string>();
+  }
+  if (!problems.empty()) {
+    std::string message = "scene '" + file.string() + "' is invalid:";
+    for (const std::string& p : problems) message += "\n  " + p;
+    throw SceneError(message);
+  }
+  return d;
+}
+
+void write_scene_json(const SceneDescription& d, const std::filesystem::path& file) {
+  const std::filesystem::path folder = file.parent_path();
+  nlohmann::json json;
+  json["cameras"] = {{"format", d.camera_format == CameraFormat::Colmap ? "colmap" : "cam"},
+                     {"path", path_for_json(d.cameras, folder)}};
+  if (!d.images.empty()) json["images"] = path_for_json(d.images, folder);
+  if (d.tiles) json["tiles"] = path_for_json(*d.tiles, folder);
+  const std::string text = json.dump(2) + "\n";
+  write_file_atomically(file, [&](std::ostream& out) { out << text; });
+}
+
+}  // namespace utx::scene

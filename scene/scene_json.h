@@ -1,0 +1,32 @@
+#pragma once
+// The native scene description, scene.json:
+//   {"cameras": {"format": "colmap", "path": "colmap"}, "images": "images", "tiles": "tiles.json"}
+// "format" is "colmap" (text or binary model folder) or "cam" (MVS-Texturing folder of images and
+// .cam files; "images" may then be omitted). "tiles" is optional. Paths are relative to the file.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace utx::scene {
+
+enum class CameraFormat { Colmap, Cam };
+
+struct SceneDescription {
+  CameraFormat camera_format = CameraFormat::Colmap;
+  std::filesystem::path cameras;               // resolved against the file's folder
+  std::filesystem::path images;                // resolved; empty for "cam" without "images"
+  std::optional<std::filesystem::path> tiles;  // resolved
+};
+
+// Throws SceneError naming the file and the key.
+SceneDescription read_scene_json(const std::filesystem::path& file);
+// Paths are written relative to the file's folder when possible. Atomic.
+void write_scene_json(const SceneDescription& description, const std::filesystem::path& file);
+
+// A path as it should appear in a JSON file living in `folder`: relative when it lies below or
+// beside it, otherwise absolute.
+std::string path_for_json(const std::filesystem::path& path, const std::filesystem::path& folder);
+
+}  // namespace utx::scene

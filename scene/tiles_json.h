@@ -1,0 +1,22 @@
+#pragma once
+// tiles.json: {"tiles": [{"id": "0_0", "mesh": "tiles/tile_0_0.ply",
+//                         "box": {"min": [x, y, z], "max": [x, y, z]}, "cameras": ["img.png", ...]}]}
+// "cameras" is optional (absent = all views); paths are relative to the file; other keys are ignored.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace utx::scene {
+
+// Mesh paths come back absolute-or-relative-to-cwd (joined with the file's folder). Throws
+// SceneError naming the file and the tile for every problem.
+std::vector<Tile> read_tiles_json(const std::filesystem::path& file);
+std::vector<Tile> read_tiles_json(const std::filesystem::path& file, std::vector<std::string>& problems);
+
+// Mesh paths are written relative to the file's folder when possible. Atomic.
+void write_tiles_json(const std::vector<Tile>& tiles, const std::filesystem::path& file);
+
+}  // namespace utx::scene

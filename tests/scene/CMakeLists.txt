@@ -1,0 +1,5 @@
+# The scene layer's tests: one binary (a process linking OIIO costs ~0.4 s to start).
+utexgen_add_test(utexgen_scene_tests
+  SOURCES
+    camera_test.cpp
+  LIBS utexgen_scene)
