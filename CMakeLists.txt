@@ -43,6 +43,7 @@ add_subdirectory(scene)
 add_subdirectory(synth)
 add_subdirectory(eval)
 add_subdirectory(scene/index)
+add_subdirectory(report)
 # --- end more library folders ---
 add_subdirectory(nodes)
 add_subdirectory(plugins)

@@ -1,11 +1,19 @@
+# The default pipeline is compiled in, so `utexgen run` works without a pipeline file.
+file(READ ${PROJECT_SOURCE_DIR}/pipelines/utexgen.json UTEXGEN_DEFAULT_PIPELINE_JSON)
+configure_file(default_pipeline.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_pipeline.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipelines/utexgen.json)
+
 add_executable(utexgen
   main.cpp
   # --- command sources (one line each) ---
+  cmd_run.cpp node_registry.cpp run_report_writer.cpp tile_inputs_key.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_pipeline.cpp
+  cmd_report.cpp
   # --- end command sources ---
 )
 target_include_directories(utexgen PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(utexgen PRIVATE UTEXGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(utexgen PRIVATE CLI11::CLI11 utexgen_nodes
   # --- command libraries (one line each) ---
+  utexgen_report TBB::tbb
   # --- end command libraries ---
 )

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
 
   utx::app::CommandStatus status;
   // --- command groups (one line each) ---
+  utx::app::add_run_command(app, status);
+  utx::app::add_report_command(app, status);
   // --- end command groups ---
 
   try {

@@ -1,0 +1,212 @@
+// `utexgen run [PIPELINE.json] --scene SCENE --out DIR`: every tile of a scene through the pipeline,
+// with bounded tiles in flight, progress, per-tile outputs in OUT/tiles/<id>/, OUT/run.json, an
+// HTML report in OUT/report/, and reruns that skip tiles whose inputs have not changed.
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <set>
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include "apps/utexgen/commands.h"
+#include "apps/utexgen/default_pipeline.h"
+#include "apps/utexgen/node_registry.h"
+#include "apps/utexgen/run_report_writer.h"
+#include "apps/utexgen/run_sources.h"
+#include "apps/utexgen/tile_inputs_key.h"
+#include "eval/holdout.h"
+#include "graph/cache_key.h"
+#include "graph/executor.h"
+#include "graph/pipeline_load.h"
+#include "graph/progress.h"
+#include "nodes/common/run_inputs.h"
+#include "scene/image_store.h"
+#include "scene/scene.h"
+
+namespace utx::app {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+struct RunOptions {
+  std::string pipeline;
+  std::string scene;
+  std::string out;
+  std::vector<std::string> overrides;
+  std::vector<std::string> plugin_dirs;
+  std::vector<std::string> only_tiles;
+  int threads = 0;
+  int holdout = 0;
+  int tiles_in_flight = 0;
+  std::size_t cache_mib = 1024;
+  std::string progress = "auto";
+  bool force = false;
+  bool report = true;
+};
+
+// Removes the held-out photos from the scene, so no node can see them.
+std::vector<std::string> apply_holdout(scene::Scene& scene, int k) {
+  std::vector<std::string> names;
+  for (const auto& v : scene.views) names.push_back(v.name);
+  const std::vector<std::string> held = eval::held_out_views(names, k);
+  const std::set<std::string> held_set(held.begin(), held.end());
+  std::erase_if(scene.views, [&](const scene::View& v) { return held_set.count(v.name) > 0; });
+  for (auto& tile : scene.tiles) std::erase_if(tile.cameras, [&](const std::string& c) { return held_set.count(c) > 0; });
+  return held;
+}
+
+int run_pipeline(const RunOptions& options) {
+  std::optional<tbb::global_control> thread_limit;
+  if (options.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+
+  // 1. Everything that can be wrong with the input is checked before any work.
+  NodeRegistry nodes(options.plugin_dirs);
+  graph::Diagnostics diagnostics;
+  nodes.load_plugins(diagnostics);
+  std::optional<graph::Pipeline> pipeline;
+  std::string pipeline_origin;
+  if (options.pipeline.empty()) {
+    pipeline_origin = "<built-in utexgen.json>";
+    pipeline = graph::load_pipeline_text(default_pipeline_json(), ".", nodes.registry(), nodes.plugins(),
+                                         texturing_run_sources(), options.overrides, diagnostics);
+  } else {
+    pipeline_origin = options.pipeline;
+    pipeline = graph::load_pipeline(options.pipeline, nodes.registry(), nodes.plugins(), texturing_run_sources(),
+                                    options.overrides, diagnostics);
+  }
+  if (!pipeline) {
+    std::cerr << diagnostics.format(pipeline_origin);
+    std::cerr << "utexgen run: " << diagnostics.size() << " problem(s) in the pipeline; nothing was run\n";
+    return 2;
+  }
+
+  auto scene = std::make_shared<scene::Scene>();
+  try {
+    *scene = scene::load_scene(options.scene);
+  } catch (const scene::SceneError& e) {
+    std::cerr << "utexgen run: " << e.what() << "\nnothing was run\n";
+    return 2;
+  }
+  std::vector<std::string> held_out;
+  if (options.holdout > 0) held_out = apply_holdout(*scene, options.holdout);
+
+  std::vector<const scene::Tile*> tiles;
+  for (const auto& tile : scene->tiles)
+    if (options.only_tiles.empty() ||
+        std::find(options.only_tiles.begin(), options.only_tiles.end(), tile.id) != options.only_tiles.end())
+      tiles.push_back(&tile);
+  for (const auto& id : options.only_tiles)
+    if (std::none_of(scene->tiles.begin(), scene->tiles.end(), [&](const scene::Tile& t) { return t.id == id; })) {
+      std::cerr << "utexgen run: --tiles names '" << id << "', which is not a tile of " << options.scene << "\n";
+      return 2;
+    }
+
+  // 2. Skip tiles whose stored key matches their current inputs.
+  const std::filesystem::path out = options.out;
+  std::filesystem::create_directories(out / "tiles");
+  std::filesystem::create_directories(out / "global");
+  const std::uint64_t fingerprint = graph::pipeline_fingerprint(*pipeline);
+  const std::uint64_t scene_key = scene_inputs_key(*scene);
+  std::map<std::string, std::uint64_t> tile_keys;
+  std::vector<std::string> to_run, skipped;
+  for (const auto* tile : tiles) {
+    const std::uint64_t key = tile_inputs_key(fingerprint, scene_key, *tile);
+    tile_keys[tile->id] = key;
+    const auto stored = read_stored_key(out / "tiles" / tile->id);
+    if (!options.force && stored && *stored == key) skipped.push_back(tile->id);
+    else to_run.push_back(tile->id);
+  }
+
+  auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
+  nodes::SceneContext scene_context{scene, images, out / "global"};
+
+  std::unique_ptr<graph::ProgressSink> progress;
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (options.progress == "json") progress = graph::make_json_lines_progress(std::cout);
+  else if (options.progress == "bar" || (options.progress == "auto" && terminal)) progress = graph::make_terminal_progress(std::cerr);
+
+  RunReportWriter writer(out, pipeline_origin, options.scene, *scene);
+  writer.set_held_out(held_out);
+  writer.set_skipped(skipped);
+
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+
+  std::map<std::string, const scene::Tile*> tile_by_id;
+  for (const auto* t : tiles) tile_by_id[t->id] = t;
+
+  graph::ExecutorOptions exec_options;
+  exec_options.cancel = &g_interrupted;
+  exec_options.progress = progress.get();
+  exec_options.max_tiles_in_flight = options.tiles_in_flight;
+  exec_options.on_tile_done = [&](const graph::TileOutcome& outcome) {
+    const auto& id = outcome.report.tile;
+    if (outcome.report.status == graph::TileStatus::Done) store_key(out / "tiles" / id, tile_keys.at(id));
+    writer.tile_finished(outcome);
+  };
+
+  graph::TileSource source;
+  source.tile_ids = to_run;
+  source.load = [&](const std::string& id) {
+    const scene::Tile& tile = *tile_by_id.at(id);
+    nodes::TileInput input;
+    input.id = id;
+    input.tile = &tile;
+    input.mesh = std::make_shared<const scene::TriangleMesh>(scene::load_mesh(tile.mesh_path));
+    for (std::size_t v : scene->tile_views(tile)) input.views.push_back(static_cast<std::uint32_t>(v));
+    input.output_dir = out / "tiles" / id;
+    return std::map<std::string, graph::Packet>{{"tile", graph::Packet::make(std::move(input))}};
+  };
+
+  graph::RunReport report;
+  if (to_run.empty()) {
+    std::cerr << "utexgen run: all " << skipped.size() << " tile(s) unchanged since the last run; nothing to do\n";
+  } else {
+    graph::Executor executor(*pipeline);
+    report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  writer.finish(report, options.report);
+  std::cerr << report.summary();
+  if (!skipped.empty()) std::cerr << skipped.size() << " tile(s) skipped: unchanged since the last run\n";
+  std::cerr << "results: " << (out / "tiles").string() << "\nrun record: " << (out / "run.json").string() << "\n";
+  if (options.report) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
+  if (report.cancelled) return 130;
+  return (to_run.empty() || report.ok()) ? 0 : 1;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, CommandStatus& status) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* run = app.add_subcommand("run", "Texture every tile of a scene with a pipeline");
+  run->add_option("pipeline", options->pipeline, "Pipeline JSON file (default: the built-in utexgen.json)");
+  run->add_option("--scene", options->scene, "scene.json, or a folder holding one")->required();
+  run->add_option("--out", options->out, "Output folder")->required();
+  run->add_option("--set", options->overrides, "Override a parameter: NODE.PARAM=VALUE (repeatable)");
+  run->add_option("--threads", options->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  run->add_option("--tiles-in-flight", options->tiles_in_flight, "Tiles processed at once (default: the pipeline's)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--plugin-dir", options->plugin_dirs, "Folder of plugins to load (repeatable)");
+  run->add_option("--tiles", options->only_tiles, "Only these tile ids (repeatable)");
+  run->add_option("--holdout", options->holdout, "Leave out every K-th photo (sorted by name), for utexgen eval --holdout K")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--cache-mib", options->cache_mib, "Image cache memory cap in MiB")->check(CLI::PositiveNumber);
+  run->add_option("--progress", options->progress, "Progress display: auto, bar, json or none")
+      ->check(CLI::IsMember({"auto", "bar", "json", "none"}));
+  run->add_flag("--force", options->force, "Redo every tile, even unchanged ones");
+  run->add_flag("!--no-report", options->report, "Do not write the HTML report");
+  run->callback([options, &status] { status.exit_code = run_pipeline(*options); });
+}
+
+}  // namespace utx::app

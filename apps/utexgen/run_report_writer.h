@@ -1,0 +1,43 @@
+#pragma once
+// Everything a run leaves besides the tiles: OUT/run.json (per-node and per-tile timings, counts,
+// failures) and the HTML report in OUT/report/.
+
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "graph/executor.h"
+#include "graph/run_report.h"
+#include "scene/scene.h"
+
+namespace utx::app {
+
+class RunReportWriter {
+ public:
+  RunReportWriter(std::filesystem::path out, std::string pipeline, std::string scene_path, const scene::Scene& scene);
+
+  void set_held_out(std::vector<std::string> views) { held_out_ = std::move(views); }
+  void set_skipped(std::vector<std::string> tiles) { skipped_ = std::move(tiles); }
+  // Called as each tile finishes; keeps what its node outputs say about it (BakedTile counts).
+  void tile_finished(const graph::TileOutcome& outcome);
+  // Writes run.json and, when asked, the report.
+  void finish(const graph::RunReport& report, bool write_report);
+
+ private:
+  std::filesystem::path out_;
+  std::string pipeline_;
+  std::string scene_path_;
+  const scene::Scene& scene_;
+  std::vector<std::string> held_out_;
+  std::vector<std::string> skipped_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+};
+
+// Peak resident set size of this process (VmHWM), MiB; 0 when unknown.
+double peak_rss_mib();
+
+}  // namespace utx::app

@@ -1,0 +1,12 @@
+#pragma once
+// The run sources every texturing pipeline is wired to: the scene (once per run) and the tile.
+
+#include "graph/pipeline.h"
+
+namespace utx::app {
+
+inline graph::RunSources texturing_run_sources() {
+  return {{"scene", "Scene", graph::Scope::Global}, {"tile", "Tile", graph::Scope::PerTile}};
+}
+
+}  // namespace utx::app

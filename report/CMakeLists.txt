@@ -1,0 +1,8 @@
+add_library(utexgen_report
+  html_report.cpp
+  palette.cpp
+  run_folder_report.cpp
+  top_down_raster.cpp
+)
+target_include_directories(utexgen_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_report PUBLIC utexgen_scene utexgen_eval nlohmann_json::nlohmann_json Eigen3::Eigen)
