@@ -2,4 +2,8 @@
 utexgen_add_test(utexgen_scene_tests
   SOURCES
     camera_test.cpp
+    colmap_test.cpp
+    image_test.cpp
+    mesh_test.cpp
+    raycaster_test.cpp
   LIBS utexgen_scene)

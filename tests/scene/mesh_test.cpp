@@ -1,0 +1,192 @@
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "scene/mesh.h"
+#include "tests/scene/temp_dir.h"
+
+namespace utx::scene {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::TempDir;
+
+const char* kAsciiQuad =
+    "ply\nformat ascii 1.0\ncomment two triangles and a quad\nelement vertex 5\nproperty float x\nproperty float y\n"
+    "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement face 2\n"
+    "property list uchar int vertex_indices\nend_header\n"
+    "0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n0 1 0 255 255 255\n5 5 5 0 0 0\n"
+    "3 0 1 2\n4 0 1 2 3\n";
+
+std::string binary_ply(const std::vector<Eigen::Vector3f>& vertices, const std::vector<std::vector<std::int32_t>>& faces,
+                       std::size_t declared_faces) {
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertices.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(declared_faces) +
+                  "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : vertices) s.append(reinterpret_cast<const char*>(v.data()), 12);
+  for (const auto& f : faces) {
+    s.push_back(static_cast<char>(f.size()));
+    s.append(reinterpret_cast<const char*>(f.data()), 4 * f.size());
+  }
+  return s;
+}
+
+const std::vector<Eigen::Vector3f> kSquare = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+
+TEST(MeshLoad, AsciiPlyFansPolygonsAndLinearisesColours) {
+  TempDir dir;
+  MeshReport report;
+  // The quad's first triangle (0 1 2) duplicates the triangle before it.
+  const TriangleMesh mesh = load_mesh(dir.write("quad.ply", kAsciiQuad), &report);
+  ASSERT_EQ(mesh.num_vertices(), 5u);
+  ASSERT_EQ(mesh.num_faces(), 2u);
+  EXPECT_EQ(report.duplicate_faces_removed, 1u);
+  EXPECT_EQ(report.unreferenced_vertices, 1u);
+  EXPECT_EQ(mesh.faces[0], (Face{0, 1, 2}));
+  EXPECT_EQ(mesh.faces[1], (Face{0, 2, 3}));
+  ASSERT_EQ(mesh.vertex_colors.size(), 5u);
+  EXPECT_FLOAT_EQ(mesh.vertex_colors[0].x(), 1.0f);
+  EXPECT_FLOAT_EQ(mesh.vertex_colors[0].y(), 0.0f);
+  EXPECT_FLOAT_EQ(mesh.vertex_colors[3].z(), 1.0f);
+  EXPECT_DOUBLE_EQ(mesh.face_area(1), 0.5);
+  EXPECT_NEAR(mesh.face_normal(0).z(), 1.0, 1e-12);
+}
+
+TEST(MeshLoad, BinaryPlyRoundTripsThroughSavePly) {
+  TempDir dir;
+  TriangleMesh mesh;
+  mesh.vertices = kSquare;
+  mesh.faces = {{0, 1, 2}, {0, 2, 3}};
+  mesh.vertex_colors = {{0.0f, 0.5f, 1.0f}, {1, 1, 1}, {0, 0, 0}, {0.25f, 0.25f, 0.25f}};
+  save_ply(mesh, dir / "out.ply");
+  EXPECT_EQ(dir.count_files(), 1u);  // no temporary left
+  const TriangleMesh back = load_mesh(dir / "out.ply");
+  ASSERT_EQ(back.num_faces(), 2u);
+  EXPECT_EQ(back.faces[1], (Face{0, 2, 3}));
+  EXPECT_EQ(back.vertices[2], mesh.vertices[2]);
+  // 8-bit sRGB storage: within one code value.
+  EXPECT_NEAR(back.vertex_colors[0].y(), 0.5f, 0.005f);
+  EXPECT_NEAR(back.vertex_colors[3].x(), 0.25f, 0.005f);
+}
+
+TEST(MeshLoad, ObjWithSlashesAndNegativeIndices) {
+  TempDir dir;
+  const auto path = dir.write("m.obj", "# test\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nv 0 1 0\nf 1/1 2/1 3/1\nf -4//1 -2//1 -1//1\n");
+  const TriangleMesh mesh = load_mesh(path);
+  ASSERT_EQ(mesh.num_faces(), 2u);
+  EXPECT_EQ(mesh.faces[1], (Face{0, 2, 3}));
+}
+
+TEST(MeshLoad, DegenerateAndDuplicateFacesAreRemovedAndCounted) {
+  TempDir dir;
+  std::vector<Eigen::Vector3f> v = kSquare;
+  v.push_back({2, 0, 0});  // collinear with 0 and 1
+  const auto path = dir.write("d.ply", binary_ply(v, {{0, 1, 2}, {0, 0, 3}, {0, 1, 4}, {2, 1, 0}, {0, 2, 3}}, 5));
+  MeshReport report;
+  const TriangleMesh mesh = load_mesh(path, &report);
+  EXPECT_EQ(report.degenerate_faces_removed, 2u);  // repeated vertex, zero area
+  EXPECT_EQ(report.duplicate_faces_removed, 1u);   // {2,1,0} is {0,1,2} reversed
+  ASSERT_EQ(mesh.num_faces(), 2u);
+  EXPECT_EQ(mesh.faces[0], (Face{0, 1, 2}));
+  EXPECT_EQ(mesh.faces[1], (Face{0, 2, 3}));
+  EXPECT_THAT(report.warnings(), ::testing::Contains(HasSubstr("2 degenerate")));
+}
+
+TEST(MeshLoad, NonManifoldEdgesAreCountedAndTheirFacesKept) {
+  TempDir dir;
+  // Three triangles share the edge 0-1 (a "fin").
+  const std::vector<Eigen::Vector3f> v = {{0, 0, 0}, {1, 0, 0}, {0.5f, 1, 0}, {0.5f, -1, 0}, {0.5f, 0, 1}};
+  const auto path = dir.write("fin.ply", binary_ply(v, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}, 3));
+  MeshReport report;
+  const TriangleMesh mesh = load_mesh(path, &report);
+  EXPECT_EQ(mesh.num_faces(), 3u);
+  EXPECT_EQ(report.non_manifold_edges, 1u);
+}
+
+TEST(MeshErrors, NaNCoordinateNamesFileAndVertex) {
+  TempDir dir;
+  std::vector<Eigen::Vector3f> v = kSquare;
+  v[2].y() = std::numeric_limits<float>::quiet_NaN();
+  const auto path = dir.write("nan.ply", binary_ply(v, {{0, 1, 2}}, 1));
+  try {
+    load_mesh(path);
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("nan.ply"));
+    EXPECT_THAT(e.what(), HasSubstr("vertex 2"));
+    EXPECT_THAT(e.what(), HasSubstr("NaN"));
+  }
+}
+
+TEST(MeshErrors, IndexOutOfRangeNamesFace) {
+  TempDir dir;
+  const auto path = dir.write("idx.ply", binary_ply(kSquare, {{0, 1, 2}, {0, 2, 7}}, 2));
+  try {
+    load_mesh(path);
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("idx.ply"));
+    EXPECT_THAT(e.what(), HasSubstr("face 1"));
+    EXPECT_THAT(e.what(), HasSubstr("index 7"));
+  }
+}
+
+TEST(MeshErrors, TruncatedBinaryFile) {
+  TempDir dir;
+  const auto path = dir.write("cut.ply", binary_ply(kSquare, {{0, 1, 2}, {0, 2, 3}}, 3));  // declares 3 faces, has 2
+  try {
+    load_mesh(path);
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cut.ply"));
+    EXPECT_THAT(e.what(), HasSubstr("face 2"));
+    EXPECT_THAT(e.what(), HasSubstr("truncated"));
+  }
+}
+
+TEST(MeshErrors, AsciiLineWithMissingValueNamesTheLine) {
+  TempDir dir;
+  std::string text = kAsciiQuad;
+  text.replace(text.find("1 1 0 0 0 255"), 13, "1 1 0 0 0");  // vertex 2, on line 16, lacks blue
+  try {
+    load_mesh(dir.write("short.ply", text));
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("short.ply"));
+    EXPECT_THAT(e.what(), HasSubstr("vertex 2 (line 16)"));
+  }
+}
+
+TEST(MeshErrors, ObjBadIndexNamesTheLine) {
+  TempDir dir;
+  try {
+    load_mesh(dir.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n"));
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.obj"));
+    EXPECT_THAT(e.what(), HasSubstr("line 5"));
+  }
+}
+
+TEST(MeshErrors, MissingFileAndEmptyMesh) {
+  TempDir dir;
+  EXPECT_THROW(load_mesh(dir / "absent.ply"), MeshError);
+  EXPECT_THROW(load_mesh(dir.write("empty.ply", binary_ply(kSquare, {}, 0))), MeshError);
+  EXPECT_THROW(load_mesh(dir.write("x.stl", "solid")), MeshError);
+}
+
+TEST(MeshSave, FailedWriteLeavesNothing) {
+  TempDir dir;
+  TriangleMesh mesh;
+  mesh.vertices = kSquare;
+  mesh.faces = {{0, 1, 2}};
+  EXPECT_THROW(save_ply(mesh, dir / "no_such_folder" / "m.ply"), MeshError);
+  EXPECT_EQ(dir.count_files(), 0u);
+}
+
+}  // namespace
+}  // namespace utx::scene
