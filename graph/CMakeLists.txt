@@ -2,15 +2,22 @@
 # executor, plugins, progress, dot export, cache keys, NodeHarness. No photogrammetry, no heavy
 # libraries: shared, so that plugins and the executable use one registry implementation.
 add_library(utexgen_graph SHARED
+  cache_key.cpp
   diagnostics.cpp
+  dot_export.cpp
   edit_distance.cpp
+  executor.cpp
   harness.cpp
   json_location.cpp
   node.cpp
   param.cpp
   pipeline.cpp
+  pipeline_load.cpp
   pipeline_validate.cpp
+  plugin_loader.cpp
+  progress.cpp
   registry.cpp
+  run_report.cpp
 )
 target_include_directories(utexgen_graph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_graph PUBLIC TBB::tbb nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})

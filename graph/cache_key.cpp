@@ -1,0 +1,52 @@
+#include "graph/cache_key.h"
+
+#include <cstdio>
+
+namespace utx::graph {
+
+Fnv1a64& Fnv1a64::add(std::string_view bytes) {
+  for (unsigned char c : bytes) {
+    state_ ^= c;
+    state_ *= 0x100000001b3ull;
+  }
+  return *this;
+}
+
+Fnv1a64& Fnv1a64::field(std::string_view bytes) {
+  add(std::to_string(bytes.size()));
+  add(":");
+  return add(bytes);
+}
+
+std::string to_hex(std::uint64_t key) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(key));
+  return text;
+}
+
+std::map<std::string, std::uint64_t> node_cache_keys(const Pipeline& pipeline) {
+  std::map<std::string, std::uint64_t> keys;
+  for (const auto& node : pipeline.nodes) {  // dependency order: upstream keys exist already
+    const NodeDescriptor& d = *node.descriptor;
+    Fnv1a64 h;
+    h.field("utexgen-node-key-1").field(d.type).field(d.impl).field(std::to_string(d.version));
+    // nlohmann's object is ordered by key, so dump() is canonical; numbers keep their JSON form.
+    for (const auto& spec : d.params)
+      if (spec.affects_result) h.field(spec.name).field(node.params.json().at(spec.name).dump());
+    for (const auto& [port, c] : node.inputs) {
+      h.field(port);
+      if (c.from_source) h.field("source").field(c.node);
+      else h.field(to_hex(keys.at(c.node))).field(c.port);
+    }
+    keys[node.name] = h.value();
+  }
+  return keys;
+}
+
+std::uint64_t pipeline_fingerprint(const Pipeline& pipeline) {
+  Fnv1a64 h;
+  for (const auto& [name, key] : node_cache_keys(pipeline)) h.field(name).field(to_hex(key));
+  return h.value();
+}
+
+}  // namespace utx::graph

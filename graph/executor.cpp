@@ -1,0 +1,390 @@
+#include "graph/executor.h"
+
+#include <chrono>
+#include <mutex>
+#include <set>
+
+#include <tbb/flow_graph.h>
+
+namespace utx::graph {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace flow = tbb::flow;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string output_key(const std::string& node, const std::string& port) { return node + "." + port; }
+
+// One tile on its way through the graph. Every flow message is a pointer to it.
+struct TileState {
+  std::size_t index = 0;
+  std::string id;
+  Clock::time_point entered;
+  std::atomic<int> status{static_cast<int>(TileStatus::Done)};  // Done until something goes wrong
+  std::mutex mutex;  // guards packets, failed_node, error
+  std::map<std::string, Packet> packets;  // per-tile sources by name, node outputs as "node.port"
+  std::string failed_node;
+  std::string error;
+  std::vector<NodeRun> runs;                   // one slot per per-tile node, each written by its node only
+  std::vector<std::atomic<int>> unfinished_consumers;  // per per-tile node
+  std::atomic<int> unfinished_sinks{0};
+
+  TileStatus current() const { return static_cast<TileStatus>(status.load()); }
+  bool live() const { return current() == TileStatus::Done; }
+  // The first failure or cancellation wins; later ones are consequences.
+  void mark(TileStatus s, const std::string& node = {}, const std::string& why = {}) {
+    int expected = static_cast<int>(TileStatus::Done);
+    if (status.compare_exchange_strong(expected, static_cast<int>(s))) {
+      std::lock_guard lock(mutex);
+      failed_node = node;
+      error = why;
+    }
+  }
+};
+using TileMsg = std::shared_ptr<TileState>;
+
+// A per-tile node and how it is wired, precomputed once per run.
+struct TileNodePlan {
+  const PipelineNode* node = nullptr;
+  const Node* instance = nullptr;
+  std::vector<std::size_t> producers;      // per-tile node indices it reads from (distinct, sorted)
+  std::set<std::string> consumed_outputs;  // "node.port" of its outputs that a per-tile node reads
+  int consumers = 0;                       // per-tile nodes reading from it
+};
+
+// Shared by all bodies (TBB copies bodies, so they hold a pointer to this).
+struct RunState {
+  const Pipeline* pipeline = nullptr;
+  const ExecutorOptions* options = nullptr;
+  const std::map<std::string, Packet>* global_packets = nullptr;  // sources and global outputs
+  const TileSource* tiles = nullptr;
+  std::vector<TileNodePlan> plan;
+  std::vector<TileReport>* reports = nullptr;
+  std::atomic<bool> stop{false};  // on_error: stop, after a failure
+  std::atomic<std::size_t> next_tile{0};
+  std::mutex done_mutex;  // serialises on_tile_done
+  int sinks = 0;
+
+  bool cancel_requested() const { return options->cancel != nullptr && options->cancel->load(); }
+  bool stopping() const { return stop.load() || cancel_requested(); }
+  ProgressSink* progress() const { return options->progress; }
+};
+
+// Calls process() with the inputs gathered for one tile (or for the run, for a global node).
+// Returns the status and fills `run`; on success, `outputs` holds every declared output.
+NodeRunStatus invoke(const PipelineNode& node, const Node& instance, const std::string& tile_id,
+                     std::map<std::string, Packet> inputs, const ExecutorOptions& options, NodeRun& run,
+                     std::map<std::string, Packet>& outputs) {
+  run.node = node.name;
+  ProgressFn progress_fn;
+  if (options.progress != nullptr) progress_fn = [sink = options.progress](const ProgressEvent& e) { sink->progress(e); };
+  NodeContext ctx(node.name, tile_id, &node.params, std::move(inputs), std::move(progress_fn), options.cancel);
+  if (options.progress != nullptr) options.progress->node_started(node.name, tile_id);
+  const auto start = Clock::now();
+  try {
+    instance.process(ctx);
+    for (const auto& port : node.descriptor->outputs) {
+      auto it = ctx.outputs().find(port.name);
+      if (it == ctx.outputs().end() || it->second.empty())
+        throw std::logic_error("did not set its output '" + port.name + "'");
+      if (it->second.type_name() != port.type)
+        throw std::logic_error("set output '" + port.name + "' to a " + it->second.type_name() + ", declared " + port.type);
+    }
+    run.status = NodeRunStatus::Ok;
+    outputs = std::move(ctx.outputs());
+  } catch (const Cancelled&) {
+    run.status = NodeRunStatus::Cancelled;
+  } catch (const std::exception& e) {
+    run.status = NodeRunStatus::Failed;
+    run.error = e.what();
+  } catch (...) {
+    run.status = NodeRunStatus::Failed;
+    run.error = "unknown exception";
+  }
+  run.seconds = seconds_since(start);
+  run.stats = ctx.stats();
+  run.warnings = ctx.warnings();
+  if (options.progress != nullptr) options.progress->node_finished(node.name, tile_id, run.status);
+  return run.status;
+}
+
+struct TileSourceBody {
+  RunState* state;
+  TileMsg operator()(tbb::flow_control& control) const {
+    const std::size_t index = state->next_tile.load();
+    if (index >= state->tiles->tile_ids.size() || state->stopping()) {
+      control.stop();
+      return {};
+    }
+    state->next_tile.store(index + 1);  // input_node calls its body serially
+    auto tile = std::make_shared<TileState>();
+    tile->index = index;
+    tile->id = state->tiles->tile_ids[index];
+    tile->runs.resize(state->plan.size());
+    tile->unfinished_consumers = std::vector<std::atomic<int>>(state->plan.size());
+    for (std::size_t i = 0; i < state->plan.size(); ++i) {
+      tile->runs[i].node = state->plan[i].node->name;
+      tile->unfinished_consumers[i].store(state->plan[i].consumers);
+    }
+    tile->unfinished_sinks.store(state->sinks);
+    return tile;
+  }
+};
+
+// First stage behind the limiter: the tile is admitted (or turned away when the run is
+// stopping: input_node may already hold the next tile when the stop comes) and loaded.
+struct AdmitBody {
+  RunState* state;
+  TileMsg operator()(TileMsg tile) const {
+    tile->entered = Clock::now();
+    if (state->stopping()) {
+      tile->status.store(static_cast<int>(TileStatus::NotRun));
+      return tile;
+    }
+    try {
+      if (state->tiles->load) tile->packets = state->tiles->load(tile->id);
+      for (const auto& source : state->pipeline->sources)
+        if (source.scope == Scope::PerTile && !tile->packets.contains(source.name))
+          throw std::invalid_argument("no packet for per-tile source '" + source.name + "'");
+    } catch (const std::exception& e) {
+      tile->mark(TileStatus::Failed, kTileSourceNode, e.what());
+      if (state->pipeline->on_error == OnError::Stop) state->stop.store(true);
+    }
+    return tile;
+  }
+};
+
+struct TileNodeBody {
+  RunState* state;
+  std::size_t index;
+
+  TileMsg operator()(TileMsg tile) const {
+    const TileNodePlan& plan = state->plan[index];
+    NodeRun& run = tile->runs[index];
+    if (tile->live() && state->cancel_requested()) tile->mark(TileStatus::Cancelled);
+    if (tile->live()) execute(plan, *tile, run);
+    release_inputs(plan, *tile);
+    return tile;
+  }
+
+  void execute(const TileNodePlan& plan, TileState& tile, NodeRun& run) const {
+    std::map<std::string, Packet> inputs;
+    {
+      std::lock_guard lock(tile.mutex);
+      for (const auto& [port, c] : plan.node->inputs) {
+        const std::string key = c.from_source ? c.node : output_key(c.node, c.port);
+        auto it = tile.packets.find(key);
+        if (it != tile.packets.end()) {
+          inputs[port] = it->second;
+          continue;
+        }
+        auto global = state->global_packets->find(key);
+        if (global != state->global_packets->end()) inputs[port] = global->second;
+      }
+    }
+    std::map<std::string, Packet> outputs;
+    const NodeRunStatus status = invoke(*plan.node, *plan.instance, tile.id, std::move(inputs), *state->options, run, outputs);
+    if (status == NodeRunStatus::Failed) {
+      tile.mark(TileStatus::Failed, plan.node->name, run.error);
+      if (state->pipeline->on_error == OnError::Stop) state->stop.store(true);
+    } else if (status == NodeRunStatus::Cancelled) {
+      tile.mark(TileStatus::Cancelled);
+    } else {
+      std::lock_guard lock(tile.mutex);
+      for (auto& [port, packet] : outputs) tile.packets[output_key(plan.node->name, port)] = std::move(packet);
+    }
+  }
+
+  // A producer's consumed outputs are dropped once its last consumer is through, so a tile
+  // holds only what is still needed.
+  void release_inputs(const TileNodePlan& plan, TileState& tile) const {
+    for (std::size_t producer : plan.producers) {
+      if (tile.unfinished_consumers[producer].fetch_sub(1) != 1) continue;
+      std::lock_guard lock(tile.mutex);
+      for (const auto& key : state->plan[producer].consumed_outputs) tile.packets.erase(key);
+    }
+  }
+};
+
+using DoneNode = flow::multifunction_node<TileMsg, std::tuple<flow::continue_msg>>;
+
+struct TileDoneBody {
+  RunState* state;
+  void operator()(const TileMsg& tile, DoneNode::output_ports_type& ports) const {
+    if (tile->unfinished_sinks.fetch_sub(1) > 1) return;  // another branch of this tile is still running
+    TileReport& report = (*state->reports)[tile->index];
+    report.status = tile->current();
+    if (report.status != TileStatus::NotRun) {
+      report.seconds = seconds_since(tile->entered);
+      report.nodes = std::move(tile->runs);
+      std::lock_guard lock(tile->mutex);
+      report.failed_node = tile->failed_node;
+      report.error = tile->error;
+    }
+    if (report.status != TileStatus::NotRun) {
+      std::lock_guard lock(state->done_mutex);
+      if (state->options->on_tile_done) {
+        try {
+          state->options->on_tile_done(TileOutcome{report, tile->index, tile->packets});
+        } catch (const std::exception& e) {
+          report.status = TileStatus::Failed;
+          report.failed_node = "<on_tile_done>";
+          report.error = e.what();
+        }
+      }
+      if (state->progress() != nullptr) state->progress()->tile_finished(tile->id, report.status);
+    }
+    {
+      std::lock_guard lock(tile->mutex);
+      tile->packets.clear();
+    }
+    std::get<0>(ports).try_put(flow::continue_msg());  // frees a limiter slot
+  }
+};
+
+using JoinNode = flow::join_node<std::tuple<TileMsg, TileMsg>, flow::key_matching<std::size_t>>;
+using MergeNode = flow::function_node<std::tuple<TileMsg, TileMsg>, TileMsg>;
+using TileNode = flow::function_node<TileMsg, TileMsg>;
+
+std::size_t tile_key(const TileMsg& tile) { return tile->index; }
+
+}  // namespace
+
+Executor::Executor(const Pipeline& pipeline) : pipeline_(pipeline) {}
+
+RunReport Executor::run(const std::map<std::string, Packet>& global_sources, const TileSource& tiles,
+                        const ExecutorOptions& options) {
+  const auto run_start = Clock::now();
+  RunReport report;
+  report.pipeline = pipeline_.name;
+  report.tiles.resize(tiles.tile_ids.size());
+  for (std::size_t i = 0; i < tiles.tile_ids.size(); ++i) report.tiles[i].tile = tiles.tile_ids[i];
+  global_outputs_.clear();
+  if (options.progress != nullptr) options.progress->run_started(pipeline_.name, tiles.tile_ids.size());
+  auto finish = [&]() -> RunReport {
+    report.cancelled = options.cancel != nullptr && options.cancel->load();
+    report.seconds = seconds_since(run_start);
+    if (options.progress != nullptr) options.progress->run_finished(report);
+    return std::move(report);
+  };
+
+  std::map<std::string, std::unique_ptr<Node>> instances;
+  for (const auto& node : pipeline_.nodes) {
+    try {
+      instances[node.name] = node.descriptor->create(node.params);
+      if (!instances[node.name]) throw std::logic_error("create() returned nothing");
+    } catch (const std::exception& e) {
+      report.failure = "cannot create node '" + node.name + "' (" + node.descriptor->type + "/" +
+                       node.descriptor->impl + "): " + e.what();
+      return finish();
+    }
+  }
+  for (const auto& source : pipeline_.sources)
+    if (source.scope == Scope::Global && !global_sources.contains(source.name)) {
+      bool used = false;
+      for (const auto& node : pipeline_.nodes)
+        for (const auto& [port, c] : node.inputs) used = used || (c.from_source && c.node == source.name);
+      if (used) {
+        report.failure = "no packet for global source '" + source.name + "'";
+        return finish();
+      }
+    }
+
+  // Global nodes, once, in dependency order.
+  std::map<std::string, Packet> shared = global_sources;
+  for (const auto& node : pipeline_.nodes) {
+    if (node.scope() != Scope::Global) continue;
+    if (options.cancel != nullptr && options.cancel->load()) return finish();
+    std::map<std::string, Packet> inputs;
+    for (const auto& [port, c] : node.inputs)
+      inputs[port] = shared.at(c.from_source ? c.node : output_key(c.node, c.port));
+    NodeRun run;
+    std::map<std::string, Packet> outputs;
+    const NodeRunStatus status = invoke(node, *instances[node.name], {}, std::move(inputs), options, run, outputs);
+    report.global_nodes.push_back(run);
+    if (status != NodeRunStatus::Ok) {
+      if (status == NodeRunStatus::Failed) report.failure = "global node '" + node.name + "' failed: " + run.error;
+      return finish();
+    }
+    for (auto& [port, packet] : outputs) {
+      global_outputs_[output_key(node.name, port)] = packet;
+      shared[output_key(node.name, port)] = std::move(packet);
+    }
+  }
+
+  RunState state;
+  state.pipeline = &pipeline_;
+  state.options = &options;
+  state.global_packets = &shared;
+  state.tiles = &tiles;
+  state.reports = &report.tiles;
+  std::map<std::string, std::size_t> tile_node_index;
+  for (const auto& node : pipeline_.nodes)
+    if (node.scope() == Scope::PerTile) {
+      tile_node_index[node.name] = state.plan.size();
+      state.plan.push_back({&node, instances[node.name].get(), {}, {}, 0});
+    }
+  for (auto& plan : state.plan) {
+    std::set<std::size_t> producers;
+    for (const auto& [port, c] : plan.node->inputs) {
+      if (c.from_source || !tile_node_index.contains(c.node)) continue;
+      const std::size_t p = tile_node_index.at(c.node);
+      producers.insert(p);
+      state.plan[p].consumed_outputs.insert(output_key(c.node, c.port));
+    }
+    plan.producers.assign(producers.begin(), producers.end());
+    for (std::size_t p : plan.producers) ++state.plan[p].consumers;
+  }
+  for (const auto& plan : state.plan) state.sinks += plan.consumers == 0 ? 1 : 0;
+  if (state.plan.empty()) state.sinks = 1;  // the admit node itself then completes the tile
+
+  const int in_flight = options.max_tiles_in_flight > 0 ? options.max_tiles_in_flight : pipeline_.max_tiles_in_flight;
+  flow::graph g;
+  flow::input_node<TileMsg> source(g, TileSourceBody{&state});
+  flow::limiter_node<TileMsg> limiter(g, static_cast<std::size_t>(in_flight));
+  TileNode admit(g, flow::unlimited, AdmitBody{&state});
+  DoneNode done(g, flow::unlimited, TileDoneBody{&state});
+  flow::make_edge(source, limiter);
+  flow::make_edge(limiter, admit);
+  flow::make_edge(flow::output_port<0>(done), limiter.decrementer());
+
+  std::vector<std::unique_ptr<TileNode>> nodes;
+  std::vector<std::unique_ptr<JoinNode>> joins;
+  std::vector<std::unique_ptr<MergeNode>> merges;
+  for (std::size_t i = 0; i < state.plan.size(); ++i)
+    nodes.push_back(std::make_unique<TileNode>(g, static_cast<std::size_t>(state.plan[i].node->descriptor->concurrency),
+                                               TileNodeBody{&state, i}));
+  for (std::size_t i = 0; i < state.plan.size(); ++i) {
+    const auto& producers = state.plan[i].producers;
+    if (producers.empty()) {
+      flow::make_edge(admit, *nodes[i]);
+      continue;
+    }
+    // Fan-in: binary key-matching joins chained, each followed by a merge back to one message.
+    flow::sender<TileMsg>* upstream = nodes[producers[0]].get();
+    for (std::size_t k = 1; k < producers.size(); ++k) {
+      joins.push_back(std::make_unique<JoinNode>(g, tile_key, tile_key));
+      merges.push_back(std::make_unique<MergeNode>(
+          g, flow::unlimited, [](const std::tuple<TileMsg, TileMsg>& pair) { return std::get<0>(pair); }));
+      flow::make_edge(*upstream, flow::input_port<0>(*joins.back()));
+      flow::make_edge(*nodes[producers[k]], flow::input_port<1>(*joins.back()));
+      flow::make_edge(*joins.back(), *merges.back());
+      upstream = merges.back().get();
+    }
+    flow::make_edge(*upstream, *nodes[i]);
+  }
+  for (std::size_t i = 0; i < state.plan.size(); ++i)
+    if (state.plan[i].consumers == 0) flow::make_edge(*nodes[i], done);
+  if (state.plan.empty()) flow::make_edge(admit, done);
+
+  source.activate();
+  g.wait_for_all();
+  report.stopped_on_error = state.stop.load();
+  return finish();
+}
+
+}  // namespace utx::graph

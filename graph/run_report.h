@@ -1,0 +1,54 @@
+#pragma once
+// What a run did: per node and tile, its status, wall time, statistics and warnings. Tiles are
+// listed in the order they were given, whatever order they finished in.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace utx::graph {
+
+enum class NodeRunStatus { Ok, Failed, Cancelled, Skipped };
+enum class TileStatus { Done, Failed, Cancelled, NotRun };
+
+const char* to_string(NodeRunStatus status);
+const char* to_string(TileStatus status);
+
+struct NodeRun {
+  std::string node;
+  NodeRunStatus status = NodeRunStatus::Skipped;
+  double seconds = 0;
+  std::map<std::string, double> stats;
+  std::vector<std::string> warnings;
+  std::string error;  // Failed only
+};
+
+struct TileReport {
+  std::string tile;
+  TileStatus status = TileStatus::NotRun;
+  std::string failed_node;  // Failed: the node that threw ("<tile source>" when loading failed)
+  std::string error;        // Failed: the cause
+  double seconds = 0;       // from entering the graph to the last node
+  std::vector<NodeRun> nodes;  // the per-tile nodes in pipeline order; empty when NotRun
+};
+
+struct RunReport {
+  std::string pipeline;
+  std::vector<NodeRun> global_nodes;
+  std::vector<TileReport> tiles;
+  std::string failure;           // a run-level failure (node creation, a global node)
+  bool cancelled = false;        // the cancel flag was raised
+  bool stopped_on_error = false; // "on_error": "stop" ended the run early
+  double seconds = 0;
+
+  std::size_t count(TileStatus status) const;
+  // True when every tile is Done and nothing failed or was cancelled.
+  bool ok() const;
+  nlohmann::json to_json() const;
+  // Human-readable: counts, then one line per failed tile and per tile that did not run.
+  std::string summary() const;
+};
+
+}  // namespace utx::graph
