@@ -8,4 +8,5 @@ function(utexgen_add_plugin name)
 endfunction()
 
 # --- plugins (one line each) ---
+add_subdirectory(nearest_view)
 # --- end plugins ---

@@ -1,0 +1,46 @@
+// The plugin's entry point: registers GraphCutSelect/nearest_view.
+#include "graph/plugin_api.h"
+#include "nodes/common/run_inputs.h"
+#include "plugins/nearest_view/nearest_view.h"
+
+namespace utx::plugins {
+
+namespace {
+
+class NearestViewNode final : public graph::Node {
+ public:
+  void process(graph::NodeContext& ctx) const override {
+    const auto& tile = ctx.in<nodes::TileInput>("tile");
+    if (!tile.mesh) throw std::invalid_argument("tile '" + tile.id + "' has no mesh");
+    nodes::Labeling labeling =
+        select_nearest_views(*tile.mesh, ctx.in<nodes::Candidates>("candidates"), ctx.in<nodes::PhotoScores>("scores"));
+    ctx.stat("faces", static_cast<double>(labeling.face_view.size()));
+    ctx.stat("untextured_faces", static_cast<double>(labeling.untextured_faces));
+    ctx.stat("patches", static_cast<double>(labeling.patches));
+    ctx.stat("mrf", 0);  // 0: not an MRF solution, the energy is left at 0
+    ctx.out("labeling", std::move(labeling));
+  }
+};
+
+void register_nearest_view(graph::Registry& registry) {
+  graph::NodeDescriptor d;
+  d.type = "GraphCutSelect";
+  d.impl = "nearest_view";
+  d.version = 1;
+  d.doc = "Per face, the non-outlier candidate view with the largest cosine between face normal and viewing "
+          "direction (ties: lower view index); no smoothness term, so patches are small. A fast baseline; "
+          "the labeling's energy is 0 and the stat 'mrf' is 0 because no MRF is minimised.";
+  d.scope = graph::Scope::PerTile;
+  d.inputs = {graph::PortSpec::of<nodes::TileInput>("tile", "the tile (its mesh gives face adjacency)"),
+              graph::PortSpec::of<nodes::Candidates>("candidates", "visible views per face"),
+              graph::PortSpec::of<nodes::PhotoScores>("scores", "outlier flags per candidate")};
+  d.outputs = {graph::PortSpec::of<nodes::Labeling>("labeling", "one view per face, or -1")};
+  d.create = [](const graph::Params&) { return std::make_unique<NearestViewNode>(); };
+  registry.add(std::move(d));
+}
+
+}  // namespace
+
+}  // namespace utx::plugins
+
+UTEXGEN_PLUGIN("nearest_view", utx::plugins::register_nearest_view)
