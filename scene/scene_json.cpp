@@ -75,6 +75,7 @@ void write_scene_json(const SceneDescription& d, const std::filesystem::path& fi
   if (!d.images.empty()) json["images"] = path_for_json(d.images, folder);
   if (d.tiles) json["tiles"] = path_for_json(*d.tiles, folder);
   const std::string text = json.dump(2) + "\n";
+  if (!folder.empty()) std::filesystem::create_directories(folder);
   write_file_atomically(file, [&](std::ostream& out) { out << text; });
 }
 

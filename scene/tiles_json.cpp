@@ -120,6 +120,7 @@ void write_tiles_json(const std::vector<Tile>& tiles, const std::filesystem::pat
     list.push_back(std::move(j));
   }
   const std::string text = nlohmann::json{{"tiles", list}}.dump(2) + "\n";
+  if (!folder.empty()) std::filesystem::create_directories(folder);
   write_file_atomically(file, [&](std::ostream& out) { out << text; });
 }
 

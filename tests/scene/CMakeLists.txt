@@ -6,4 +6,5 @@ utexgen_add_test(utexgen_scene_tests
     image_test.cpp
     mesh_test.cpp
     raycaster_test.cpp
+    scene_test.cpp
   LIBS utexgen_scene)
