@@ -8,6 +8,8 @@ target_link_libraries(utexgen_node_types INTERFACE utexgen_graph utexgen_scene E
 # --- node folders (one line each) ---
 add_subdirectory(vertex_adjust)
 add_subdirectory(mvc_interpolate)
+add_subdirectory(photo_consistency)
+add_subdirectory(graph_cut_select)
 # --- end node folders ---
 
 # All built-in implementations, registered by one explicit call (nodes/builtin.h).
@@ -17,5 +19,7 @@ target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
   # --- node libraries (one line each) ---
   utexgen_node_vertex_adjust
   utexgen_node_mvc_interpolate
+  utexgen_node_photo_consistency
+  utexgen_node_graph_cut_select
   # --- end node libraries ---
 )

@@ -3,6 +3,8 @@
 // --- node registration headers (one line each) ---
 #include "nodes/mvc_interpolate/register.h"
 #include "nodes/vertex_adjust/register.h"
+#include "nodes/graph_cut_select/register.h"
+#include "nodes/photo_consistency/register.h"
 // --- end node registration headers ---
 
 namespace utx::nodes {
@@ -11,6 +13,8 @@ void register_builtin_nodes(graph::Registry& registry) {
   // --- node registration calls (one line each) ---
   register_vertex_adjust(registry);
   register_mvc_interpolate(registry);
+  register_photo_consistency(registry);
+  register_graph_cut_select(registry);
   // --- end node registration calls ---
   (void)registry;
 }

@@ -1,0 +1,27 @@
+#pragma once
+// Alpha-expansion (Boykov, Veksler, Zabih) on the view-selection MRF: for each view alpha in turn,
+// the faces that may take alpha choose between keeping their view and switching to alpha; the
+// best such move is a minimum s-t cut (Boykov-Kolmogorov max-flow, Boost.Graph). Cycles over all
+// views repeat until one brings no decrease.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "nodes/graph_cut_select/selection_problem.h"
+
+namespace utx::nodes {
+
+struct ExpansionResult {
+  std::vector<std::int32_t> face_view;
+  Cost energy = 0;
+  int cycles = 0;
+  std::size_t moves_accepted = 0;  // expansions that lowered the energy
+};
+
+// `initial` must be a valid labeling of `problem` (e.g. best_view_labeling). `check_cancelled` is
+// called between expansions and may throw.
+ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std::int32_t> initial, int max_cycles,
+                                const std::function<void()>& check_cancelled = {});
+
+}  // namespace utx::nodes

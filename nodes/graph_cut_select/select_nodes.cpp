@@ -1,0 +1,131 @@
+// GraphCutSelect's three implementations: they share the MRF (selection_problem.h) and differ in
+// the solver only, so their energies compare directly.
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "nodes/common/candidates.h"
+#include "nodes/common/labeling.h"
+#include "nodes/common/photo_scores.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/graph_cut_select/alpha_expansion.h"
+#include "nodes/graph_cut_select/icm.h"
+#include "nodes/graph_cut_select/register.h"
+#include "nodes/graph_cut_select/selection_problem.h"
+
+namespace utx::nodes {
+namespace {
+
+enum class Solver { AlphaExpansion, BestView, Icm };
+
+class SelectNode : public graph::Node {
+ public:
+  SelectNode(Solver solver, const graph::Params& p) : solver_(solver) {
+    options_.potts_weight = p.get_float("potts_weight");
+    options_.normalization =
+        p.get_string("normalization") == "face_max" ? QualityNormalization::FaceMax : QualityNormalization::Percentile;
+    if (solver == Solver::AlphaExpansion) iterations_ = static_cast<int>(p.get_int("max_cycles"));
+    if (solver == Solver::Icm) iterations_ = static_cast<int>(p.get_int("max_sweeps"));
+  }
+
+  void process(graph::NodeContext& ctx) const override {
+    const auto start = std::chrono::steady_clock::now();
+    const auto& tile = ctx.in<TileInput>("tile");
+    const auto& candidates = ctx.in<Candidates>("candidates");
+    const auto& scores = ctx.in<PhotoScores>("scores");
+    if (!tile.mesh) throw std::invalid_argument("GraphCutSelect: tile " + tile.id + " has no mesh");
+
+    const SelectionProblem problem = build_selection_problem(*tile.mesh, candidates, scores, options_);
+    std::vector<std::int32_t> face_view = best_view_labeling(problem);
+    const Cost best_view_energy = energy(problem, face_view);
+    Cost final_energy = best_view_energy;
+    if (solver_ == Solver::AlphaExpansion) {
+      ExpansionResult r = alpha_expansion(problem, std::move(face_view), iterations_, [&] { ctx.check_cancelled(); });
+      face_view = std::move(r.face_view);
+      final_energy = r.energy;
+      ctx.stat("cycles", r.cycles);
+      ctx.stat("moves_accepted", static_cast<double>(r.moves_accepted));
+    } else if (solver_ == Solver::Icm) {
+      IcmResult r = iterated_conditional_modes(problem, std::move(face_view), iterations_);
+      face_view = std::move(r.face_view);
+      final_energy = r.energy;
+      ctx.stat("sweeps", r.sweeps);
+    }
+
+    Labeling labeling;
+    labeling.untextured_faces = static_cast<std::size_t>(std::count(face_view.begin(), face_view.end(), kNoView));
+    labeling.patches = count_patches(problem.adjacency, face_view);
+    labeling.energy = static_cast<double>(final_energy) / kCostScale;
+    labeling.face_view = std::move(face_view);
+
+    ctx.stat("faces", static_cast<double>(problem.num_faces()));
+    ctx.stat("pairs", static_cast<double>(candidates.entries.size()));
+    ctx.stat("labels", static_cast<double>(problem.labels.size()));
+    ctx.stat("energy", labeling.energy);
+    ctx.stat("best_view_energy", static_cast<double>(best_view_energy) / kCostScale);
+    ctx.stat("patches", static_cast<double>(labeling.patches));
+    ctx.stat("untextured_faces", static_cast<double>(labeling.untextured_faces));
+    ctx.stat("faces_without_candidates", static_cast<double>(problem.faces_without_candidates));
+    ctx.stat("faces_all_rejected", static_cast<double>(problem.faces_all_rejected));
+    ctx.stat("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    if (labeling.untextured_faces > 0)
+      ctx.warn("tile " + tile.id + ": " + std::to_string(labeling.untextured_faces) + " faces left untextured (" +
+               std::to_string(problem.faces_without_candidates) + " without candidates, " +
+               std::to_string(problem.faces_all_rejected) + " with every candidate rejected)");
+    ctx.out("labeling", std::move(labeling));
+  }
+
+ private:
+  Solver solver_;
+  SelectionOptions options_;
+  int iterations_ = 0;
+};
+
+graph::NodeDescriptor base_descriptor(std::string impl, std::string doc) {
+  using graph::ParamSpec;
+  graph::NodeDescriptor d;
+  d.type = "GraphCutSelect";
+  d.impl = std::move(impl);
+  d.doc = std::move(doc);
+  d.scope = graph::Scope::PerTile;
+  d.inputs = {graph::PortSpec::of<TileInput>("tile", "the tile's mesh (face adjacency)"),
+              graph::PortSpec::of<Candidates>("candidates", "visible (face, view) pairs"),
+              graph::PortSpec::of<PhotoScores>("scores", "data term and outlier flag per pair")};
+  d.outputs = {graph::PortSpec::of<Labeling>("labeling", "one view per face, or -1 (untextured)")};
+  d.params = {
+      ParamSpec::real("potts_weight", 1.0, 0.0, 1e3, "cost of an edge between faces of different views (data costs are in [0, 1])"),
+      ParamSpec::choice("normalization", "percentile", {"percentile", "face_max"},
+                        "data cost 1 - quality / norm; norm: the tile's 99.5th quality percentile (MVS-Texturing) or the face's best"),
+  };
+  return d;
+}
+
+}  // namespace
+
+void register_graph_cut_select(graph::Registry& registry) {
+  using graph::ParamSpec;
+  {
+    auto d = base_descriptor("alpha_expansion",
+                             "One view per face minimising data cost + Potts smoothness over edge-adjacent faces, by "
+                             "alpha-expansion on Boykov-Kolmogorov max-flow. A face may take only its candidates "
+                             "that passed the photo-consistency test; faces with none stay untextured.");
+    d.default_impl = true;
+    d.params.push_back(ParamSpec::integer("max_cycles", 10, 1, 1000, "expansion cycles over all views at most"));
+    d.create = [](const graph::Params& p) { return std::make_unique<SelectNode>(Solver::AlphaExpansion, p); };
+    registry.add(std::move(d));
+  }
+  {
+    auto d = base_descriptor("best_view", "The lowest data cost per face, no smoothness (for comparison).");
+    d.create = [](const graph::Params& p) { return std::make_unique<SelectNode>(Solver::BestView, p); };
+    registry.add(std::move(d));
+  }
+  {
+    auto d = base_descriptor("icm", "Greedy iterated conditional modes from the best views (for comparison).");
+    d.params.push_back(ParamSpec::integer("max_sweeps", 20, 1, 1000, "sweeps over all faces at most"));
+    d.create = [](const graph::Params& p) { return std::make_unique<SelectNode>(Solver::Icm, p); };
+    registry.add(std::move(d));
+  }
+}
+
+}  // namespace utx::nodes
