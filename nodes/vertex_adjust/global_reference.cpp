@@ -16,7 +16,7 @@ namespace {
 
 void check_candidates(const Candidates& candidates, const scene::TriangleMesh& mesh, std::size_t num_views) {
   if (candidates.num_vertices() != mesh.num_vertices())
-    throw std::invalid_argument("candidates list " + std::to_string(candidates.num_vertices()) +
+    throw std::invalid_argument("candidates cover " + std::to_string(candidates.num_vertices()) +
                                 " vertices but the tile mesh has " + std::to_string(mesh.num_vertices()));
   for (std::size_t i = 0; i < candidates.vertex_views.size(); ++i)
     if (candidates.vertex_views[i] >= num_views)

@@ -1,1 +1,295 @@
+#include <cmath>
+#include <set>
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "graph/harness.h"
+#include "graph/registry.h"
+#include "nodes/common/labeling.h"
+#include "nodes/common/texture_patches.h"
+#include "nodes/vertex_adjust/patch_builder.h"
+#include "nodes/vertex_adjust/register.h"
+#include "nodes/vertex_adjust/seam_measure.h"
+#include "nodes/vertex_adjust/testing/colour_test_scene.h"
+
+namespace utx::nodes {
+namespace {
+
+using testing::all_see;
+using testing::down_camera;
+using testing::grid_mesh;
+using testing::photo_of_plane;
+
+// 5 pixels per world unit at height 10; principal point on a pixel centre, so integer world
+// coordinates of a camera centred at integer / 0.2-multiple positions project onto pixel centres.
+scene::Camera camera_at(double x, double y) { return down_camera(257, 257, 50.0, {x, y, 10.0}); }
+
+graph::Registry colour_registry() {
+  graph::Registry registry;
+  register_vertex_adjust(registry);
+  return registry;
+}
+
+// A smooth, linear painting of the ground plane.
+Eigen::Vector3f ground(double x, double y) {
+  return {static_cast<float>(0.1 + 0.05 * x), static_cast<float>(0.2 + 0.03 * y),
+          static_cast<float>(0.3 + 0.01 * (x + y))};
+}
+
+testing::PixelColour ground_with_offset(const scene::Camera& camera, Eigen::Vector3f offset) {
+  return photo_of_plane(camera, [offset](double x, double y) { return Eigen::Vector3f(ground(x, y) + offset); });
+}
+
+Labeling split_labeling(const scene::TriangleMesh& mesh, int nx, int left_view, int right_view) {
+  Labeling labeling;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const int column = static_cast<int>((f / 2) % static_cast<std::size_t>(nx));
+    labeling.face_view.push_back(column < nx / 2 ? left_view : right_view);
+  }
+  return labeling;
+}
+
+Labeling uniform_labeling(const scene::TriangleMesh& mesh, int view) {
+  Labeling labeling;
+  labeling.face_view.assign(mesh.num_faces(), view);
+  return labeling;
+}
+
+const TexturePatches& run_adjust(graph::NodeHarness& harness, const SceneContext& context, const TileInput& tile,
+                                 const Candidates& candidates, const Labeling& labeling) {
+  harness.input("scene", context).input("tile", tile).input("candidates", candidates).input("labeling", labeling);
+  harness.run();
+  return harness.output<TexturePatches>("patches");
+}
+
+Eigen::Vector3f adjustment_of(const TexturePatch& patch, std::uint32_t vertex) {
+  const auto i = patch.local_index(vertex);
+  EXPECT_GE(i, 0) << "vertex " << vertex << " not in patch";
+  return patch.adjustment[static_cast<std::size_t>(i)];
+}
+
+void expect_near(const Eigen::Vector3f& actual, const Eigen::Vector3f& expected, float tolerance) {
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(actual[c], expected[c], tolerance) << "channel " << c;
+}
+
+TEST(PatchBuilder, BoundaryIsWherePatchesMeetAndTheMeshEnds) {
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  const TexturePatches patches = build_texture_patches(mesh, split_labeling(mesh, 4, 0, 1), 2);
+  ASSERT_EQ(patches.patches.size(), 2u);
+  auto vertex = [](int i, int j) { return static_cast<std::uint32_t>(j * 5 + i); };
+  const std::set<std::uint32_t> left_inner = {vertex(1, 1), vertex(1, 2), vertex(1, 3)};
+  const std::set<std::uint32_t> right_inner = {vertex(3, 1), vertex(3, 2), vertex(3, 3)};
+  for (int p = 0; p < 2; ++p) {
+    const TexturePatch& patch = patches.patches[p];
+    EXPECT_EQ(patch.faces.size(), 16u);
+    EXPECT_EQ(patch.vertices.size(), 15u);
+    const auto& inner = p == 0 ? left_inner : right_inner;
+    for (std::size_t i = 0; i < patch.vertices.size(); ++i)
+      EXPECT_EQ(patch.boundary[i] == 0, inner.contains(patch.vertices[i])) << "patch " << p << " vertex " << patch.vertices[i];
+  }
+  EXPECT_EQ(patches.patches[0].view, 0);
+  EXPECT_EQ(patches.patches[1].view, 1);
+}
+
+TEST(PatchBuilder, SameViewButNotEdgeConnectedMakesTwoPatchesAndUntexturedFacesNone) {
+  const scene::TriangleMesh mesh = grid_mesh(3, 1, 1.0);
+  Labeling labeling;
+  labeling.face_view = {0, 0, kNoView, kNoView, 0, 0};
+  const TexturePatches patches = build_texture_patches(mesh, labeling, 1);
+  ASSERT_EQ(patches.patches.size(), 2u);
+  EXPECT_THAT(patches.patches[0].faces, ::testing::ElementsAre(0u, 1u));
+  EXPECT_THAT(patches.patches[1].faces, ::testing::ElementsAre(4u, 5u));
+  EXPECT_EQ(patches.face_patch[2], UINT32_MAX);
+}
+
+TEST(PatchBuilder, RejectsLabelingOfAnotherMesh) {
+  const scene::TriangleMesh mesh = grid_mesh(2, 2, 1.0);
+  Labeling labeling;
+  labeling.face_view.assign(3, 0);
+  EXPECT_THAT([&] { build_texture_patches(mesh, labeling, 1); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("labeling has 3 faces but the tile mesh has 8")));
+  labeling.face_view.assign(8, 4);
+  EXPECT_THAT([&] { build_texture_patches(mesh, labeling, 2); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("face 0 names view 4")));
+}
+
+TEST(GlobalReference, BoundaryTargetIsMeanOfCandidateWindowsAtColmapPixelCentres) {
+  testing::TempDir dir("utx_colour");
+  // View 0 is a ramp in pixel coordinates, view 1 a constant: the target is their mean.
+  const Eigen::Vector3f constant(0.6f, 0.1f, 0.3f);
+  auto ramp = [](double x, double y) { return Eigen::Vector3f(x / 257.0, y / 257.0, 0.25f); };
+  auto flat = [constant](double, double) { return constant; };
+  auto scene = testing::make_scene(dir.path(), {camera_at(2, 2), camera_at(2, 2)}, {ramp, flat});
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  const TileInput tile = testing::tile_input("t", mesh, *scene);
+  const Candidates candidates = all_see(mesh, {0, 1});
+
+  for (int window : {1, 5}) {
+    auto registry = colour_registry();
+    graph::NodeHarness harness(registry, "VertexAdjust");
+    harness.param("window", window);
+    const TexturePatches& patches = run_adjust(harness, context, tile, candidates, uniform_labeling(mesh, 1));
+    ASSERT_EQ(patches.patches.size(), 1u);
+    EXPECT_FALSE(patches.adjustments_complete);
+    const TexturePatch& patch = patches.patches[0];
+    for (std::size_t i = 0; i < patch.vertices.size(); ++i) {
+      const Eigen::Vector3f& p = mesh.vertices[patch.vertices[i]];
+      if (!patch.boundary[i]) {
+        expect_near(patch.adjustment[i], Eigen::Vector3f::Zero(), 0);  // left to MVCInterpolate
+        continue;
+      }
+      // The projection of (X, Y) is (5 (X - 2) + 128.5, -5 (Y - 2) + 128.5), a pixel centre.
+      const double u = 5.0 * (p.x() - 2.0) + 128.5, v = -5.0 * (p.y() - 2.0) + 128.5;
+      const Eigen::Vector3f ramp_at_vertex(u / 257.0, v / 257.0, 0.25f);
+      expect_near(patch.adjustment[i], 0.5f * (ramp_at_vertex - constant), 2e-6f);
+    }
+  }
+}
+
+TEST(GlobalReference, TwoTilesSharingABorderVertexGetTheSameTarget) {
+  testing::TempDir dir("utx_colour");
+  const std::vector<scene::Camera> cameras = {camera_at(2, 1), camera_at(2.4, 1.2), camera_at(1.6, 0.8)};
+  const std::vector<Eigen::Vector3f> offsets = {{0, 0, 0}, {0.1f, 0.05f, -0.05f}, {0.2f, -0.1f, 0.1f}};
+  std::vector<testing::PixelColour> photos;
+  for (int k = 0; k < 3; ++k) photos.push_back(ground_with_offset(cameras[k], offsets[k]));
+  auto scene = testing::make_scene(dir.path(), cameras, photos);
+  const SceneContext context = testing::scene_context(scene);
+  // Tile A covers [0, 2] x [0, 2] in view 0, tile B [2, 4] x [0, 2] in view 1: they share x = 2.
+  const scene::TriangleMesh mesh_a = grid_mesh(2, 2, 1.0, {0, 0});
+  const scene::TriangleMesh mesh_b = grid_mesh(2, 2, 1.0, {2, 0});
+  const TileInput tile_a = testing::tile_input("a", mesh_a, *scene), tile_b = testing::tile_input("b", mesh_b, *scene);
+
+  auto registry = colour_registry();
+  graph::NodeHarness harness_a(registry, "VertexAdjust"), harness_b(registry, "VertexAdjust");
+  const TexturePatches& a = run_adjust(harness_a, context, tile_a, all_see(mesh_a, {0, 1, 2}), uniform_labeling(mesh_a, 0));
+  const TexturePatches& b = run_adjust(harness_b, context, tile_b, all_see(mesh_b, {0, 1, 2}), uniform_labeling(mesh_b, 1));
+
+  const Eigen::Vector3f mean_offset = (offsets[0] + offsets[1] + offsets[2]) / 3.0f;
+  for (int j = 0; j <= 2; ++j) {
+    const std::uint32_t in_a = static_cast<std::uint32_t>(j * 3 + 2), in_b = static_cast<std::uint32_t>(j * 3);
+    ASSERT_EQ(mesh_a.vertices[in_a], mesh_b.vertices[in_b]);
+    // Photo colour + adjustment = ground + mean offset in both tiles, whichever photo each uses.
+    const Eigen::Vector3f target_a = offsets[0] + adjustment_of(a.patches[0], in_a);
+    const Eigen::Vector3f target_b = offsets[1] + adjustment_of(b.patches[0], in_b);
+    expect_near(target_a, mean_offset, 2e-6f);
+    expect_near(target_b, mean_offset, 2e-6f);
+  }
+}
+
+TEST(NoAdjustment, AllZeroAndComplete) {
+  testing::TempDir dir("utx_colour");
+  auto scene = testing::make_scene(dir.path(), {camera_at(2, 2), camera_at(2.4, 2)},
+                                   {ground_with_offset(camera_at(2, 2), {0, 0, 0}),
+                                    ground_with_offset(camera_at(2.4, 2), {0.3f, 0.3f, 0.3f})});
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "VertexAdjust", "none");
+  harness.input("scene", testing::scene_context(scene)).input("tile", testing::tile_input("t", mesh, *scene));
+  harness.input("labeling", split_labeling(mesh, 4, 0, 1)).run();
+  const auto& patches = harness.output<TexturePatches>("patches");
+  EXPECT_TRUE(patches.adjustments_complete);
+  ASSERT_EQ(patches.patches.size(), 2u);
+  for (const auto& patch : patches.patches)
+    for (const auto& a : patch.adjustment) EXPECT_EQ(a, Eigen::Vector3f::Zero());
+}
+
+TEST(TileLeveling, RemovesAConstantOffsetBetweenTwoPatches) {
+  testing::TempDir dir("utx_colour");
+  // The two cameras differ by whole pixels, so both see every point at the same sub-pixel phase.
+  const std::vector<scene::Camera> cameras = {camera_at(2, 2), camera_at(2.4, 2)};
+  const Eigen::Vector3f offset(0.2f, 0.1f, -0.1f);
+  auto scene = testing::make_scene(dir.path(), cameras,
+                                   {ground_with_offset(cameras[0], {0, 0, 0}), ground_with_offset(cameras[1], offset)});
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  const TileInput tile = testing::tile_input("t", mesh, *scene);
+  const Labeling labeling = split_labeling(mesh, 4, 0, 1);
+
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "VertexAdjust", "tile_leveling");
+  harness.input("scene", context).input("tile", tile).input("labeling", labeling).run();
+  const auto& patches = harness.output<TexturePatches>("patches");
+  EXPECT_TRUE(patches.adjustments_complete);
+  ASSERT_EQ(patches.patches.size(), 2u);
+  // A constant offset is removed by constant adjustments: every vertex of a patch moves alike.
+  const Eigen::Vector3f left = patches.patches[0].adjustment[0], right = patches.patches[1].adjustment[0];
+  for (const auto& a : patches.patches[0].adjustment) expect_near(a, left, 1e-4f);
+  for (const auto& a : patches.patches[1].adjustment) expect_near(a, right, 1e-4f);
+  expect_near(left - right, offset, 1e-4f);
+
+  const PatchSeamMeasure after = measure_patch_seams(*scene, *context.images, mesh, patches);
+  EXPECT_EQ(after.seam_edges, 4u);  // the vertical edges on x = 2
+  EXPECT_NEAR(after.mean_unadjusted, offset.norm(), 1e-5);
+  EXPECT_LT(after.mean_difference, 1e-4);
+}
+
+TEST(SeamMeasure, UnadjustedSeamIsThePhotosOffset) {
+  testing::TempDir dir("utx_colour");
+  const std::vector<scene::Camera> cameras = {camera_at(2, 2), camera_at(2.4, 2)};
+  const Eigen::Vector3f offset(0.3f, 0.0f, 0.4f);
+  auto scene = testing::make_scene(dir.path(), cameras,
+                                   {ground_with_offset(cameras[0], {0, 0, 0}), ground_with_offset(cameras[1], offset)});
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  TexturePatches patches = build_texture_patches(mesh, split_labeling(mesh, 4, 0, 1), 2);
+  scene::ImageStore images;
+  const PatchSeamMeasure none = measure_patch_seams(*scene, images, mesh, patches);
+  EXPECT_NEAR(none.mean_difference, 0.5, 1e-5);  // |(0.3, 0, 0.4)|
+  // Adding the offset to the left patch closes the seam.
+  for (auto& a : patches.patches[0].adjustment) a = offset;
+  EXPECT_NEAR(measure_patch_seams(*scene, images, mesh, patches).mean_difference, 0.0, 1e-5);
+}
+
+TEST(GlobalReference, SameResultWhateverTheThreadCount) {
+  testing::TempDir dir("utx_colour");
+  std::vector<scene::Camera> cameras;
+  std::vector<testing::PixelColour> photos;
+  for (int k = 0; k < 4; ++k) {
+    cameras.push_back(down_camera(300, 300, 40.0, {3.0 + 0.37 * k, 2.5 - 0.21 * k, 9.0 + k}));
+    photos.push_back(photo_of_plane(cameras.back(), [k](double x, double y) {
+      return Eigen::Vector3f(0.5f + 0.4f * std::sin(x * 3.1 + k), 0.5f + 0.4f * std::cos(y * 2.3 - k), 0.1f * k);
+    }));
+  }
+  auto scene = testing::make_scene(dir.path(), cameras, photos);
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(24, 20, 0.25);
+  Labeling labeling;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) labeling.face_view.push_back(static_cast<int>((f * 7 / 13) % 4));
+  const TileInput tile = testing::tile_input("t", mesh, *scene);
+  const Candidates candidates = all_see(mesh, {0, 1, 2, 3});
+
+  auto registry = colour_registry();
+  auto run_with = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    graph::NodeHarness harness(registry, "VertexAdjust");
+    return run_adjust(harness, context, tile, candidates, labeling);
+  };
+  const TexturePatches one = run_with(1), many = run_with(8);
+  ASSERT_EQ(one.patches.size(), many.patches.size());
+  ASSERT_GT(one.patches.size(), 10u);
+  std::size_t nonzero = 0;
+  for (std::size_t p = 0; p < one.patches.size(); ++p) {
+    ASSERT_EQ(one.patches[p].adjustment.size(), many.patches[p].adjustment.size());
+    for (std::size_t i = 0; i < one.patches[p].adjustment.size(); ++i) {
+      EXPECT_EQ(one.patches[p].adjustment[i], many.patches[p].adjustment[i]);
+      nonzero += one.patches[p].adjustment[i] != Eigen::Vector3f::Zero();
+    }
+  }
+  EXPECT_GT(nonzero, 100u);
+}
+
+TEST(GlobalReference, RejectsCandidatesOfAnotherMesh) {
+  testing::TempDir dir("utx_colour");
+  auto scene = testing::make_scene(dir.path(), {camera_at(2, 2)}, {ground_with_offset(camera_at(2, 2), {0, 0, 0})});
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "VertexAdjust");
+  EXPECT_THAT([&] { run_adjust(harness, testing::scene_context(scene), testing::tile_input("t", mesh, *scene),
+                               all_see(grid_mesh(2, 2, 1.0), {0}), uniform_labeling(mesh, 0)); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("candidates cover 9 vertices but the tile mesh has 25")));
+}
+
+}  // namespace
+}  // namespace utx::nodes

@@ -1,7 +1,6 @@
 #include "nodes/vertex_adjust/testing/colour_test_scene.h"
 
 #include <atomic>
-#include <random>
 #include <system_error>
 
 #include <unistd.h>
@@ -59,6 +58,17 @@ void write_photo(const std::filesystem::path& path, int width, int height, const
       for (int k = 0; k < 3; ++k) pixels[(static_cast<std::size_t>(y) * width + x) * 3 + k] = c[k];
     }
   scene::write_image(path, width, height, 3, pixels, scene::Encoding::LinearFloat);
+}
+
+PixelColour photo_of_plane(const scene::Camera& camera, PlanePaint paint) {
+  return [camera, paint = std::move(paint)](double x, double y) {
+    const scene::Intrinsics& k = camera.intrinsics();
+    const Eigen::Vector3d direction =
+        camera.rotation().transpose() * Eigen::Vector3d((x - k.cx) / k.fx, (y - k.cy) / k.fy, 1.0);
+    const double s = -camera.center().z() / direction.z();
+    const Eigen::Vector3d world = camera.center() + s * direction;
+    return paint(world.x(), world.y());
+  };
 }
 
 std::shared_ptr<scene::Scene> make_scene(const std::filesystem::path& folder, const std::vector<scene::Camera>& cameras,

@@ -41,6 +41,11 @@ scene::Camera down_camera(int width, int height, double focal, const Eigen::Vect
 using PixelColour = std::function<Eigen::Vector3f(double x, double y)>;  // at a pixel centre
 void write_photo(const std::filesystem::path& path, int width, int height, const PixelColour& colour);
 
+// The photo a pinhole camera without distortion takes of the plane z = 0 painted with
+// `paint(X, Y)`.
+using PlanePaint = std::function<Eigen::Vector3f(double X, double Y)>;
+PixelColour photo_of_plane(const scene::Camera& camera, PlanePaint paint);
+
 // Views named view<i>.exr in `folder`, one per camera, photo i from colours[i].
 std::shared_ptr<scene::Scene> make_scene(const std::filesystem::path& folder, const std::vector<scene::Camera>& cameras,
                                          const std::vector<PixelColour>& colours);
