@@ -4,4 +4,8 @@ utexgen_add_test(utexgen_vertex_adjust_tests SOURCES vertex_adjust_test.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 utexgen_add_test(utexgen_mvc_interpolate_tests SOURCES mvc_interpolate_test.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
+utexgen_add_test(utexgen_photo_consistency_tests SOURCES photo_consistency_test.cpp
+  LIBS utexgen_node_photo_consistency utexgen_scene TBB::tbb)
+utexgen_add_test(utexgen_graph_cut_select_tests SOURCES graph_cut_select_test.cpp
+  LIBS utexgen_node_graph_cut_select)
 # --- end node tests ---
