@@ -14,6 +14,8 @@ function(utexgen_add_test name)
 endfunction()
 
 # --- test folders (one line each) ---
+add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(scene)
+add_subdirectory(synth)
 # --- end test folders ---

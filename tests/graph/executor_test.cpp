@@ -1,0 +1,304 @@
+// The executor: results, limiter, concurrency, failures, fail-fast, cancellation, determinism.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <mutex>
+#include <thread>
+
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include "tests/graph/test_nodes.h"
+
+namespace utx::graph::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Outputs collected through on_tile_done, by tile id.
+struct Collected {
+  std::mutex mutex;
+  std::map<std::string, std::string> texts;
+  std::vector<std::string> finish_order;
+  ExecutorOptions options() {
+    ExecutorOptions o;
+    o.on_tile_done = [this](const TileOutcome& t) {
+      std::lock_guard lock(mutex);
+      finish_order.push_back(t.report.tile);
+      auto it = t.outputs.find("text.text");
+      if (it != t.outputs.end()) texts[t.report.tile] = it->second.get<TextValue>().text;
+    };
+    return o;
+  }
+};
+
+// A bounded spin: yields until `done` or a generous bound, so a broken executor fails the test
+// instead of hanging it. (No sleeping: the bound is a count of yields.)
+template <class Pred>
+void spin_until(Pred done) {
+  for (long i = 0; i < 200'000'000 && !done(); ++i) std::this_thread::yield();
+}
+
+// Arenas with more threads than this machine's cores need the global worker limit raised.
+RunReport run_in_arena(int threads, const Pipeline& p, std::size_t tiles, const ExecutorOptions& options) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  tbb::task_arena arena(threads);
+  RunReport report;
+  arena.execute([&] { report = run_test_pipeline(p, tiles, options); });
+  return report;
+}
+
+const char* kSumPipeline = R"({"nodes": {
+  "base": {"type": "Base", "params": {"factor": 3}, "inputs": {"config": "scene"}},
+  "read": {"type": "Read", "params": {"offset": 100}, "inputs": {"tile": "tile"}},
+  "twice": {"type": "Read", "params": {"scale": 2}, "inputs": {"tile": "tile"}},
+  "sum":  {"type": "Add", "inputs": {"a": "read.value", "b": "base.base", "c": "twice.value"}},
+  "text": {"type": "Describe", "inputs": {"value": "sum.sum"}}
+}})";
+
+TEST(Executor, ComputesEveryTileThroughJoinsAndGlobals) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline);
+  Collected out;
+  const RunReport report = run_test_pipeline(p, 5, out.options());
+  ASSERT_TRUE(report.ok()) << report.summary();
+  // tile ti has value i+1: (i+1 + 100) + 10*3 + 2*(i+1)
+  EXPECT_EQ(out.texts.at("t0"), "t0=133");
+  EXPECT_EQ(out.texts.at("t4"), "t4=145");
+  EXPECT_EQ(out.texts.size(), 5u);
+  ASSERT_EQ(report.global_nodes.size(), 1u);
+  EXPECT_EQ(report.global_nodes[0].node, "base");
+  ASSERT_EQ(report.tiles.size(), 5u);
+  EXPECT_EQ(report.tiles[2].tile, "t2");
+  ASSERT_EQ(report.tiles[2].nodes.size(), 4u);
+  EXPECT_EQ(report.tiles[2].nodes[0].node, "read");
+  EXPECT_EQ(report.tiles[2].nodes[0].stats.at("value"), 103);
+}
+
+TEST(Executor, TileOutputsHoldOnlyUnconsumedPorts) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline);
+  std::vector<std::string> keys;
+  ExecutorOptions options;
+  options.on_tile_done = [&](const TileOutcome& t) {
+    if (t.index == 0)
+      for (const auto& [k, v] : t.outputs) keys.push_back(k);
+  };
+  run_test_pipeline(p, 1, options);
+  EXPECT_EQ(keys, (std::vector<std::string>{"text.text", "tile"}));
+}
+
+TEST(Executor, LimiterBoundsTilesInFlight) {
+  constexpr int kLimit = 3;
+  std::atomic<int> in_flight{0}, max_in_flight{0}, entered{0};
+  Registry registry;
+  add_hook_node(registry, "Enter", "count", kUnlimited, {"tile"}, {"value"}, [&](NodeContext&) {
+    const int now = ++in_flight;
+    ++entered;
+    int seen = max_in_flight.load();
+    while (now > seen && !max_in_flight.compare_exchange_weak(seen, now)) {
+    }
+  });
+  // The first tile waits here until kLimit tiles entered: the limiter must allow that many,
+  // and a broken one would let more in while it waits.
+  add_hook_node(registry, "Leave", "count", 1, {"value"}, {"value"}, [&](NodeContext&) {
+    spin_until([&] { return entered.load() >= kLimit; });
+    --in_flight;
+  });
+  const Pipeline p = load_test_pipeline(registry, R"({"max_tiles_in_flight": 3, "nodes": {
+    "enter": {"type": "Enter", "inputs": {"tile": "tile"}},
+    "leave": {"type": "Leave", "inputs": {"value": "enter.value"}}}})");
+  const RunReport report = run_in_arena(4, p, 24, {});
+  EXPECT_TRUE(report.ok()) << report.summary();
+  EXPECT_EQ(max_in_flight.load(), kLimit);
+  EXPECT_EQ(entered.load(), 24);
+}
+
+TEST(Executor, ExecutorOptionOverridesTheFilesLimit) {
+  std::atomic<int> in_flight{0}, max_in_flight{0};
+  Registry registry;
+  add_hook_node(registry, "Enter", "count", kUnlimited, {"tile"}, {"value"}, [&](NodeContext&) {
+    const int now = ++in_flight;
+    int seen = max_in_flight.load();
+    while (now > seen && !max_in_flight.compare_exchange_weak(seen, now)) {
+    }
+  });
+  add_hook_node(registry, "Leave", "count", kUnlimited, {"value"}, {"value"}, [&](NodeContext&) { --in_flight; });
+  const Pipeline p = load_test_pipeline(registry, R"({"max_tiles_in_flight": 8, "nodes": {
+    "enter": {"type": "Enter", "inputs": {"tile": "tile"}},
+    "leave": {"type": "Leave", "inputs": {"value": "enter.value"}}}})");
+  ExecutorOptions options;
+  options.max_tiles_in_flight = 1;
+  run_in_arena(4, p, 16, options);
+  EXPECT_EQ(max_in_flight.load(), 1);
+}
+
+// At most `concurrency` tiles inside the node at once; the first calls wait until that many are
+// inside, so the bound is reached exactly (and exceeded if the executor ignored it).
+void expect_concurrency_respected(int concurrency) {
+  std::atomic<int> inside{0}, max_inside{0}, entered{0};
+  Registry registry;
+  add_hook_node(registry, "Start", "plain", kUnlimited, {"tile"}, {"value"}, [](NodeContext&) {});
+  add_hook_node(registry, "Probe", "bounded", concurrency, {"value"}, {"value"}, [&](NodeContext&) {
+    const int now = ++inside;
+    ++entered;
+    int seen = max_inside.load();
+    while (now > seen && !max_inside.compare_exchange_weak(seen, now)) {
+    }
+    spin_until([&] { return entered.load() >= concurrency; });
+    --inside;
+  });
+  const Pipeline p = load_test_pipeline(registry, R"({"max_tiles_in_flight": 12, "nodes": {
+    "start": {"type": "Start", "inputs": {"tile": "tile"}},
+    "probe": {"type": "Probe", "inputs": {"value": "start.value"}}}})");
+  const RunReport report = run_in_arena(4, p, 24, {});
+  EXPECT_TRUE(report.ok()) << report.summary();
+  EXPECT_EQ(max_inside.load(), concurrency);
+}
+
+TEST(Executor, DeclaredConcurrencyOneIsRespected) { expect_concurrency_respected(1); }
+TEST(Executor, DeclaredConcurrencyTwoIsRespected) { expect_concurrency_respected(2); }
+
+TEST(Executor, FailingTileDoesNotStopTheOthers) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline, {R"(read.fail_tiles=["t1", "t3"])"});
+  Collected out;
+  const RunReport report = run_test_pipeline(p, 6, out.options());
+  EXPECT_FALSE(report.ok());
+  EXPECT_EQ(report.count(TileStatus::Done), 4u);
+  EXPECT_EQ(report.count(TileStatus::Failed), 2u);
+  const TileReport& t1 = report.tiles[1];
+  EXPECT_EQ(t1.status, TileStatus::Failed);
+  EXPECT_EQ(t1.failed_node, "read");
+  EXPECT_THAT(t1.error, HasSubstr("asked to fail on t1"));
+  // Downstream of the failure is skipped; the independent branch still ran.
+  std::map<std::string, NodeRunStatus> status;
+  for (const auto& n : t1.nodes) status[n.node] = n.status;
+  EXPECT_EQ(status.at("read"), NodeRunStatus::Failed);
+  EXPECT_EQ(status.at("sum"), NodeRunStatus::Skipped);
+  EXPECT_EQ(status.at("text"), NodeRunStatus::Skipped);
+  EXPECT_EQ(out.texts.count("t1"), 0u);
+  EXPECT_EQ(out.texts.at("t5"), "t5=148");
+  EXPECT_THAT(report.summary(), HasSubstr("tile t3 failed in node read: asked to fail on t3"));
+  EXPECT_EQ(report.to_json()["tiles"][3]["failed_node"], "read");
+}
+
+TEST(Executor, StopOnErrorStartsNoNewTiles) {
+  Registry registry;
+  register_test_nodes(registry);
+  std::string text = kSumPipeline;
+  text.replace(text.find("{\"nodes\""), 1, R"({"on_error": "stop", "max_tiles_in_flight": 1, )");
+  const Pipeline p = load_test_pipeline(registry, text, {R"(read.fail_tiles=["t2"])"});
+  const RunReport report = run_test_pipeline(p, 8);
+  EXPECT_TRUE(report.stopped_on_error);
+  EXPECT_EQ(report.tiles[0].status, TileStatus::Done);
+  EXPECT_EQ(report.tiles[1].status, TileStatus::Done);
+  EXPECT_EQ(report.tiles[2].status, TileStatus::Failed);
+  for (std::size_t i = 3; i < 8; ++i) EXPECT_EQ(report.tiles[i].status, TileStatus::NotRun) << i;
+  EXPECT_THAT(report.summary(), HasSubstr("did not run to completion: t3 t4 t5 t6 t7"));
+}
+
+TEST(Executor, CancelStopsNewTilesAndRunningNodesSeeIt) {
+  std::atomic<bool> cancel{false};
+  std::atomic<bool> node_saw_cancel{false};
+  Registry registry;
+  add_hook_node(registry, "Work", "cancellable", kUnlimited, {"tile"}, {"value"}, [&](NodeContext& ctx) {
+    if (ctx.tile_id() == "t1") {
+      cancel = true;  // what the SIGINT handler does
+      node_saw_cancel = ctx.cancelled();
+      ctx.check_cancelled();
+    }
+  });
+  add_hook_node(registry, "After", "plain", kUnlimited, {"value"}, {"value"}, [](NodeContext&) {});
+  const Pipeline p = load_test_pipeline(registry, R"({"max_tiles_in_flight": 1, "nodes": {
+    "work": {"type": "Work", "inputs": {"tile": "tile"}},
+    "after": {"type": "After", "inputs": {"value": "work.value"}}}})");
+  ExecutorOptions options;
+  options.cancel = &cancel;
+  const RunReport report = run_test_pipeline(p, 6, options);
+  EXPECT_TRUE(node_saw_cancel.load());
+  EXPECT_TRUE(report.cancelled);
+  EXPECT_FALSE(report.ok());
+  EXPECT_EQ(report.tiles[0].status, TileStatus::Done);
+  EXPECT_EQ(report.tiles[1].status, TileStatus::Cancelled);
+  EXPECT_EQ(report.tiles[1].nodes[1].status, NodeRunStatus::Skipped);
+  for (std::size_t i = 2; i < 6; ++i) EXPECT_EQ(report.tiles[i].status, TileStatus::NotRun) << i;
+  EXPECT_EQ(report.count(TileStatus::Failed), 0u);
+}
+
+TEST(Executor, SameResultsWithOneAndTwoThreads) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline, {"read.fail_tiles=[\"t7\"]"});
+  auto run_with = [&](int threads) {
+    Collected out;
+    const RunReport report = run_in_arena(threads, p, 40, out.options());
+    nlohmann::json j = report.to_json();
+    j.erase("seconds");
+    for (auto& t : j["tiles"]) {
+      t.erase("seconds");
+      for (auto& n : t["nodes"]) n.erase("seconds");
+    }
+    for (auto& n : j["global_nodes"]) n.erase("seconds");
+    return std::pair{out.texts, j};
+  };
+  const auto one = run_with(1);
+  const auto two = run_with(2);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
+  EXPECT_EQ(one.first.size(), 39u);
+}
+
+TEST(Executor, LoadFailureFailsOnlyThatTile) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline);
+  TileSource tiles = numbered_tiles(3);
+  auto load = tiles.load;
+  tiles.load = [load](const std::string& id) {
+    if (id == "t1") throw std::runtime_error("tile file t1.ply is truncated");
+    return load(id);
+  };
+  Executor executor(p);
+  const RunReport report = executor.run({{"scene", Packet::make(TestConfig{10})}}, tiles);
+  EXPECT_EQ(report.tiles[1].status, TileStatus::Failed);
+  EXPECT_EQ(report.tiles[1].failed_node, kTileSourceNode);
+  EXPECT_THAT(report.tiles[1].error, HasSubstr("t1.ply is truncated"));
+  EXPECT_EQ(report.count(TileStatus::Done), 2u);
+}
+
+TEST(Executor, GlobalNodeFailureFailsTheRunBeforeAnyTile) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline);
+  Executor executor(p);
+  // No scene packet: a programming error of the caller, reported, not thrown.
+  const RunReport report = executor.run({}, numbered_tiles(2));
+  EXPECT_THAT(report.failure, HasSubstr("no packet for global source 'scene'"));
+  EXPECT_EQ(report.count(TileStatus::NotRun), 2u);
+  EXPECT_FALSE(report.ok());
+}
+
+TEST(Executor, NodeThatForgetsAnOutputFailsItsTile) {
+  Registry registry;
+  NodeDescriptor d;
+  d.type = "Lazy";
+  d.impl = "forgetful";
+  d.inputs = {PortSpec::of<TestTile>("tile", "the tile")};
+  d.outputs = {PortSpec::of<IntValue>("value", "never set")};
+  struct Forgetful : Node {
+    void process(NodeContext&) const override {}
+  };
+  d.create = [](const Params&) { return std::make_unique<Forgetful>(); };
+  registry.add(std::move(d));
+  const Pipeline p = load_test_pipeline(registry, R"({"nodes": {"lazy": {"type": "Lazy", "inputs": {"tile": "tile"}}}})");
+  const RunReport report = run_test_pipeline(p, 1);
+  EXPECT_EQ(report.tiles[0].status, TileStatus::Failed);
+  EXPECT_THAT(report.tiles[0].error, HasSubstr("did not set its output 'value'"));
+}
+
+}  // namespace
+}  // namespace utx::graph::test
