@@ -1,16 +1,12 @@
 #pragma once
-// The run sources every utexgen command knows: what `validate`, `dot` and `run` accept as bare
-// names in a pipeline's "inputs". One place, so validation and execution agree.
+// The run sources every texturing pipeline is wired to: the scene (once per run) and the tile.
 
 #include "graph/pipeline.h"
 
 namespace utx::app {
 
-inline constexpr const char* kSceneSource = "scene";  // utx::nodes::SceneContext, once per run
-inline constexpr const char* kTileSource = "tile";    // utx::nodes::TileInput, one per tile
-
-inline graph::RunSources run_sources() {
-  return {{kSceneSource, "Scene", graph::Scope::Global}, {kTileSource, "Tile", graph::Scope::PerTile}};
+inline graph::RunSources texturing_run_sources() {
+  return {{"scene", "Scene", graph::Scope::Global}, {"tile", "Tile", graph::Scope::PerTile}};
 }
 
 }  // namespace utx::app
