@@ -31,7 +31,7 @@ NodeDescriptor base_descriptor(std::string type, std::string impl, Scope scope =
 }  // namespace
 
 RunSources test_sources() {
-  return app::run_sources();
+  return app::texturing_run_sources();
 }
 
 void register_test_nodes(Registry& registry) {
