@@ -8,3 +8,9 @@ add_library(utexgen_node_coarse_visibility STATIC
 target_link_libraries(utexgen_node_coarse_visibility
   PUBLIC utexgen_node_types utexgen_graph utexgen_scene utexgen_node_depth_render utexgen_scene_index
   PRIVATE TBB::tbb)
+
+if(UTEXGEN_BUILD_TESTS OR UTEXGEN_BUILD_BENCH)
+  # Hand-made scenes shared by the visibility tests and benchmarks.
+  add_library(utexgen_visibility_testing STATIC testing/visibility_test_scene.cpp)
+  target_link_libraries(utexgen_visibility_testing PUBLIC utexgen_node_types utexgen_scene)
+endif()

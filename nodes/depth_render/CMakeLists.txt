@@ -2,6 +2,7 @@ add_library(utexgen_node_depth_render STATIC
   depth_maps.cpp
   depth_manifest.cpp
   depth_rasteriser.cpp
+  depth_raycast.cpp
   depth_render_node.cpp)
 target_link_libraries(utexgen_node_depth_render
   PUBLIC utexgen_node_types utexgen_graph utexgen_scene

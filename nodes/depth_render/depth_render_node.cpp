@@ -13,6 +13,7 @@
 #include "nodes/depth_render/depth_manifest.h"
 #include "nodes/depth_render/depth_maps.h"
 #include "nodes/depth_render/depth_rasteriser.h"
+#include "nodes/depth_render/depth_raycast.h"
 #include "nodes/depth_render/register.h"
 #include "scene/image_write.h"
 #include "scene/index/scene_fingerprint.h"
@@ -24,8 +25,8 @@ constexpr int kVersion = 1;
 
 class DepthRenderNode : public graph::Node {
  public:
-  explicit DepthRenderNode(const graph::Params& params)
-      : resolution_(params.get_float("resolution")), memory_mib_(params.get_int("memory_mib")) {}
+  DepthRenderNode(const graph::Params& params, bool ray_cast)
+      : resolution_(params.get_float("resolution")), memory_mib_(params.get_int("memory_mib")), ray_cast_(ray_cast) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -35,7 +36,7 @@ class DepthRenderNode : public graph::Node {
     std::filesystem::create_directories(dir);
 
     scene::Fingerprint fp;
-    fp.add("DepthRender").add(std::int64_t{kVersion}).add(resolution_);
+    fp.add("DepthRender").add(std::int64_t{kVersion}).add(resolution_).add(std::int64_t{ray_cast_});
     scene::add_cameras(fp, scene);
     scene::add_tile_meshes(fp, scene);
     const std::filesystem::path manifest = dir / "manifest.json";
@@ -83,9 +84,18 @@ class DepthRenderNode : public graph::Node {
         ctx.check_cancelled();
         const scene::TriangleMesh mesh = scene::load_mesh(scene.tiles[t].mesh_path);
         std::vector<std::size_t> drawn(last - first, 0);
-        tbb::parallel_for(std::size_t{0}, last - first, [&](std::size_t i) {
-          drawn[i] = rasterise_depth(mesh, scene.views[first + i].camera, buffers[i]);
-        });
+        if (ray_cast_) {
+          scene::RayCaster rays;  // one per tile, used for every camera of the batch, then dropped
+          rays.add_mesh(mesh);
+          rays.commit();
+          tbb::parallel_for(std::size_t{0}, last - first, [&](std::size_t i) {
+            ray_cast_depth(rays, mesh, scene.views[first + i].camera, buffers[i]);
+          });
+        } else {
+          tbb::parallel_for(std::size_t{0}, last - first, [&](std::size_t i) {
+            drawn[i] = rasterise_depth(mesh, scene.views[first + i].camera, buffers[i]);
+          });
+        }
         for (std::size_t d : drawn) triangles_drawn += d;
         ctx.progress((double(first) + double(last - first) * double(t + 1) / scene.tiles.size()) / num_views,
                      "tile " + scene.tiles[t].id);
@@ -115,33 +125,36 @@ class DepthRenderNode : public graph::Node {
 
   double resolution_;
   std::int64_t memory_mib_;
+  bool ray_cast_;
 };
 
 }  // namespace
 
 void register_depth_render(graph::Registry& registry) {
-  graph::NodeDescriptor d;
-  d.type = "DepthRender";
-  d.impl = "raster";
-  d.version = kVersion;
-  d.default_impl = true;
-  d.scope = graph::Scope::Global;
-  d.doc =
-      "Renders one global depth map per view from all tile meshes (one tile in memory at a time, "
-      "per-pixel minimum) by CPU rasterisation, stores them as float EXR (camera-z, +inf = no "
-      "surface) in global_dir/depth and reuses them while cameras, meshes and parameters are unchanged.";
-  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: views and tile meshes")};
-  d.outputs = {graph::PortSpec::of<DepthMaps>("depth", "one depth map per view, read through the image cache")};
-  d.params = {
-      graph::ParamSpec::real("resolution", 0.5, 0.05, 1.0,
-                             "depth-map size relative to the photo (0.5: a depth pixel spans 2x2 photo pixels)"),
-      graph::ParamSpec::integer("memory_mib", 512, 16, 1 << 20,
-                                "memory for depth buffers held at once; more cameras per tile pass")
-          .not_affecting_result(),
-  };
-  d.concurrency = 1;
-  d.create = [](const graph::Params& p) { return std::make_unique<DepthRenderNode>(p); };
-  registry.add(std::move(d));
+  for (const bool ray_cast : {false, true}) {
+    graph::NodeDescriptor d;
+    d.type = "DepthRender";
+    d.impl = ray_cast ? "embree" : "raster";
+    d.version = kVersion;
+    d.default_impl = !ray_cast;
+    d.scope = graph::Scope::Global;
+    d.doc = std::string(ray_cast ? "Ray casts (Embree, one RayCaster per tile)" : "Rasterises on the CPU") +
+            " one global depth map per view from all tile meshes (one tile in memory at a time, per-pixel "
+            "minimum), stores them as float EXR (camera-z, +inf = no surface) in global_dir/depth and reuses "
+            "them while cameras, meshes and parameters are unchanged.";
+    d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: views and tile meshes")};
+    d.outputs = {graph::PortSpec::of<DepthMaps>("depth", "one depth map per view, read through the image cache")};
+    d.params = {
+        graph::ParamSpec::real("resolution", 0.5, 0.05, 1.0,
+                               "depth-map size relative to the photo (0.5: a depth pixel spans 2x2 photo pixels)"),
+        graph::ParamSpec::integer("memory_mib", 512, 1, 1 << 20,
+                                  "memory for depth buffers held at once; more cameras per tile pass")
+            .not_affecting_result(),
+    };
+    d.concurrency = 1;
+    d.create = [ray_cast](const graph::Params& p) { return std::make_unique<DepthRenderNode>(p, ray_cast); };
+    registry.add(std::move(d));
+  }
 }
 
 }  // namespace utx::nodes

@@ -4,7 +4,7 @@
 
 namespace utx::nodes {
 
-// DepthRender/raster (default).
+// DepthRender: raster (default), embree.
 void register_depth_render(graph::Registry& registry);
 
 }  // namespace utx::nodes

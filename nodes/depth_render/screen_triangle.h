@@ -12,7 +12,8 @@
 namespace utx::nodes {
 
 struct ProjectedVertex {
-  Eigen::Vector2d q = Eigen::Vector2d::Zero();  // depth-map pixel coordinates (centres at +0.5)
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // photo pixel coordinates (COLMAP)
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();      // depth-map pixel coordinates (centres at +0.5)
   double z = 0;                                 // camera-z depth
   bool valid = false;                           // in front of the camera and projectable
 };
@@ -24,6 +25,7 @@ inline ProjectedVertex project_vertex(const scene::Camera& camera, const Eigen::
   out.z = camera.depth(world);
   Eigen::Vector2d pixel;
   if (out.z > 0 && camera.project(world, pixel)) {
+    out.pixel = pixel;
     out.q = pixel.cwiseProduct(scale);
     out.valid = true;
   }

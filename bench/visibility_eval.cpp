@@ -1,0 +1,202 @@
+// Visibility accuracy and speed on a synthetic scene, against exact ray casting on the full,
+// untiled truth mesh (truth/mesh.ply):
+//   visibility_eval SCENE_DIR [PRESET]
+// generates SCENE_DIR with `utexgen synth`'s generator when it holds no scene.json and PRESET is
+// given. Runs DepthRender and SceneIndex (from scratch), then per tile CoarseVisibility
+// depth_map + RayRefine (the default), tile_local and rays_only, and reports for each:
+//   error rate  = candidate pairs that are truly occluded / candidate pairs
+//   missed rate = truly visible pairs (passing the same geometric tests) that were rejected
+// plus times, pair throughputs, SceneIndex memory, and peak RSS after the depth maps.
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <string>
+
+#include <tbb/parallel_for.h>
+
+#include "graph/harness.h"
+#include "nodes/coarse_visibility/face_view_test.h"
+#include "nodes/coarse_visibility/register.h"
+#include "nodes/common/candidates.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/depth_render/depth_maps.h"
+#include "nodes/depth_render/register.h"
+#include "nodes/ray_refine/register.h"
+#include "nodes/scene_index/register.h"
+#include "nodes/scene_index/scene_index_packet.h"
+#include "scene/raycaster.h"
+#include "scene/scene.h"
+#include "synth/generate.h"
+#include "synth/preset.h"
+
+namespace {
+
+using namespace utx;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// Tile vertices are jittered copies of the truth surface (a few cm): truth hits this close to the
+// face are the face's own surface, not an occluder.
+constexpr float kTruthSkip = 0.5f;
+constexpr double kCosLimit = 0.25881904510252074;  // cos 75°, the CoarseVisibility default
+
+struct Tally {
+  double pairs = 0, occluded_pairs = 0, visible_truth = 0, missed = 0, seconds = 0;
+  void add(const Tally& o) {
+    pairs += o.pairs, occluded_pairs += o.occluded_pairs, visible_truth += o.visible_truth, missed += o.missed,
+        seconds += o.seconds;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s SCENE_DIR [PRESET]\n", argv[0]);
+    return 2;
+  }
+  const std::filesystem::path dir = argv[1];
+  if (!std::filesystem::exists(dir / "scene.json")) {
+    if (argc < 3) {
+      std::fprintf(stderr, "%s: no scene.json; give a preset to generate one\n", dir.c_str());
+      return 2;
+    }
+    const auto preset = synth::preset_by_name(argv[2]);
+    if (!preset) {
+      std::fprintf(stderr, "unknown preset %s\n", argv[2]);
+      return 2;
+    }
+    const auto t = Clock::now();
+    synth::generate_scene(*preset, 1, {}, dir);
+    std::printf("generated %s in %.1f s\n", argv[2], since(t));
+  }
+
+  graph::Registry registry;
+  nodes::register_depth_render(registry);
+  nodes::register_scene_index(registry);
+  nodes::register_coarse_visibility(registry);
+  nodes::register_ray_refine(registry);
+
+  auto scene = std::make_shared<const scene::Scene>(scene::load_scene(dir));
+  const std::filesystem::path global = dir / "visibility_eval_global";
+  std::filesystem::remove_all(global);
+  const nodes::SceneContext ctx{scene, std::make_shared<scene::ImageStore>(), global};
+  std::size_t total_faces = 0;
+
+  auto t = Clock::now();
+  graph::NodeHarness depth(registry, "DepthRender");
+  depth.input("scene", ctx).run();
+  const double depth_s = since(t);
+  const double depth_rss = peak_rss_mib();
+  const nodes::DepthMaps& maps = depth.output<nodes::DepthMaps>("depth");
+
+  t = Clock::now();
+  graph::NodeHarness index_node(registry, "SceneIndex");
+  index_node.input("scene", ctx).run();
+  const double index_s = since(t);
+  const nodes::SceneIndexPacket& index = index_node.output<nodes::SceneIndexPacket>("index");
+
+  scene::RayCaster truth;
+  truth.add_mesh(scene::load_mesh(dir / "truth" / "mesh.ply"));
+  truth.commit();
+
+  std::map<std::string, Tally> totals;
+  double refine_s = 0, undecided = 0;
+  for (const scene::Tile& tile_desc : scene->tiles) {
+    nodes::TileInput tile;
+    tile.id = tile_desc.id;
+    tile.tile = &tile_desc;
+    tile.mesh = std::make_shared<const scene::TriangleMesh>(scene::load_mesh(tile_desc.mesh_path));
+    for (std::size_t v : scene->tile_views(tile_desc)) tile.views.push_back(static_cast<std::uint32_t>(v));
+    const scene::TriangleMesh& mesh = *tile.mesh;
+    total_faces += mesh.num_faces();
+
+    // Truth for every pair passing the geometric tests: visible[f] = sorted views.
+    const nodes::TileFaceFrames frames(mesh);
+    std::vector<std::vector<std::uint32_t>> truly_visible(mesh.num_faces());
+    std::vector<std::vector<std::uint32_t>> per_view_visible(tile.views.size());
+    tbb::parallel_for(std::size_t{0}, tile.views.size(), [&](std::size_t i) {
+      const std::uint32_t view = tile.views[i];
+      const scene::Camera& cam = scene->views[view].camera;
+      const auto projected = nodes::project_vertices(mesh, cam, Eigen::Vector2d::Ones());
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+        const auto cand = nodes::test_face_geometry(f, mesh, frames, projected, cam, view, kCosLimit);
+        if (!cand) continue;
+        const Eigen::Vector3d to_cam = cam.center() - frames.centroids[f];
+        const float len = static_cast<float>(to_cam.norm());
+        if (!truth.occluded(frames.centroids[f].cast<float>(), (to_cam / len).cast<float>(), kTruthSkip, len))
+          per_view_visible[i].push_back(static_cast<std::uint32_t>(f));
+      }
+    });
+    std::vector<std::uint32_t> sorted_views = tile.views;
+    for (std::size_t i = 0; i < tile.views.size(); ++i)
+      for (std::uint32_t f : per_view_visible[i]) truly_visible[f].push_back(tile.views[i]);
+    for (auto& v : truly_visible) std::sort(v.begin(), v.end());
+
+    auto score = [&](const std::string& name, const nodes::Candidates& c, double seconds) {
+      Tally tally;
+      tally.seconds = seconds;
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+        const auto& truth_views = truly_visible[f];
+        tally.visible_truth += truth_views.size();
+        std::size_t found = 0;
+        for (const nodes::Candidate& e : c.of_face(f)) {
+          ++tally.pairs;
+          if (std::binary_search(truth_views.begin(), truth_views.end(), e.view)) ++found;
+          else ++tally.occluded_pairs;
+        }
+        tally.missed += truth_views.size() - found;
+      }
+      totals[name].add(tally);
+    };
+
+    t = Clock::now();
+    graph::NodeHarness coarse(registry, "CoarseVisibility", "depth_map");
+    coarse.input("scene", ctx).input("tile", tile).input("depth", maps).tile(tile.id).run();
+    const double coarse_s = since(t);
+    t = Clock::now();
+    graph::NodeHarness refine(registry, "RayRefine");
+    refine.input("scene", ctx).input("tile", tile).input("candidates", coarse.output_packet("candidates"))
+        .input("index", index).tile(tile.id).run();
+    const double rs = since(t);
+    refine_s += rs;
+    undecided += refine.stats().at("undecided_pairs");
+    score("default (depth_map + ray_refine)", refine.output<nodes::Candidates>("candidates"), coarse_s + rs);
+
+    t = Clock::now();
+    graph::NodeHarness local(registry, "CoarseVisibility", "tile_local");
+    local.input("scene", ctx).input("tile", tile).tile(tile.id).run();
+    score("tile_local", local.output<nodes::Candidates>("candidates"), since(t));
+
+    t = Clock::now();
+    graph::NodeHarness rays(registry, "CoarseVisibility", "rays_only");
+    rays.input("scene", ctx).input("tile", tile).input("index", index).tile(tile.id).run();
+    score("rays_only", rays.output<nodes::Candidates>("candidates"), since(t));
+  }
+
+  std::printf("scene %s: %zu views, %zu tiles, %zu tile faces\n", dir.c_str(), scene->views.size(),
+              scene->tiles.size(), total_faces);
+  std::printf("DepthRender: %.2f s at resolution %.2f, depth range %.2f..%.2f, peak RSS after it %.0f MiB\n", depth_s,
+              maps.resolution, maps.min_depth, maps.max_depth, depth_rss);
+  std::printf("SceneIndex: %.2f s, voxel %.4f, %zu active voxels, %.1f MiB\n", index_s, index.index->voxel_size(),
+              index.index->active_voxels(), index.index->memory_bytes() / 1048576.0);
+  std::printf("RayRefine: %.0f undecided pairs in %.2f s\n", undecided, refine_s);
+  std::printf("%-34s %12s %10s %10s %9s %12s\n", "impl", "pairs", "error%", "missed%", "seconds", "pairs/s");
+  for (const auto& [name, tl] : totals)
+    std::printf("%-34s %12.0f %10.4f %10.4f %9.2f %12.0f\n", name.c_str(), tl.pairs,
+                100.0 * tl.occluded_pairs / std::max(1.0, tl.pairs), 100.0 * tl.missed / std::max(1.0, tl.visible_truth),
+                tl.seconds, tl.pairs / std::max(1e-9, tl.seconds));
+  std::printf("peak RSS %.0f MiB\n", peak_rss_mib());
+  return 0;
+}
