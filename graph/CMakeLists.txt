@@ -10,6 +10,7 @@ add_library(utexgen_graph SHARED
   harness.cpp
   json_location.cpp
   node.cpp
+  node_docs.cpp
   param.cpp
   pipeline.cpp
   pipeline_load.cpp

@@ -1,14 +1,15 @@
 # Framework tests, with their own test node types (test_nodes.cpp), plus plugin fixtures.
-set(UTEXGEN_GRAPH_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
-function(utexgen_graph_fixture name)
+set(UTEXGEN_GRAPH_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)          # broken plugins
+set(UTEXGEN_GRAPH_FIXTURE_NODES_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixture_nodes) # the test nodes
+function(utexgen_graph_fixture name dir)
   add_library(${name} MODULE ${ARGN})
   target_link_libraries(${name} PRIVATE utexgen_graph)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${UTEXGEN_GRAPH_FIXTURE_DIR})
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${dir})
 endfunction()
-utexgen_graph_fixture(wrong_abi_plugin fixtures/wrong_abi_plugin.cpp)
-utexgen_graph_fixture(no_entry_plugin fixtures/no_entry_plugin.cpp)
-utexgen_graph_fixture(test_nodes_plugin fixtures/test_nodes_plugin.cpp test_nodes.cpp)
+utexgen_graph_fixture(wrong_abi_plugin ${UTEXGEN_GRAPH_FIXTURE_DIR} fixtures/wrong_abi_plugin.cpp)
+utexgen_graph_fixture(no_entry_plugin ${UTEXGEN_GRAPH_FIXTURE_DIR} fixtures/no_entry_plugin.cpp)
+utexgen_graph_fixture(test_nodes_plugin ${UTEXGEN_GRAPH_FIXTURE_NODES_DIR} fixtures/test_nodes_plugin.cpp test_nodes.cpp)
 
 utexgen_add_test(utexgen_graph_tests
   SOURCES framework_test.cpp pipeline_validation_test.cpp executor_test.cpp plugin_test.cpp test_nodes.cpp
@@ -16,10 +17,11 @@ utexgen_add_test(utexgen_graph_tests
 target_compile_definitions(utexgen_graph_tests PRIVATE
   UTEXGEN_GRAPH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   UTEXGEN_GRAPH_FIXTURE_DIR="${UTEXGEN_GRAPH_FIXTURE_DIR}"
+  UTEXGEN_GRAPH_FIXTURE_NODES_DIR="${UTEXGEN_GRAPH_FIXTURE_NODES_DIR}"
   UTEXGEN_PLUGIN_DIR="${UTEXGEN_PLUGIN_OUTPUT_DIR}")
 add_dependencies(utexgen_graph_tests wrong_abi_plugin no_entry_plugin test_nodes_plugin nearest_view)
 
 # The CLI on a file with five mistakes: all five reported with locations, exit status 2.
 add_test(NAME utexgen_cli_validate_five_mistakes
-  COMMAND ${CMAKE_COMMAND} -DUTEXGEN=$<TARGET_FILE:utexgen> -DPLUGIN_DIR=${UTEXGEN_GRAPH_FIXTURE_DIR}
+  COMMAND ${CMAKE_COMMAND} -DUTEXGEN=$<TARGET_FILE:utexgen> -DPLUGIN_DIR=${UTEXGEN_GRAPH_FIXTURE_NODES_DIR}
           -DPIPELINE=${CMAKE_CURRENT_SOURCE_DIR}/data/five_mistakes.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_validate_test.cmake)

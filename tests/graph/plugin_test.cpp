@@ -74,8 +74,12 @@ TEST(PluginLoader, DirectoryLoadReportsEachBadFileAndLoadsTheGoodOnes) {
   Diagnostics d;
   loader.load_directory(kFixtures, registry, d);
   EXPECT_EQ(d.size(), 2u) << d.format("dir");  // no_entry and wrong_abi
-  EXPECT_NE(registry.find("Read"), nullptr);   // from test_nodes_plugin.so
-  loader.load(kFixtures / "test_nodes_plugin.so", registry);  // again: a no-op, not a duplicate
+  EXPECT_TRUE(registry.all().empty());
+  const std::filesystem::path good = UTEXGEN_GRAPH_FIXTURE_NODES_DIR;
+  loader.load_directory(good, registry, d);
+  EXPECT_EQ(d.size(), 2u);
+  EXPECT_NE(registry.find("Read"), nullptr);  // from test_nodes_plugin.so
+  loader.load(good / "test_nodes_plugin.so", registry);  // again: a no-op, not a duplicate
   EXPECT_EQ(loader.loaded().size(), 1u);
 }
 
