@@ -8,6 +8,7 @@ add_executable(utexgen
   # --- command sources (one line each) ---
   cmd_run.cpp node_registry.cpp run_report_writer.cpp tile_inputs_key.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_pipeline.cpp
   cmd_report.cpp
+  cmd_graph.cpp
   # --- end command sources ---
 )
 target_include_directories(utexgen PRIVATE ${PROJECT_SOURCE_DIR})
