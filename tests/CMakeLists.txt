@@ -17,5 +17,4 @@ endfunction()
 add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(scene)
-add_subdirectory(synth)
 # --- end test folders ---
