@@ -116,35 +116,41 @@ TEST(PatchBuilder, RejectsLabelingOfAnotherMesh) {
 }
 
 TEST(GlobalReference, BoundaryTargetIsMeanOfCandidateWindowsAtColmapPixelCentres) {
-  testing::TempDir dir("utx_colour");
-  // View 0 is a ramp in pixel coordinates, view 1 a constant: the target is their mean.
+  // View 0 is a ramp in pixel coordinates, view 1 a constant: the target is their mean. The second
+  // camera position puts every projection a quarter pixel left of a pixel centre, so the window
+  // must be centred on the pixel that contains the projection.
   const Eigen::Vector3f constant(0.6f, 0.1f, 0.3f);
   auto ramp = [](double x, double y) { return Eigen::Vector3f(x / 257.0, y / 257.0, 0.25f); };
   auto flat = [constant](double, double) { return constant; };
-  auto scene = testing::make_scene(dir.path(), {camera_at(2, 2), camera_at(2, 2)}, {ramp, flat});
-  const SceneContext context = testing::scene_context(scene);
   const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
-  const TileInput tile = testing::tile_input("t", mesh, *scene);
   const Candidates candidates = all_see(mesh, {0, 1});
-
-  for (int window : {1, 5}) {
-    auto registry = colour_registry();
-    graph::NodeHarness harness(registry, "VertexAdjust");
-    harness.param("window", window);
-    const TexturePatches& patches = run_adjust(harness, context, tile, candidates, uniform_labeling(mesh, 1));
-    ASSERT_EQ(patches.patches.size(), 1u);
-    EXPECT_FALSE(patches.adjustments_complete);
-    const TexturePatch& patch = patches.patches[0];
-    for (std::size_t i = 0; i < patch.vertices.size(); ++i) {
-      const Eigen::Vector3f& p = mesh.vertices[patch.vertices[i]];
-      if (!patch.boundary[i]) {
-        expect_near(patch.adjustment[i], Eigen::Vector3f::Zero(), 0);  // left to MVCInterpolate
-        continue;
+  for (const Eigen::Vector2d centre : {Eigen::Vector2d(2, 2), Eigen::Vector2d(2.05, 1.95)}) {
+    testing::TempDir dir("utx_colour");
+    const scene::Camera camera = camera_at(centre.x(), centre.y());
+    auto scene = testing::make_scene(dir.path(), {camera, camera}, {ramp, flat});
+    const SceneContext context = testing::scene_context(scene);
+    const TileInput tile = testing::tile_input("t", mesh, *scene);
+    for (int window : {1, 5}) {
+      auto registry = colour_registry();
+      graph::NodeHarness harness(registry, "VertexAdjust");
+      harness.param("window", window);
+      const TexturePatches& patches = run_adjust(harness, context, tile, candidates, uniform_labeling(mesh, 1));
+      ASSERT_EQ(patches.patches.size(), 1u);
+      EXPECT_FALSE(patches.adjustments_complete);
+      const TexturePatch& patch = patches.patches[0];
+      for (std::size_t i = 0; i < patch.vertices.size(); ++i) {
+        const Eigen::Vector3f& p = mesh.vertices[patch.vertices[i]];
+        if (!patch.boundary[i]) {
+          expect_near(patch.adjustment[i], Eigen::Vector3f::Zero(), 0);  // left to MVCInterpolate
+          continue;
+        }
+        // (X, Y) projects to (5 (X - cx) + 128.5, -5 (Y - cy) + 128.5); the window's centre is the
+        // centre of the pixel containing it.
+        const double u = 5.0 * (p.x() - centre.x()) + 128.5, v = -5.0 * (p.y() - centre.y()) + 128.5;
+        const Eigen::Vector3f ramp_at_pixel(static_cast<float>((std::floor(u) + 0.5) / 257.0),
+                                            static_cast<float>((std::floor(v) + 0.5) / 257.0), 0.25f);
+        expect_near(patch.adjustment[i], 0.5f * (ramp_at_pixel - constant), 2e-6f);
       }
-      // The projection of (X, Y) is (5 (X - 2) + 128.5, -5 (Y - 2) + 128.5), a pixel centre.
-      const double u = 5.0 * (p.x() - 2.0) + 128.5, v = -5.0 * (p.y() - 2.0) + 128.5;
-      const Eigen::Vector3f ramp_at_vertex(u / 257.0, v / 257.0, 0.25f);
-      expect_near(patch.adjustment[i], 0.5f * (ramp_at_vertex - constant), 2e-6f);
     }
   }
 }
