@@ -9,4 +9,5 @@ endfunction()
 # --- benchmarks (one block each) ---
 utexgen_add_bench(utexgen_colour_bench SOURCES colour_bench.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
+utexgen_add_bench(utexgen_executor_bench SOURCES executor_bench.cpp LIBS utexgen_graph)
 # --- end benchmarks ---
