@@ -28,6 +28,7 @@ unset(BUILD_SHARED_LIBS CACHE)
 
 if(UTEXGEN_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
+  find_package(TinyGLTF CONFIG REQUIRED)  # tests read Bake's .glb back with it
   include(GoogleTest)
 endif()
 if(UTEXGEN_BUILD_BENCH)

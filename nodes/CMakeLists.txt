@@ -10,6 +10,7 @@ add_subdirectory(vertex_adjust)
 add_subdirectory(mvc_interpolate)
 add_subdirectory(photo_consistency)
 add_subdirectory(graph_cut_select)
+add_subdirectory(bake)
 # --- end node folders ---
 
 # All built-in implementations, registered by one explicit call (nodes/builtin.h).
@@ -21,5 +22,6 @@ target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
   utexgen_node_mvc_interpolate
   utexgen_node_photo_consistency
   utexgen_node_graph_cut_select
+  utexgen_node_bake
   # --- end node libraries ---
 )

@@ -5,6 +5,7 @@
 #include "nodes/vertex_adjust/register.h"
 #include "nodes/graph_cut_select/register.h"
 #include "nodes/photo_consistency/register.h"
+#include "nodes/bake/register.h"
 // --- end node registration headers ---
 
 namespace utx::nodes {
@@ -15,6 +16,7 @@ void register_builtin_nodes(graph::Registry& registry) {
   register_mvc_interpolate(registry);
   register_photo_consistency(registry);
   register_graph_cut_select(registry);
+  register_bake(registry);
   // --- end node registration calls ---
   (void)registry;
 }

@@ -1,0 +1,17 @@
+# Bake: charts, atlas packing, texel sampling, OBJ/MTL, PNG pages, binary glTF, per-face sidecar.
+add_library(utexgen_node_bake STATIC
+  atlas_packer.cpp
+  bake_tile.cpp
+  chart.cpp
+  chart_sampler.cpp
+  faces_sidecar.cpp
+  glb_writer.cpp
+  obj_writer.cpp
+  register.cpp
+  tile_layout.cpp
+  tile_staging.cpp
+)
+target_include_directories(utexgen_node_bake PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_node_bake
+  PUBLIC utexgen_node_types utexgen_graph
+  PRIVATE utexgen_scene TBB::tbb nlohmann_json::nlohmann_json)

@@ -1,0 +1,248 @@
+#include "nodes/bake/bake_tile.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include <tbb/parallel_for.h>
+
+#include "nodes/bake/atlas_packer.h"
+#include "nodes/bake/chart.h"
+#include "nodes/bake/chart_sampler.h"
+#include "nodes/bake/faces_sidecar.h"
+#include "nodes/bake/glb_writer.h"
+#include "nodes/bake/obj_writer.h"
+#include "nodes/bake/tile_layout.h"
+#include "nodes/bake/tile_staging.h"
+#include "scene/image_write.h"
+
+namespace utx::nodes::bake {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+[[noreturn]] void bad_input(const TileInput& tile, const std::string& what) {
+  throw std::invalid_argument("Bake: tile " + tile.id + ": " + what);
+}
+
+// Every inconsistency between the mesh, the labeling and the patches, reported with the item.
+void check_inputs(const SceneContext& scene, const TileInput& tile, const Labeling& labeling,
+                  const TexturePatches& patches) {
+  if (!scene.scene || !scene.images) bad_input(tile, "the scene context has no scene or no image store");
+  if (!tile.mesh) bad_input(tile, "the tile has no mesh");
+  if (tile.id.empty() || tile.id.find_first_of("/\\") != std::string::npos || tile.id == "." || tile.id == "..")
+    bad_input(tile, "the tile id cannot name files");
+  const std::size_t num_faces = tile.mesh->num_faces(), num_vertices = tile.mesh->num_vertices();
+  const std::size_t num_views = scene.scene->views.size();
+  if (labeling.face_view.size() != num_faces)
+    bad_input(tile, "the labeling has " + std::to_string(labeling.face_view.size()) + " faces, the mesh " +
+                        std::to_string(num_faces));
+  if (patches.face_patch.size() != num_faces)
+    bad_input(tile, "the texture patches list " + std::to_string(patches.face_patch.size()) + " faces, the mesh " +
+                        std::to_string(num_faces));
+  std::vector<std::uint8_t> seen(num_faces, 0);
+  for (std::size_t p = 0; p < patches.patches.size(); ++p) {
+    const TexturePatch& patch = patches.patches[p];
+    const std::string where = "texture patch " + std::to_string(p) + ": ";
+    if (patch.view < 0 || static_cast<std::size_t>(patch.view) >= num_views)
+      bad_input(tile, where + "view " + std::to_string(patch.view) + " is not one of the scene's " +
+                          std::to_string(num_views) + " views");
+    for (std::size_t k = 0; k < patch.vertices.size(); ++k) {
+      if (patch.vertices[k] >= num_vertices)
+        bad_input(tile, where + "vertex " + std::to_string(patch.vertices[k]) + " is beyond the mesh's " +
+                            std::to_string(num_vertices) + " vertices");
+      if (k > 0 && patch.vertices[k] <= patch.vertices[k - 1])
+        bad_input(tile, where + "the vertex list is not strictly ascending at position " + std::to_string(k));
+    }
+    if (patch.adjustment.size() > patch.vertices.size())
+      bad_input(tile, where + "has " + std::to_string(patch.adjustment.size()) + " adjustments for " +
+                          std::to_string(patch.vertices.size()) + " vertices");
+    if (patches.adjustments_complete && patch.adjustment.size() != patch.vertices.size())
+      bad_input(tile, where + "adjustments are marked complete but " + std::to_string(patch.adjustment.size()) +
+                          " of " + std::to_string(patch.vertices.size()) + " vertices have one");
+    for (auto f : patch.faces) {
+      if (f >= num_faces)
+        bad_input(tile, where + "face " + std::to_string(f) + " is beyond the mesh's " + std::to_string(num_faces) +
+                            " faces");
+      if (seen[f]) bad_input(tile, where + "face " + std::to_string(f) + " is listed twice");
+      seen[f] = 1;
+      if (patches.face_patch[f] != p)
+        bad_input(tile, where + "face " + std::to_string(f) + " belongs to patch " +
+                            std::to_string(patches.face_patch[f]) + " according to face_patch");
+      if (labeling.face_view[f] != patch.view)
+        bad_input(tile, where + "face " + std::to_string(f) + " is labelled with view " +
+                            std::to_string(labeling.face_view[f]) + " but the patch's view is " +
+                            std::to_string(patch.view));
+    }
+  }
+  for (std::size_t f = 0; f < num_faces; ++f) {
+    if (seen[f]) continue;
+    if (patches.face_patch[f] != UINT32_MAX)
+      bad_input(tile, "face " + std::to_string(f) + " names patch " + std::to_string(patches.face_patch[f]) +
+                          ", which does not list it");
+    if (labeling.face_view[f] != kNoView)
+      bad_input(tile, "face " + std::to_string(f) + " is labelled with view " + std::to_string(labeling.face_view[f]) +
+                          " but is in no texture patch");
+  }
+}
+
+// Per chart vertex: the patch's adjustment; missing entries (incomplete input) count as zero.
+std::vector<Eigen::Vector3f> chart_adjustments(const Chart& chart, const TexturePatch& patch, bool complete) {
+  std::vector<Eigen::Vector3f> out(chart.vertices.size(), Eigen::Vector3f::Zero());
+  for (std::size_t k = 0; k < chart.vertices.size(); ++k) {
+    const auto local = static_cast<std::size_t>(patch.local_index(chart.vertices[k]));
+    if (local >= patch.adjustment.size()) continue;
+    if (!complete && local < patch.boundary.size() && !patch.boundary[local]) continue;
+    out[k] = patch.adjustment[local];
+  }
+  return out;
+}
+
+bool is_bake_output(const std::string& name, const std::string& id) {
+  if (name == id + ".obj" || name == id + ".mtl" || name == id + ".glb") return true;
+  const std::string page_prefix = id + "_page";
+  return name.size() > page_prefix.size() + 4 && name.compare(0, page_prefix.size(), page_prefix) == 0 &&
+         name.compare(name.size() - 4, 4, ".png") == 0;
+}
+
+}  // namespace
+
+void BakeOptions::check() const {
+  if (!(texel_density > 0) || texel_density > 64)
+    throw std::invalid_argument("Bake: texel_density must be in (0, 64], got " + std::to_string(texel_density));
+  if (padding < 0 || padding > 64) throw std::invalid_argument("Bake: padding must be in [0, 64], got " + std::to_string(padding));
+  if (max_page_size < 16 + 2 * padding)
+    throw std::invalid_argument("Bake: max_page_size " + std::to_string(max_page_size) + " is too small for padding " +
+                                std::to_string(padding));
+}
+
+BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labeling& labeling,
+                    const TexturePatches& patches, const BakeOptions& options, const BakeHooks& hooks) {
+  const auto start = Clock::now();
+  options.check();
+  check_inputs(scene, tile, labeling, patches);
+  const auto warn = [&](const std::string& m) {
+    if (hooks.warn) hooks.warn(m);
+  };
+  const auto progress = [&](double f, const std::string& m) {
+    if (hooks.progress) hooks.progress(f, m);
+  };
+  const auto check_cancelled = [&] {
+    if (hooks.check_cancelled) hooks.check_cancelled();
+  };
+  if (!patches.adjustments_complete)
+    warn("Bake: tile " + tile.id + ": colour adjustments are incomplete; inner vertices get no adjustment");
+
+  const scene::TriangleMesh& mesh = *tile.mesh;
+  const auto& views = scene.scene->views;
+  BakedTile result;
+  result.faces = mesh.num_faces();
+
+  // Charts, one patch per task; gathered in patch order so the result does not depend on threads.
+  ChartOptions chart_options{options.texel_density, options.padding, options.max_page_size};
+  std::vector<PatchCharts> per_patch(patches.patches.size());
+  tbb::parallel_for(std::size_t{0}, patches.patches.size(), [&](std::size_t p) {
+    const TexturePatch& patch = patches.patches[p];
+    per_patch[p] = make_patch_charts(mesh, views[static_cast<std::size_t>(patch.view)], patch,
+                                     static_cast<std::uint32_t>(p), chart_options);
+  });
+  TileLayout layout;
+  layout.tile_id = tile.id;
+  layout.mesh = &mesh;
+  std::size_t unprojectable = 0;
+  for (auto& pc : per_patch) {
+    unprojectable += pc.unprojectable_faces.size();
+    result.split_faces += pc.split_faces;
+    for (auto& chart : pc.charts) {
+      result.scaled_charts += chart.scaled_to_fit ? 1 : 0;
+      layout.charts.push_back(std::move(chart));
+    }
+  }
+  per_patch.clear();
+  if (unprojectable > 0)
+    warn("Bake: tile " + tile.id + ": " + std::to_string(unprojectable) +
+         " faces lie behind their photo's camera and are left untextured");
+  result.chart_seconds = seconds_since(start);
+  progress(0.15, "charts");
+  check_cancelled();
+
+  const auto pack_start = Clock::now();
+  std::vector<RectSize> rects;
+  rects.reserve(layout.charts.size());
+  for (const Chart& chart : layout.charts) rects.push_back({chart.width, chart.height});
+  const PackedAtlas atlas = pack_rectangles(rects, options.max_page_size);
+  for (std::size_t c = 0; c < layout.charts.size(); ++c) {
+    layout.charts[c].page = atlas.placements[c].page;
+    layout.charts[c].x = atlas.placements[c].x;
+    layout.charts[c].y = atlas.placements[c].y;
+  }
+  layout.pages = atlas.pages;
+  index_faces(layout);
+  result.pack_seconds = seconds_since(pack_start);
+  result.charts = layout.charts.size();
+  result.pages = layout.pages.size();
+  result.page_texels = atlas.page_texels;
+  result.atlas_fill = atlas.fill();
+  for (const Chart& chart : layout.charts) result.textured_faces += chart.faces.size();
+  result.untextured_faces = result.faces - result.textured_faces;
+  progress(0.2, "packed");
+
+  TileStaging staging(tile.output_dir);
+  std::vector<std::vector<std::uint32_t>> page_charts(layout.pages.size());
+  for (std::uint32_t c = 0; c < layout.charts.size(); ++c)
+    page_charts[static_cast<std::size_t>(layout.charts[c].page)].push_back(c);
+  std::vector<std::size_t> covered(layout.charts.size(), 0);
+  std::vector<std::string> files;
+  for (std::size_t p = 0; p < layout.pages.size(); ++p) {
+    check_cancelled();
+    const auto sample_start = Clock::now();
+    PageImage page;
+    page.width = layout.pages[p].width;
+    page.height = layout.pages[p].height;
+    page.rgb.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0.0f);
+    tbb::parallel_for(std::size_t{0}, page_charts[p].size(), [&](std::size_t k) {
+      const std::uint32_t c = page_charts[p][k];
+      const Chart& chart = layout.charts[c];
+      const scene::View& view = views[static_cast<std::size_t>(chart.view)];
+      const scene::ImageRegion photo = scene.images->read_rgb(
+          view.image_path, chart_photo_rect(chart, view.camera.width(), view.camera.height()));
+      covered[c] = bake_chart(chart, photo, chart_adjustments(chart, patches.patches[chart.patch], patches.adjustments_complete),
+                              options.padding, page);
+    });
+    result.sample_seconds += seconds_since(sample_start);
+    const auto write_start = Clock::now();
+    files.push_back(layout.page_file(static_cast<int>(p)));
+    scene::write_image(staging.dir() / files.back(), page.width, page.height, 3, page.rgb, scene::Encoding::Srgb8);
+    result.write_seconds += seconds_since(write_start);
+    progress(0.2 + 0.7 * static_cast<double>(p + 1) / layout.pages.size(), "page " + std::to_string(p));
+  }
+  std::size_t covered_texels = 0;
+  for (auto n : covered) covered_texels += n;
+  result.covered_fill = atlas.page_texels ? static_cast<double>(covered_texels) / atlas.page_texels : 0.0;
+
+  const auto write_start = Clock::now();
+  write_obj(layout, staging.dir());
+  files.push_back(tile.id + ".obj");
+  files.push_back(tile.id + ".mtl");
+  if (options.write_glb) {
+    files.push_back(tile.id + ".glb");
+    write_glb(layout, staging.dir(), staging.dir() / files.back());
+  }
+  const std::string marker = tile.id + ".faces.json";
+  write_faces_sidecar(layout, views, result, staging.dir() / marker);
+  staging.commit(files, marker, &is_bake_output, tile.id);
+  result.write_seconds += seconds_since(write_start);
+
+  const std::filesystem::path dir = tile.output_dir;
+  result.obj_path = dir / (tile.id + ".obj");
+  result.mtl_path = dir / (tile.id + ".mtl");
+  if (options.write_glb) result.glb_path = dir / (tile.id + ".glb");
+  result.faces_json_path = dir / marker;
+  for (std::size_t p = 0; p < layout.pages.size(); ++p) result.page_paths.push_back(dir / layout.page_file(static_cast<int>(p)));
+  result.total_seconds = seconds_since(start);
+  progress(1.0, "written");
+  return result;
+}
+
+}  // namespace utx::nodes::bake

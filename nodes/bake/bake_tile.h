@@ -1,0 +1,34 @@
+#pragma once
+// Bake as a plain function (the node is a thin wrapper around it): charts from the texture
+// patches, atlas packing, texel sampling, and the tile's files written atomically.
+
+#include <functional>
+#include <string>
+
+#include "nodes/bake/baked_tile.h"
+#include "nodes/common/labeling.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/common/texture_patches.h"
+
+namespace utx::nodes::bake {
+
+struct BakeOptions {
+  double texel_density = 1.0;  // chart texels per photo pixel
+  int padding = 2;             // texels of dilation around each chart
+  int max_page_size = 8192;
+  bool write_glb = true;
+  // Throws std::invalid_argument explaining the first bad value.
+  void check() const;
+};
+
+struct BakeHooks {
+  std::function<void(const std::string&)> warn;
+  std::function<void(double fraction, const std::string& message)> progress;
+  std::function<void()> check_cancelled;
+};
+
+// Throws std::invalid_argument naming the item when the inputs disagree with each other or the mesh.
+BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labeling& labeling,
+                    const TexturePatches& patches, const BakeOptions& options, const BakeHooks& hooks = {});
+
+}  // namespace utx::nodes::bake

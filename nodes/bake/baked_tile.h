@@ -1,0 +1,39 @@
+#pragma once
+// Bake's result: what was written for one tile, and how well the atlas was used.
+
+#include <cstddef>
+#include <filesystem>
+#include <vector>
+
+#include "graph/packet.h"
+
+namespace utx::nodes {
+
+struct BakedTile {
+  std::filesystem::path obj_path;
+  std::filesystem::path mtl_path;
+  std::filesystem::path glb_path;         // empty when glTF output was switched off
+  std::filesystem::path faces_json_path;  // the per-face sidecar, written last (commit marker)
+  std::vector<std::filesystem::path> page_paths;
+
+  std::size_t faces = 0;
+  std::size_t textured_faces = 0;
+  std::size_t untextured_faces = 0;  // kNoView, or not projectable into their patch's photo
+  std::size_t charts = 0;
+  std::size_t split_faces = 0;  // faces moved out of their patch's chart because they overlapped in projection
+  std::size_t scaled_charts = 0;  // charts shrunk to fit a page
+  std::size_t pages = 0;
+  std::size_t page_texels = 0;   // sum over pages of width * height
+  double atlas_fill = 0;         // chart rectangles (padding included) / page texels
+  double covered_fill = 0;       // texels that lie inside a face / page texels
+
+  double chart_seconds = 0;
+  double pack_seconds = 0;
+  double sample_seconds = 0;  // texel sampling and dilation
+  double write_seconds = 0;   // PNG encoding, OBJ, glTF, sidecar, commit
+  double total_seconds = 0;
+};
+
+}  // namespace utx::nodes
+
+UTX_PORT_TYPE(utx::nodes::BakedTile, "BakedTile");

@@ -1,0 +1,220 @@
+#include "nodes/bake/chart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "nodes/bake/raster.h"
+
+namespace utx::nodes::bake {
+namespace {
+
+// Overlap detection rasterises the patch once; a patch that covers a whole large photo at a high
+// texel density is checked on a coarser grid instead (faces that do not overlap never conflict at
+// any scale, so coarsening can only miss overlaps smaller than a coarse texel).
+constexpr double kMaxOverlapGridTexels = 32.0 * 1024 * 1024;
+
+struct ProjectedPatch {
+  const scene::TriangleMesh* mesh = nullptr;
+  const TexturePatch* patch = nullptr;
+  std::vector<Eigen::Vector2d> texel;  // per patch vertex: photo pixel * texel density
+  std::vector<std::uint8_t> valid;
+
+  std::uint32_t local(std::uint32_t tile_vertex) const {
+    return static_cast<std::uint32_t>(patch->local_index(tile_vertex));
+  }
+  const Eigen::Vector2d& at(std::uint32_t tile_vertex) const { return texel[local(tile_vertex)]; }
+};
+
+bool share_vertex(const scene::Face& a, const scene::Face& b) {
+  for (auto va : a)
+    for (auto vb : b)
+      if (va == vb) return true;
+  return false;
+}
+
+double signed_area2(const ProjectedPatch& pp, const scene::Face& f) {
+  return orient(pp.at(f[0]), pp.at(f[1]), pp.at(f[2]));
+}
+
+// Splits `faces` into those that can share one chart (consistent orientation, no texel claimed
+// twice by faces that are not neighbours) and the rest.
+void select_overlap_free(const ProjectedPatch& pp, const std::vector<std::uint32_t>& faces,
+                         std::vector<std::uint32_t>& accepted, std::vector<std::uint32_t>& rest) {
+  const auto& mesh_faces = pp.mesh->faces;
+  double total_area = 0;
+  for (auto f : faces) total_area += signed_area2(pp, mesh_faces[f]);
+  const double orientation = total_area >= 0 ? 1.0 : -1.0;
+
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
+  std::vector<std::uint32_t> oriented;
+  for (auto f : faces) {
+    if (signed_area2(pp, mesh_faces[f]) * orientation < 0) {
+      rest.push_back(f);
+      continue;
+    }
+    oriented.push_back(f);
+    for (auto v : mesh_faces[f]) {
+      lo = lo.cwiseMin(pp.at(v));
+      hi = hi.cwiseMax(pp.at(v));
+    }
+  }
+  if (oriented.empty()) return;
+  const Eigen::Vector2d extent = (hi - lo).cwiseMax(1.0);
+  const double grid_scale = std::min(1.0, std::sqrt(kMaxOverlapGridTexels / (extent.x() * extent.y())));
+  const Eigen::Vector2d grid_origin(std::floor(lo.x() * grid_scale), std::floor(lo.y() * grid_scale));
+  const int width = static_cast<int>(std::ceil(hi.x() * grid_scale) - grid_origin.x()) + 1;
+  const int height = static_cast<int>(std::ceil(hi.y() * grid_scale) - grid_origin.y()) + 1;
+  std::vector<std::int32_t> owner(static_cast<std::size_t>(width) * height, -1);
+  const auto grid_point = [&](std::uint32_t v) -> Eigen::Vector2d { return pp.at(v) * grid_scale - grid_origin; };
+
+  std::vector<std::size_t> claimed;
+  for (auto f : oriented) {
+    const scene::Face& face = mesh_faces[f];
+    claimed.clear();
+    bool conflict = false;
+    rasterize_triangle(grid_point(face[0]), grid_point(face[1]), grid_point(face[2]), width, height,
+                       [&](int i, int j, double, double, double) {
+                         const std::size_t cell = static_cast<std::size_t>(j) * width + i;
+                         const std::int32_t other = owner[cell];
+                         if (other >= 0 && !share_vertex(face, mesh_faces[static_cast<std::uint32_t>(other)]))
+                           conflict = true;
+                         claimed.push_back(cell);
+                       });
+    if (conflict) {
+      rest.push_back(f);
+      continue;
+    }
+    for (auto cell : claimed) owner[cell] = static_cast<std::int32_t>(f);
+    accepted.push_back(f);
+  }
+}
+
+struct DisjointSets {
+  std::vector<std::uint32_t> parent;
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void join(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+// Connected pieces (through shared vertices) of an overlap-free face set, each in ascending face order.
+std::vector<std::vector<std::uint32_t>> connected_pieces(const ProjectedPatch& pp, std::vector<std::uint32_t> faces) {
+  std::sort(faces.begin(), faces.end());
+  DisjointSets sets(pp.patch->vertices.size());
+  for (auto f : faces) {
+    const auto& face = pp.mesh->faces[f];
+    sets.join(pp.local(face[0]), pp.local(face[1]));
+    sets.join(pp.local(face[0]), pp.local(face[2]));
+  }
+  std::vector<std::vector<std::uint32_t>> pieces;
+  std::vector<std::int64_t> piece_of_root(pp.patch->vertices.size(), -1);
+  for (auto f : faces) {
+    const std::uint32_t root = sets.find(pp.local(pp.mesh->faces[f][0]));
+    if (piece_of_root[root] < 0) {
+      piece_of_root[root] = static_cast<std::int64_t>(pieces.size());
+      pieces.emplace_back();
+    }
+    pieces[static_cast<std::size_t>(piece_of_root[root])].push_back(f);
+  }
+  return pieces;
+}
+
+Chart lay_out(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, std::uint32_t patch_index,
+              const ChartOptions& options) {
+  Chart chart;
+  chart.view = pp.patch->view;
+  chart.patch = patch_index;
+  chart.faces = std::move(faces);
+  for (auto f : chart.faces)
+    for (auto v : pp.mesh->faces[f]) chart.vertices.push_back(v);
+  std::sort(chart.vertices.begin(), chart.vertices.end());
+  chart.vertices.erase(std::unique(chart.vertices.begin(), chart.vertices.end()), chart.vertices.end());
+  const auto chart_local = [&](std::uint32_t v) {
+    return static_cast<std::uint32_t>(std::lower_bound(chart.vertices.begin(), chart.vertices.end(), v) -
+                                      chart.vertices.begin());
+  };
+  chart.corners.reserve(chart.faces.size());
+  for (auto f : chart.faces) {
+    const auto& face = pp.mesh->faces[f];
+    chart.corners.push_back({chart_local(face[0]), chart_local(face[1]), chart_local(face[2])});
+  }
+
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
+  for (auto v : chart.vertices) {
+    lo = lo.cwiseMin(pp.at(v));
+    hi = hi.cwiseMax(pp.at(v));
+  }
+  // Cap the chart at the page size by scaling; 2 texels of slack absorb the rounding of the bounds.
+  const double limit = options.max_size - 2.0 * options.padding - 2.0;
+  const double extent = (hi - lo).maxCoeff();
+  double fit = 1;
+  if (extent > limit) {
+    fit = limit / extent;
+    chart.scaled_to_fit = true;
+  }
+  lo *= fit;
+  hi *= fit;
+  chart.scale = options.texel_density * fit;
+  chart.origin = Eigen::Vector2d(std::floor(lo.x()) - options.padding, std::floor(lo.y()) - options.padding);
+  chart.width = static_cast<int>(std::ceil(hi.x()) - std::floor(lo.x())) + 2 * options.padding;
+  chart.height = static_cast<int>(std::ceil(hi.y()) - std::floor(lo.y())) + 2 * options.padding;
+  chart.width = std::max(chart.width, 1 + 2 * options.padding);
+  chart.height = std::max(chart.height, 1 + 2 * options.padding);
+  chart.texel_uv.reserve(chart.vertices.size());
+  for (auto v : chart.vertices) chart.texel_uv.push_back(pp.at(v) * fit - chart.origin);
+  return chart;
+}
+
+}  // namespace
+
+PatchCharts make_patch_charts(const scene::TriangleMesh& mesh, const scene::View& view, const TexturePatch& patch,
+                              std::uint32_t patch_index, const ChartOptions& options) {
+  ProjectedPatch pp;
+  pp.mesh = &mesh;
+  pp.patch = &patch;
+  pp.texel.resize(patch.vertices.size());
+  pp.valid.resize(patch.vertices.size(), 0);
+  for (std::size_t k = 0; k < patch.vertices.size(); ++k) {
+    Eigen::Vector2d pixel;
+    if (view.camera.project(mesh.vertices[patch.vertices[k]].cast<double>(), pixel) && pixel.allFinite()) {
+      pp.texel[k] = pixel * options.texel_density;
+      pp.valid[k] = 1;
+    }
+  }
+
+  PatchCharts result;
+  std::vector<std::uint32_t> remaining;
+  remaining.reserve(patch.faces.size());
+  for (auto f : patch.faces) {
+    bool projectable = true;
+    for (auto v : mesh.faces[f]) {
+      const std::int64_t k = patch.local_index(v);
+      if (k < 0)
+        throw std::invalid_argument("patch " + std::to_string(patch_index) + ": face " + std::to_string(f) +
+                                    " uses vertex " + std::to_string(v) + " missing from the patch's vertex list");
+      projectable = projectable && pp.valid[static_cast<std::size_t>(k)];
+    }
+    (projectable ? remaining : result.unprojectable_faces).push_back(f);
+  }
+
+  for (bool first_round = true; !remaining.empty(); first_round = false) {
+    std::vector<std::uint32_t> accepted, rest;
+    select_overlap_free(pp, remaining, accepted, rest);
+    if (first_round) result.split_faces = rest.size();
+    for (auto& piece : connected_pieces(pp, std::move(accepted)))
+      result.charts.push_back(lay_out(pp, std::move(piece), patch_index, options));
+    remaining = std::move(rest);
+  }
+  return result;
+}
+
+}  // namespace utx::nodes::bake

@@ -1,0 +1,30 @@
+#pragma once
+// Fills a chart's rectangle of an atlas page: every texel inside a face gets the photo's colour
+// (bilinear, linear RGB) plus the colour adjustment interpolated barycentrically from the face's
+// vertices; the texels around the faces are then dilated over `padding` texels so that texture
+// filtering never reaches another chart, and the rest of the rectangle gets the chart's mean.
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nodes/bake/chart.h"
+#include "scene/image_store.h"
+
+namespace utx::nodes::bake {
+
+struct PageImage {
+  int width = 0, height = 0;
+  std::vector<float> rgb;  // width * height * 3, row-major, top row first, linear RGB
+};
+
+// The photo rectangle a chart samples from (clamped to the image; never empty).
+scene::PixelRect chart_photo_rect(const Chart& chart, int image_width, int image_height);
+
+// Writes only inside the chart's rectangle at (chart.x, chart.y), so charts of one page can be
+// baked concurrently. `adjustment` holds one colour per chart vertex. Returns the texels covered by faces.
+std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, const std::vector<Eigen::Vector3f>& adjustment,
+                       int padding, PageImage& page);
+
+}  // namespace utx::nodes::bake

@@ -1,0 +1,59 @@
+#include "nodes/bake/faces_sidecar.h"
+
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace utx::nodes::bake {
+
+void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View>& views, const BakedTile& stats,
+                         const std::filesystem::path& path) {
+  // Only the views that texture something, in scene order.
+  std::map<std::int32_t, int> view_slot;
+  for (const Chart& chart : layout.charts) view_slot.emplace(chart.view, 0);
+  nlohmann::json names = nlohmann::json::array();
+  for (auto& [view, slot] : view_slot) {
+    slot = static_cast<int>(names.size());
+    names.push_back(views[static_cast<std::size_t>(view)].name);
+  }
+  std::vector<int> face_view;
+  std::vector<std::uint32_t> tile_face;
+  face_view.reserve(layout.mesh->num_faces());
+  tile_face.reserve(layout.mesh->num_faces());
+  for (const MaterialGroup& group : layout.groups)
+    for (auto f : group.faces) {
+      const std::uint32_t c = layout.face_chart[f];
+      face_view.push_back(c == kNoChart ? -1 : view_slot.at(layout.charts[c].view));
+      tile_face.push_back(f);
+    }
+  nlohmann::json pages = nlohmann::json::array();
+  for (const RectSize& page : layout.pages) pages.push_back({page.width, page.height});
+  const nlohmann::json doc = {
+      {"tile", layout.tile_id},
+      {"views", names},
+      {"face_view", face_view},
+      {"tile_face", tile_face},
+      {"stats",
+       {{"faces", stats.faces},
+        {"textured_faces", stats.textured_faces},
+        {"untextured_faces", stats.untextured_faces},
+        {"charts", stats.charts},
+        {"split_faces", stats.split_faces},
+        {"scaled_charts", stats.scaled_charts},
+        {"pages", stats.pages},
+        {"page_sizes", pages},
+        {"page_texels", stats.page_texels},
+        {"atlas_fill", stats.atlas_fill},
+        {"covered_fill", stats.covered_fill},
+        {"chart_seconds", stats.chart_seconds},
+        {"pack_seconds", stats.pack_seconds},
+        {"sample_seconds", stats.sample_seconds}}}};
+  std::ofstream out(path, std::ios::binary);
+  out << doc.dump() << '\n';
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
+}
+
+}  // namespace utx::nodes::bake

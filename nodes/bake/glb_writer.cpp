@@ -1,0 +1,200 @@
+#include "nodes/bake/glb_writer.h"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "scene/image_store.h"
+
+namespace utx::nodes::bake {
+namespace {
+
+constexpr int kFloat = 5126;
+constexpr int kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+constexpr int kLinear = 9729;
+constexpr int kLinearMipmapLinear = 9987;
+constexpr int kClampToEdge = 33071;
+
+class BinaryChunk {
+ public:
+  // Appends bytes as a new buffer view (4-byte aligned) and returns its index.
+  int add_view(const void* data, std::size_t size, int target, nlohmann::json& views) {
+    while (bytes_.size() % 4 != 0) bytes_.push_back(0);
+    nlohmann::json view = {{"buffer", 0}, {"byteOffset", bytes_.size()}, {"byteLength", size}};
+    if (target != 0) view["target"] = target;
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    bytes_.insert(bytes_.end(), p, p + size);
+    views.push_back(std::move(view));
+    return static_cast<int>(views.size()) - 1;
+  }
+  std::vector<std::uint8_t>& bytes() { return bytes_; }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+std::vector<Eigen::Vector3f> vertex_normals(const scene::TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3f> normals(mesh.num_vertices(), Eigen::Vector3f::Zero());
+  for (const auto& f : mesh.faces) {
+    // Unnormalised cross product: area-weighted.
+    const Eigen::Vector3f n = (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
+    for (auto v : f) normals[v] += n;
+  }
+  for (auto& n : normals) {
+    const float length = n.norm();
+    n = length > 0 && std::isfinite(length) ? Eigen::Vector3f(n / length) : Eigen::Vector3f(0, 0, 1);
+  }
+  return normals;
+}
+
+std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read the page to embed it");
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct PrimitiveArrays {
+  std::vector<Eigen::Vector3f> positions, normals;
+  std::vector<Eigen::Vector2f> texcoords;
+  std::vector<std::uint32_t> indices;
+};
+
+// Vertices of a glTF primitive are (chart, chart vertex) pairs on a page, or tile vertices for
+// the untextured material.
+PrimitiveArrays build_primitive(const TileLayout& layout, const MaterialGroup& group,
+                                const std::vector<Eigen::Vector3f>& normals) {
+  const scene::TriangleMesh& mesh = *layout.mesh;
+  PrimitiveArrays arrays;
+  arrays.indices.reserve(group.faces.size() * 3);
+  if (group.page < 0) {
+    std::vector<std::uint32_t> remap(mesh.num_vertices(), UINT32_MAX);
+    for (auto f : group.faces)
+      for (auto v : mesh.faces[f]) {
+        if (remap[v] == UINT32_MAX) {
+          remap[v] = static_cast<std::uint32_t>(arrays.positions.size());
+          arrays.positions.push_back(mesh.vertices[v]);
+          arrays.normals.push_back(normals[v]);
+        }
+        arrays.indices.push_back(remap[v]);
+      }
+    return arrays;
+  }
+  const RectSize& page = layout.pages[static_cast<std::size_t>(group.page)];
+  std::vector<std::uint32_t> first_vertex(layout.charts.size(), UINT32_MAX);
+  for (std::size_t c = 0; c < layout.charts.size(); ++c) {
+    const Chart& chart = layout.charts[c];
+    if (chart.page != group.page) continue;
+    first_vertex[c] = static_cast<std::uint32_t>(arrays.positions.size());
+    for (std::uint32_t k = 0; k < chart.vertices.size(); ++k) {
+      arrays.positions.push_back(mesh.vertices[chart.vertices[k]]);
+      arrays.normals.push_back(normals[chart.vertices[k]]);
+      const Eigen::Vector2d t = layout.page_texel(chart, k);
+      arrays.texcoords.emplace_back(static_cast<float>(t.x() / page.width), static_cast<float>(t.y() / page.height));
+    }
+  }
+  for (auto f : group.faces) {
+    const std::uint32_t c = layout.face_chart[f];
+    for (auto k : layout.charts[c].corners[layout.face_slot[f]]) arrays.indices.push_back(first_vertex[c] + k);
+  }
+  return arrays;
+}
+
+int add_accessor(nlohmann::json& accessors, int view, int component, std::size_t count, const char* type) {
+  accessors.push_back({{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}});
+  return static_cast<int>(accessors.size()) - 1;
+}
+
+}  // namespace
+
+void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, const std::filesystem::path& path) {
+  nlohmann::json gltf;
+  gltf["asset"] = {{"version", "2.0"}, {"generator", "utexgen bake"}};
+  gltf["scene"] = 0;
+  gltf["scenes"] = nlohmann::json::array({{{"nodes", {0}}}});
+  gltf["nodes"] = nlohmann::json::array({{{"mesh", 0}, {"name", layout.tile_id}}});
+  nlohmann::json views = nlohmann::json::array(), accessors = nlohmann::json::array();
+  nlohmann::json materials = nlohmann::json::array(), primitives = nlohmann::json::array();
+  nlohmann::json images = nlohmann::json::array(), textures = nlohmann::json::array();
+  BinaryChunk bin;
+
+  const std::vector<Eigen::Vector3f> normals = vertex_normals(*layout.mesh);
+  for (const MaterialGroup& group : layout.groups) {
+    const PrimitiveArrays a = build_primitive(layout, group, normals);
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
+    for (const auto& p : a.positions) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const int position = add_accessor(
+        accessors, bin.add_view(a.positions.data(), a.positions.size() * 12, kArrayBuffer, views), kFloat,
+        a.positions.size(), "VEC3");
+    accessors[position]["min"] = {lo.x(), lo.y(), lo.z()};
+    accessors[position]["max"] = {hi.x(), hi.y(), hi.z()};
+    const int normal = add_accessor(accessors, bin.add_view(a.normals.data(), a.normals.size() * 12, kArrayBuffer, views),
+                                    kFloat, a.normals.size(), "VEC3");
+    const int index = add_accessor(
+        accessors, bin.add_view(a.indices.data(), a.indices.size() * 4, kElementArrayBuffer, views), kUnsignedInt,
+        a.indices.size(), "SCALAR");
+    nlohmann::json attributes = {{"POSITION", position}, {"NORMAL", normal}};
+    nlohmann::json material = {{"name", group.page < 0 ? "untextured" : "page" + std::to_string(group.page)}};
+    if (group.page >= 0) {
+      attributes["TEXCOORD_0"] = add_accessor(
+          accessors, bin.add_view(a.texcoords.data(), a.texcoords.size() * 8, kArrayBuffer, views), kFloat,
+          a.texcoords.size(), "VEC2");
+      const std::vector<std::uint8_t> png = read_bytes(page_dir / layout.page_file(group.page));
+      images.push_back({{"bufferView", bin.add_view(png.data(), png.size(), 0, views)}, {"mimeType", "image/png"}});
+      textures.push_back({{"sampler", 0}, {"source", images.size() - 1}});
+      material["pbrMetallicRoughness"] = {
+          {"baseColorTexture", {{"index", textures.size() - 1}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};
+    } else {
+      const float grey = scene::srgb_to_linear(kUntexturedSrgb);  // glTF factors are linear
+      material["pbrMetallicRoughness"] = {
+          {"baseColorFactor", {grey, grey, grey, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};
+    }
+    materials.push_back(std::move(material));
+    primitives.push_back({{"attributes", attributes}, {"indices", index}, {"material", materials.size() - 1}, {"mode", 4}});
+  }
+  while (bin.bytes().size() % 4 != 0) bin.bytes().push_back(0);
+
+  gltf["meshes"] = nlohmann::json::array({{{"name", layout.tile_id}, {"primitives", primitives}}});
+  gltf["materials"] = materials;
+  if (!images.empty()) {
+    gltf["images"] = images;
+    gltf["textures"] = textures;
+    gltf["samplers"] = nlohmann::json::array(
+        {{{"magFilter", kLinear}, {"minFilter", kLinearMipmapLinear}, {"wrapS", kClampToEdge}, {"wrapT", kClampToEdge}}});
+  }
+  gltf["accessors"] = accessors;
+  gltf["bufferViews"] = views;
+  gltf["buffers"] = nlohmann::json::array({{{"byteLength", bin.bytes().size()}}});
+
+  std::string json_text = gltf.dump();
+  while (json_text.size() % 4 != 0) json_text.push_back(' ');
+  const auto put_u32 = [](std::ofstream& out, std::uint32_t v) {
+    const unsigned char b[4] = {static_cast<unsigned char>(v), static_cast<unsigned char>(v >> 8),
+                                static_cast<unsigned char>(v >> 16), static_cast<unsigned char>(v >> 24)};
+    out.write(reinterpret_cast<const char*>(b), 4);
+  };
+  const std::uint64_t total = 12 + 8 + json_text.size() + 8 + bin.bytes().size();
+  if (total > UINT32_MAX) throw std::runtime_error(path.string() + ": tile exceeds the 4 GiB limit of a .glb file");
+  std::ofstream out(path, std::ios::binary);
+  put_u32(out, 0x46546C67);  // "glTF"
+  put_u32(out, 2);
+  put_u32(out, static_cast<std::uint32_t>(total));
+  put_u32(out, static_cast<std::uint32_t>(json_text.size()));
+  put_u32(out, 0x4E4F534A);  // "JSON"
+  out.write(json_text.data(), static_cast<std::streamsize>(json_text.size()));
+  put_u32(out, static_cast<std::uint32_t>(bin.bytes().size()));
+  put_u32(out, 0x004E4942);  // "BIN\0"
+  out.write(reinterpret_cast<const char*>(bin.bytes().data()), static_cast<std::streamsize>(bin.bytes().size()));
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
+}
+
+}  // namespace utx::nodes::bake

@@ -1,0 +1,47 @@
+#pragma once
+// The textured tile as the writers see it: the mesh, its charts placed on pages, and the order
+// in which faces are written (grouped by material: page 0, page 1, ..., then untextured). OBJ,
+// glTF and the per-face sidecar all use that one order.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nodes/bake/atlas_packer.h"
+#include "nodes/bake/chart.h"
+#include "scene/mesh.h"
+
+namespace utx::nodes::bake {
+
+inline constexpr std::uint32_t kNoChart = UINT32_MAX;
+
+// sRGB mid-grey: the colour of faces no photo textures.
+inline constexpr float kUntexturedSrgb = 0.5f;
+
+struct MaterialGroup {
+  int page = -1;                      // -1: the untextured material
+  std::vector<std::uint32_t> faces;   // tile faces, ascending
+};
+
+struct TileLayout {
+  std::string tile_id;
+  const scene::TriangleMesh* mesh = nullptr;
+  std::vector<Chart> charts;                // placed
+  std::vector<RectSize> pages;
+  std::vector<std::uint32_t> face_chart;    // per tile face: chart index or kNoChart
+  std::vector<std::uint32_t> face_slot;     // per tile face: its position in the chart's face list
+  std::vector<MaterialGroup> groups;        // output order
+
+  std::string page_file(int page) const { return tile_id + "_page" + std::to_string(page) + ".png"; }
+  // Texture coordinate of a chart vertex in page texels (continuous; texel i's centre at i + 0.5).
+  Eigen::Vector2d page_texel(const Chart& chart, std::uint32_t chart_vertex) const {
+    return chart.texel_uv[chart_vertex] + Eigen::Vector2d(chart.x, chart.y);
+  }
+};
+
+// Fills face_chart, face_slot and groups from the placed charts.
+void index_faces(TileLayout& layout);
+
+}  // namespace utx::nodes::bake
