@@ -1,0 +1,59 @@
+// `utexgen synth`: writes a synthetic aerial scene with its ground truth (docs/synth.md).
+
+#include <chrono>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/utexgen/commands.h"
+#include "synth/generate.h"
+#include "synth/preset.h"
+
+namespace utx::app {
+
+namespace {
+
+struct SynthArgs {
+  std::string preset = "tiny";
+  std::uint64_t seed = 1;
+  std::string out;
+  synth::SynthOptions options;
+};
+
+int run_synth(const SynthArgs& args) {
+  const auto preset = synth::preset_by_name(args.preset);
+  if (!preset) {
+    std::cerr << "synth: unknown preset '" << args.preset << "' (tiny, small, medium, large)\n";
+    return 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const synth::SynthSummary s = synth::generate_scene(*preset, args.seed, args.options, args.out);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << "synth: wrote " << args.out << ": " << s.photos << " photos, " << s.eval_cameras << " evaluation cameras, "
+              << s.faces << " faces in " << s.tiles << " tiles, " << s.cars << " cars, in " << seconds << " s\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "synth: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app, CommandStatus& status) {
+  auto args = std::make_shared<SynthArgs>();
+  CLI::App* cmd = app.add_subcommand("synth", "Write a synthetic aerial scene with ground truth for testing and evaluation");
+  cmd->add_option("--preset", args->preset, "tiny | small | medium | large")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "random seed; same preset and seed give identical files")->capture_default_str();
+  cmd->add_option("--out", args->out, "output folder (must not exist or be empty)")->required();
+  cmd->add_option("--pose-noise-m", args->options.pose_noise_m, "std. dev. of camera centre error written to the model (m)")
+      ->capture_default_str();
+  cmd->add_option("--pose-noise-deg", args->options.pose_noise_deg, "std. dev. of camera rotation error written (degrees)")
+      ->capture_default_str();
+  cmd->add_option("--photo-noise", args->options.photo_noise, "std. dev. of pixel noise, linear RGB")->capture_default_str();
+  cmd->callback([args, &status] { status.exit_code = run_synth(*args); });
+}
+
+}  // namespace utx::app

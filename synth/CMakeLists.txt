@@ -1,0 +1,17 @@
+# Synthetic aerial scenes with ground truth (`utexgen synth`).
+add_library(utexgen_synth STATIC
+  camera_plan.cpp
+  cars.cpp
+  generate.cpp
+  photo_effects.cpp
+  preset.cpp
+  render.cpp
+  scene_files.cpp
+  tiling.cpp
+  truth_mesh.cpp
+  world.cpp
+)
+target_include_directories(utexgen_synth PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_synth
+  PUBLIC utexgen_scene Eigen3::Eigen
+  PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
