@@ -17,4 +17,5 @@ endfunction()
 add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(scene)
+add_subdirectory(synth)
 # --- end test folders ---

@@ -1,0 +1,1 @@
+add_library(utexgen_eval INTERFACE)
