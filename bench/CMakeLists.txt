@@ -10,4 +10,6 @@ endfunction()
 utexgen_add_bench(utexgen_colour_bench SOURCES colour_bench.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 utexgen_add_bench(utexgen_executor_bench SOURCES executor_bench.cpp LIBS utexgen_graph)
+utexgen_add_bench(utexgen_selection_bench SOURCES selection_bench.cpp selection_synthetic_scene.cpp
+  LIBS utexgen_node_photo_consistency utexgen_node_graph_cut_select utexgen_scene)
 # --- end benchmarks ---
