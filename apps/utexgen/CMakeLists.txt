@@ -9,6 +9,7 @@ add_executable(utexgen
   cmd_run.cpp node_registry.cpp run_report_writer.cpp tile_inputs_key.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_pipeline.cpp
   cmd_report.cpp
   cmd_graph.cpp
+  cmd_synth.cpp
   # --- end command sources ---
 )
 target_include_directories(utexgen PRIVATE ${PROJECT_SOURCE_DIR})
@@ -16,5 +17,6 @@ target_compile_definitions(utexgen PRIVATE UTEXGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(utexgen PRIVATE CLI11::CLI11 utexgen_nodes
   # --- command libraries (one line each) ---
   utexgen_report TBB::tbb
+  utexgen_synth
   # --- end command libraries ---
 )

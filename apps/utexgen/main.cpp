@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   utx::app::add_run_command(app, status);
   utx::app::add_report_command(app, status);
   utx::app::add_graph_commands(app, status);
+  utx::app::add_synth_command(app, status);
   // --- end command groups ---
 
   try {
