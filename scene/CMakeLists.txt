@@ -16,6 +16,7 @@ add_library(utexgen_scene STATIC
   scene_json.cpp
   texrecon_cam.cpp
   tiles_json.cpp
+  tiling.cpp
 )
 target_include_directories(utexgen_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_scene

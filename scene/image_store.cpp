@@ -119,9 +119,9 @@ ImageStore::ImageStore(Options options) : impl_(std::make_unique<Impl>()) {
   impl_->cache_mib = options.cache_mib;
   impl_->cache->attribute("max_memory_MB", static_cast<float>(options.cache_mib));
   // Photos are untiled JPEG/PNG: without autotile one cache entry is a whole decoded photo, so a
-  // handful of 12-Mpixel photos would fill the cap. 256-pixel virtual tiles keep residency
-  // proportional to what is actually read. MIP levels are never used.
-  impl_->cache->attribute("autotile", 256);
+  // handful of 12-Mpixel photos would fill the cap. Virtual tiles keep residency proportional to
+  // what is actually read. MIP levels are never used.
+  impl_->cache->attribute("autotile", options.autotile);
   impl_->cache->attribute("autoscanline", 0);
   impl_->cache->attribute("automip", 0);
   impl_->cache->attribute("max_open_files", 64);

@@ -63,6 +63,9 @@ class ImageStore {
  public:
   struct Options {
     std::size_t cache_mib = 1024;  // ImageCache memory cap
+    // Untiled photos (JPEG, PNG) are cached in virtual tiles of this size; 0 caches each photo
+    // as one whole-image tile (see docs/scene-format.md for the measured trade-off).
+    int autotile = 256;
   };
   ImageStore();
   explicit ImageStore(Options options);

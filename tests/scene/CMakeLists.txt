@@ -7,4 +7,11 @@ utexgen_add_test(utexgen_scene_tests
     mesh_test.cpp
     raycaster_test.cpp
     scene_test.cpp
+    tiling_test.cpp
   LIBS utexgen_scene)
+
+# Runs the `utexgen` binary (tile, info) as a user would.
+utexgen_add_test(utexgen_scene_cli_tests
+  SOURCES cli_test.cpp
+  LIBS utexgen_scene)
+add_dependencies(utexgen_scene_cli_tests utexgen)

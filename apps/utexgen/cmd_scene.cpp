@@ -1,0 +1,241 @@
+// `utexgen tile` (cut a mesh into overlapping grid tiles, assign cameras) and `utexgen info`
+// (what a scene holds and what is wrong with it). docs/scene-format.md describes the files.
+
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/utexgen/commands.h"
+#include "scene/colmap.h"
+#include "scene/mesh.h"
+#include "scene/scene.h"
+#include "scene/scene_json.h"
+#include "scene/texrecon_cam.h"
+#include "scene/tiles_json.h"
+#include "scene/tiling.h"
+
+namespace utx::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TileArgs {
+  std::string mesh, grid, scene, images, out;
+  double overlap = 0.01;
+  double max_gsd_ratio = 3.0;
+};
+
+bool parse_grid(const std::string& text, int& nx, int& ny) {
+  const auto x = text.find_first_of("xX");
+  if (x == std::string::npos) return false;
+  try {
+    std::size_t used_x = 0, used_y = 0;
+    nx = std::stoi(text.substr(0, x), &used_x);
+    ny = std::stoi(text.substr(x + 1), &used_y);
+    return used_x == x && used_y == text.size() - x - 1;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// --scene may name a scene.json, a folder holding one, a COLMAP model folder or a .cam folder.
+scene::SceneDescription describe_camera_source(const fs::path& path, const std::string& images_override) {
+  if (fs::is_regular_file(path) || fs::exists(path / "scene.json")) {
+    scene::SceneDescription d = scene::read_scene_json(fs::is_regular_file(path) ? path : path / "scene.json");
+    if (!images_override.empty()) d.images = images_override;
+    d.tiles.reset();
+    return d;
+  }
+  scene::SceneDescription d;
+  if (scene::is_colmap_model_dir(path)) {
+    d.camera_format = scene::CameraFormat::Colmap;
+    d.cameras = path;
+    // A COLMAP project usually keeps the model in sparse/0 or a sibling of images/.
+    d.images = !images_override.empty() ? fs::path(images_override) : path.parent_path() / "images";
+    return d;
+  }
+  if (fs::is_directory(path)) {
+    d.camera_format = scene::CameraFormat::Cam;
+    d.cameras = path;
+    if (!images_override.empty()) d.images = images_override;
+    return d;
+  }
+  throw scene::SceneError("scene '" + path.string() + "': neither a scene.json, a COLMAP model folder nor a .cam folder");
+}
+
+std::vector<scene::View> load_views(const scene::SceneDescription& d) {
+  std::vector<std::string> problems;
+  std::vector<scene::View> views = d.camera_format == scene::CameraFormat::Colmap
+                                       ? scene::read_colmap_model(d.cameras, d.images, problems)
+                                       : scene::read_cam_folder(d.cameras, problems);
+  if (d.camera_format == scene::CameraFormat::Cam && !d.images.empty())
+    for (scene::View& v : views) v.image_path = d.images / v.name;
+  if (!problems.empty()) {
+    std::string message = "cameras '" + d.cameras.string() + "' have " + std::to_string(problems.size()) + " problem(s):";
+    for (const std::string& p : problems) message += "\n  " + p;
+    throw scene::SceneError(message);
+  }
+  return views;
+}
+
+int run_tile(const TileArgs& args) {
+  scene::GridOptions grid;
+  grid.overlap = args.overlap;
+  if (!parse_grid(args.grid, grid.nx, grid.ny)) {
+    std::cerr << "tile: --grid must look like 4x3, got '" << args.grid << "'\n";
+    return 2;
+  }
+  if (const std::string problem = grid.check(); !problem.empty()) {
+    std::cerr << "tile: " << problem << '\n';
+    return 2;
+  }
+  if (!(args.max_gsd_ratio >= 1)) {
+    std::cerr << "tile: --max-gsd-ratio must be at least 1\n";
+    return 2;
+  }
+  // Everything is read and checked before the first file is written.
+  scene::TriangleMesh mesh;
+  scene::MeshReport report;
+  std::optional<scene::SceneDescription> description;
+  std::vector<scene::View> views;
+  try {
+    mesh = scene::load_mesh(args.mesh, &report);
+    if (!args.scene.empty()) {
+      description = describe_camera_source(args.scene, args.images);
+      views = load_views(*description);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "tile: " << e.what() << '\n';
+    return 2;
+  }
+  for (const std::string& w : report.warnings()) std::cerr << "tile: warning: " << args.mesh << ": " << w << '\n';
+
+  try {
+    const fs::path out(args.out);
+    const std::vector<scene::GridCell> cells = scene::grid_cells(mesh.bounds(), grid);
+    std::vector<scene::Tile> tiles;
+    scene::AssignOptions assign;
+    assign.max_gsd_ratio = args.max_gsd_ratio;
+    for (const scene::GridCell& cell : cells) {
+      scene::TriangleMesh part = scene::extract_cell(mesh, cell);
+      if (part.faces.empty()) {
+        std::cerr << "tile: note: cell " << cell.id << " holds no faces and is skipped\n";
+        continue;
+      }
+      scene::Tile tile;
+      tile.id = cell.id;
+      tile.mesh_path = out / "tiles" / ("tile_" + cell.id + ".ply");
+      tile.box = part.bounds();
+      std::string camera_note;
+      if (description) {
+        const scene::CameraAssignment a = scene::assign_cameras(tile.box, views, assign);
+        for (std::size_t v : a.views) tile.cameras.push_back(views[v].name);
+        if (a.views.empty()) camera_note = ", WARNING: no camera sees it (listed with all cameras)";
+        else camera_note = ", " + std::to_string(a.views.size()) + " cameras (best GSD " + std::to_string(a.best_gsd) + " m/px)";
+      }
+      fs::create_directories(tile.mesh_path.parent_path());
+      scene::save_ply(part, tile.mesh_path);
+      std::cout << "tile " << tile.id << ": " << part.num_faces() << " faces" << camera_note << '\n';
+      tiles.push_back(std::move(tile));
+    }
+    // The index files come last: a run that fails midway leaves no tiles.json pointing at
+    // missing meshes.
+    scene::write_tiles_json(tiles, out / "tiles.json");
+    if (description) {
+      description->tiles = out / "tiles.json";
+      scene::write_scene_json(*description, out / "scene.json");
+    }
+    std::cout << "tile: wrote " << tiles.size() << " tiles to " << out.string() << '\n';
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tile: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+std::string format_box(const scene::Box3& b) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << "[" << b.min.x() << ", " << b.min.y() << ", " << b.min.z() << "] - [" << b.max.x()
+    << ", " << b.max.y() << ", " << b.max.z() << "]";
+  return s.str();
+}
+
+int run_info(const std::string& scene_path, bool skip_meshes) {
+  scene::Scene s;
+  try {
+    s = scene::load_scene(scene_path);
+  } catch (const std::exception& e) {
+    std::cerr << "info: " << e.what() << '\n';
+    return 2;
+  }
+  std::cout << "scene: " << fs::absolute(s.root).lexically_normal().string() << '\n';
+  std::cout << "views: " << s.views.size() << '\n';
+  std::map<std::string, int> sizes, models;
+  for (const scene::View& v : s.views) {
+    ++sizes[std::to_string(v.camera.width()) + "x" + std::to_string(v.camera.height())];
+    ++models[scene::to_string(v.camera.intrinsics().model)];
+  }
+  for (const auto& [size, n] : sizes) std::cout << "  image size " << size << ": " << n << '\n';
+  for (const auto& [model, n] : models) std::cout << "  camera model " << model << ": " << n << '\n';
+  std::cout << "tiles: " << s.tiles.size() << '\n';
+  int problems = 0;
+  std::size_t total_faces = 0;
+  for (const scene::Tile& t : s.tiles) {
+    std::cout << "  " << t.id << ": " << (t.cameras.empty() ? std::string("all") : std::to_string(t.cameras.size()))
+              << " cameras, box " << format_box(t.box);
+    if (!skip_meshes) {
+      try {
+        scene::MeshReport report;
+        const scene::TriangleMesh mesh = scene::load_mesh(t.mesh_path, &report);
+        total_faces += mesh.num_faces();
+        std::cout << ", " << mesh.num_faces() << " faces, " << mesh.num_vertices() << " vertices";
+        for (const std::string& w : report.warnings()) std::cout << "\n    warning: " << w;
+        if (!t.box.contains(mesh.bounds().min) || !t.box.contains(mesh.bounds().max)) {
+          std::cout << "\n    problem: mesh extends beyond the tile box (" << format_box(mesh.bounds()) << ")";
+          ++problems;
+        }
+      } catch (const std::exception& e) {
+        std::cout << "\n    problem: " << e.what();
+        ++problems;
+      }
+    }
+    std::cout << '\n';
+  }
+  if (!skip_meshes && !s.tiles.empty()) std::cout << "faces: " << total_faces << '\n';
+  if (!s.tiles.empty()) std::cout << "bounding box: " << format_box(s.bounds()) << '\n';
+  std::cout << "problems: " << problems << '\n';
+  return problems ? 2 : 0;
+}
+
+}  // namespace
+
+void add_scene_commands(CLI::App& app, CommandStatus& status) {
+  auto tile = std::make_shared<TileArgs>();
+  CLI::App* cmd = app.add_subcommand("tile", "Cut one mesh into a grid of overlapping tiles and assign cameras to each");
+  cmd->add_option("--mesh", tile->mesh, "the mesh to cut (PLY or OBJ)")->required();
+  cmd->add_option("--grid", tile->grid, "tiles in x and y, e.g. 4x3")->required();
+  cmd->add_option("--overlap", tile->overlap, "overlap as a fraction of the tile size")->capture_default_str();
+  cmd->add_option("--scene", tile->scene, "scene.json, its folder, a COLMAP model folder or a .cam folder");
+  cmd->add_option("--images", tile->images, "photo folder (default: <COLMAP model>/../images)");
+  cmd->add_option("--max-gsd-ratio", tile->max_gsd_ratio,
+                  "drop cameras whose ground sampling distance at a tile exceeds this multiple of the best one")
+      ->capture_default_str();
+  cmd->add_option("--out", tile->out, "output folder (tiles/, tiles.json, scene.json)")->required();
+  cmd->callback([tile, &status] { status.exit_code = run_tile(*tile); });
+
+  auto scene_path = std::make_shared<std::string>();
+  auto skip_meshes = std::make_shared<bool>(false);
+  CLI::App* info = app.add_subcommand("info", "Summarise a scene: views, camera models, tiles, problems");
+  info->add_option("--scene", *scene_path, "scene.json or the folder holding it")->required();
+  info->add_flag("--no-meshes", *skip_meshes, "do not load the tile meshes (faster)");
+  info->callback([scene_path, skip_meshes, &status] { status.exit_code = run_info(*scene_path, *skip_meshes); });
+}
+
+}  // namespace utx::app
