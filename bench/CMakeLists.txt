@@ -7,6 +7,9 @@ function(utexgen_add_bench name)
 endfunction()
 
 # --- benchmarks (one block each) ---
+utexgen_add_bench(visibility_eval SOURCES visibility_eval.cpp
+  LIBS utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine
+       utexgen_scene_index utexgen_synth utexgen_scene TBB::tbb)
 utexgen_add_bench(utexgen_colour_bench SOURCES colour_bench.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 utexgen_add_bench(utexgen_executor_bench SOURCES executor_bench.cpp LIBS utexgen_graph)

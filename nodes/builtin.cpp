@@ -1,6 +1,8 @@
 #include "nodes/builtin.h"
 
 // --- node registration headers (one line each) ---
+#include "nodes/coarse_visibility/register.h"
+#include "nodes/ray_refine/register.h"
 #include "nodes/mvc_interpolate/register.h"
 #include "nodes/vertex_adjust/register.h"
 #include "nodes/graph_cut_select/register.h"
@@ -12,6 +14,8 @@ namespace utx::nodes {
 
 void register_builtin_nodes(graph::Registry& registry) {
   // --- node registration calls (one line each) ---
+  register_coarse_visibility(registry);
+  register_ray_refine(registry);
   register_vertex_adjust(registry);
   register_mvc_interpolate(registry);
   register_photo_consistency(registry);
