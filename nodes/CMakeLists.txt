@@ -6,6 +6,8 @@ target_link_libraries(utexgen_node_types INTERFACE utexgen_graph utexgen_scene E
 # One folder per node type; each adds a static library utexgen_node_<folder> exposing
 # `void register_<folder>(utx::graph::Registry&)` in <folder>/register.h.
 # --- node folders (one line each) ---
+add_subdirectory(depth_render)
+add_subdirectory(scene_index)
 add_subdirectory(coarse_visibility)
 add_subdirectory(ray_refine)
 add_subdirectory(vertex_adjust)
@@ -20,6 +22,8 @@ add_library(utexgen_nodes builtin.cpp)
 target_include_directories(utexgen_nodes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
   # --- node libraries (one line each) ---
+  utexgen_node_depth_render
+  utexgen_node_scene_index
   utexgen_node_coarse_visibility
   utexgen_node_ray_refine
   utexgen_node_vertex_adjust

@@ -1,6 +1,8 @@
 #include "nodes/builtin.h"
 
 // --- node registration headers (one line each) ---
+#include "nodes/depth_render/register.h"
+#include "nodes/scene_index/register.h"
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/ray_refine/register.h"
 #include "nodes/mvc_interpolate/register.h"
@@ -14,6 +16,8 @@ namespace utx::nodes {
 
 void register_builtin_nodes(graph::Registry& registry) {
   // --- node registration calls (one line each) ---
+  register_depth_render(registry);
+  register_scene_index(registry);
   register_coarse_visibility(registry);
   register_ray_refine(registry);
   register_vertex_adjust(registry);
