@@ -8,8 +8,9 @@ add_executable(utexgen
   # --- command sources (one line each) ---
   cmd_run.cpp node_registry.cpp run_report_writer.cpp tile_inputs_key.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_pipeline.cpp
   cmd_report.cpp
-  cmd_graph.cpp
   cmd_synth.cpp
+  cmd_scene.cpp
+  cmd_graph.cpp
   # --- end command sources ---
 )
 target_include_directories(utexgen PRIVATE ${PROJECT_SOURCE_DIR})
@@ -18,5 +19,6 @@ target_link_libraries(utexgen PRIVATE CLI11::CLI11 utexgen_nodes
   # --- command libraries (one line each) ---
   utexgen_report TBB::tbb
   utexgen_synth
+  utexgen_scene
   # --- end command libraries ---
 )

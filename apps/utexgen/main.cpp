@@ -17,8 +17,9 @@ int main(int argc, char** argv) {
   // --- command groups (one line each) ---
   utx::app::add_run_command(app, status);
   utx::app::add_report_command(app, status);
-  utx::app::add_graph_commands(app, status);
   utx::app::add_synth_command(app, status);
+  utx::app::add_scene_commands(app, status);
+  utx::app::add_graph_commands(app, status);
   // --- end command groups ---
 
   try {
