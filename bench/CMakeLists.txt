@@ -16,4 +16,5 @@ utexgen_add_bench(utexgen_executor_bench SOURCES executor_bench.cpp LIBS utexgen
 utexgen_add_bench(utexgen_selection_bench SOURCES selection_bench.cpp selection_synthetic_scene.cpp
   LIBS utexgen_node_photo_consistency utexgen_node_graph_cut_select utexgen_scene)
 utexgen_add_bench(utexgen_scene_bench SOURCES scene_bench.cpp LIBS utexgen_scene)
+utexgen_add_bench(utexgen_bake_bench SOURCES bake_bench.cpp LIBS utexgen_node_bake utexgen_scene)
 # --- end benchmarks ---
