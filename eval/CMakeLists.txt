@@ -1,1 +1,15 @@
-add_library(utexgen_eval INTERFACE)
+# Scoring textured results (`utexgen eval`) and the reference baker used by its tests.
+add_library(utexgen_eval STATIC
+  compare.cpp
+  face_checks.cpp
+  holdout_eval.cpp
+  reference_baker.cpp
+  report_page.cpp
+  result_render.cpp
+  textured_mesh.cpp
+  truth_eval.cpp
+)
+target_include_directories(utexgen_eval PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_eval
+  PUBLIC utexgen_scene utexgen_synth Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE TBB::tbb)

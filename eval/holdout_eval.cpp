@@ -1,0 +1,67 @@
+// Scoring by held-out photos: render the result from each held-out camera and compare with the
+// photo where the result covers it, after a per-photo gain fit. Works on real scenes.
+
+#include "eval/evaluate.h"
+#include "eval/holdout.h"
+#include "eval/report_page.h"
+#include "eval/result_render.h"
+#include "scene/image_store.h"
+#include "scene/scene.h"
+
+namespace utx::eval {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json evaluate_holdout(const EvalOptions& options) {
+  if (options.holdout < 2) throw ResultError("--holdout must be at least 2 (every K-th photo held out)");
+  const scene::Scene scene = scene::load_scene(options.scene);
+  std::vector<std::string> names;
+  for (const scene::View& v : scene.views) names.push_back(v.name);
+  const std::vector<std::string> held = held_out_views(names, options.holdout);
+  if (held.empty()) throw ResultError(options.scene.string() + ": no photo is held out with --holdout " + std::to_string(options.holdout));
+
+  const scene::ImageStore images;
+  std::vector<TexturedMesh> meshes;
+  for (const fs::path& obj : find_obj_files(options.result)) meshes.push_back(load_textured_obj(obj, images));
+  if (meshes.empty()) throw ResultError(options.result.string() + ": no *.obj found");
+  const std::size_t mesh_count = meshes.size();
+  const ResultScene result(std::move(meshes));
+  const int supersample = options.supersample > 0 ? options.supersample : 2;
+
+  ErrorStats total;
+  double psnr_sum = 0;
+  json per_photo = json::array();
+  for (const std::string& name : held) {
+    const scene::View& view = scene.views[*scene.find_view(name)];
+    CameraImages ci;
+    ci.name = name;
+    const ResultRender r = result.render(view.camera, supersample);
+    ImagePair& pair = ci.pair;
+    pair.width = r.width, pair.height = r.height;
+    pair.result = r.rgb;
+    pair.reference = images.read_rgb(view.image_path).data();
+    const std::size_t n = static_cast<std::size_t>(r.width) * r.height;
+    if (pair.reference.size() != n * 3) throw ResultError(view.image_path.string() + ": size differs from its camera");
+    pair.valid.resize(n);
+    pair.reference_mask.assign(n, 1);  // the photo covers every pixel
+    for (std::size_t p = 0; p < n; ++p) pair.valid[p] = r.coverage[p] >= 0.999f;
+    GainFit fit;  // per photo: exposure differs between photos
+    fit.add(pair);
+    ci.gain = fit.gain();
+    const ErrorStats s = error_stats(pair, ci.gain, options.gross_threshold);
+    total.add(s);
+    psnr_sum += s.psnr();
+    per_photo.push_back({{"name", name}, {"psnr", s.psnr()}, {"mae", s.mae()}, {"gross_error_rate", s.gross_rate()},
+                         {"coverage", s.coverage()}, {"gain", ci.gain}});
+    if (options.write_images) write_camera_images(options.report, ci);
+  }
+  json out = {{"mode", "holdout"}, {"scene", options.scene.string()}, {"result", options.result.string()},
+              {"meshes", mesh_count}, {"holdout", options.holdout}, {"held_out", held},
+              {"psnr", total.psnr()}, {"mean_photo_psnr", psnr_sum / held.size()}, {"mae", total.mae()},
+              {"gross_error_rate", total.gross_rate()}, {"coverage", total.coverage()}, {"cameras", per_photo}};
+  write_report(options.report, out, "held-out photo");
+  return out;
+}
+
+}  // namespace utx::eval

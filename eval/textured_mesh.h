@@ -1,0 +1,47 @@
+#pragma once
+// A textured result as any tool writes it: OBJ + MTL + texture images. Only what scoring needs
+// is kept: triangles, per-corner UVs, and one texture per material (linear RGB).
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scene/image_store.h"
+#include "scene/mesh.h"
+
+namespace utx::eval {
+
+class ResultError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;  // names the file, the line or item, and the problem
+};
+
+struct Texture {
+  std::filesystem::path path;
+  scene::ImageRegion image;  // linear RGB, whole image
+  int width() const { return image.rect().width(); }
+  int height() const { return image.rect().height(); }
+  // OBJ convention: v up, texel i's centre at (i + 0.5) / size; bilinear, clamped at the edges.
+  Eigen::Vector3f sample(const Eigen::Vector2f& uv) const;
+};
+
+struct TexturedMesh {
+  std::filesystem::path obj_path;
+  scene::TriangleMesh mesh;
+  std::vector<std::array<Eigen::Vector2f, 3>> face_uv;  // per triangle; zero when the face has none
+  std::vector<int> face_texture;                        // index into textures, -1 = untextured
+  std::vector<std::size_t> source_face;                 // OBJ face (line order) each triangle came from
+  std::size_t obj_faces = 0;
+  std::vector<Texture> textures;
+};
+
+// Reads an OBJ with its MTL files and map_Kd textures (polygons are fanned into triangles).
+TexturedMesh load_textured_obj(const std::filesystem::path& obj, const scene::ImageStore& images);
+
+// Every *.obj under `folder`, sorted by path.
+std::vector<std::filesystem::path> find_obj_files(const std::filesystem::path& folder);
+
+}  // namespace utx::eval

@@ -1,0 +1,210 @@
+// Scoring against a synth scene's truth: evaluation-camera renders, seams, per-face checks.
+
+#include <cmath>
+#include <fstream>
+
+#include "eval/evaluate.h"
+#include "eval/face_checks.h"
+#include "eval/report_page.h"
+#include "eval/result_render.h"
+#include "scene/colmap.h"
+#include "scene/image_store.h"
+#include "scene/raycaster.h"
+#include "synth/preset.h"
+
+namespace utx::eval {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct GridInfo {
+  double origin_x = 0, origin_y = 0, size = 1;
+  int nx = 1, ny = 1;
+  int cell(double x, double y) const {
+    const int i = std::clamp(static_cast<int>(std::floor((x - origin_x) / size)), 0, nx - 1);
+    const int j = std::clamp(static_cast<int>(std::floor((y - origin_y) / size)), 0, ny - 1);
+    return j * nx + i;
+  }
+};
+
+// Tile cell of the truth surface seen through each pixel centre (-1: nothing).
+std::vector<int> pixel_cells(const scene::Camera& camera, const scene::RayCaster& truth, const GridInfo& grid) {
+  const int w = camera.width(), h = camera.height();
+  std::vector<Eigen::Vector3f> origins(static_cast<std::size_t>(w) * h, camera.center().cast<float>()), dirs(origins.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) dirs[static_cast<std::size_t>(y) * w + x] = camera.unproject_direction({x + 0.5, y + 0.5}).cast<float>();
+  std::vector<scene::RayHit> hits;
+  truth.intersect_many(origins, dirs, 0.0f, std::numeric_limits<float>::infinity(), hits);
+  std::vector<int> cells(hits.size(), -1);
+  for (std::size_t p = 0; p < hits.size(); ++p) {
+    if (!hits[p].hit()) continue;
+    const Eigen::Vector3f point = origins[p] + dirs[p] * hits[p].t;
+    cells[p] = grid.cell(point.x(), point.y());
+  }
+  return cells;
+}
+
+struct SeamSums {
+  double band_error = 0, other_error = 0;
+  std::size_t band_pixels = 0, other_pixels = 0;
+  double jump = 0, truth_jump = 0;
+  std::size_t jump_pairs = 0;
+};
+
+void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::array<double, 3>& gain, int band, int offset,
+               SeamSums& sums) {
+  const int w = pair.width, h = pair.height;
+  const std::vector<float> errors = pixel_errors(pair, gain);
+  auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t p = at(x, y);
+      if (!pair.valid[p] || cells[p] < 0) continue;
+      bool near_border = false;
+      for (int dy = -band; dy <= band && !near_border; ++dy)
+        for (int dx = -band; dx <= band && !near_border; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < w && yy < h && cells[at(xx, yy)] >= 0 && cells[at(xx, yy)] != cells[p]) near_border = true;
+        }
+      (near_border ? sums.band_error : sums.other_error) += errors[p];
+      ++(near_border ? sums.band_pixels : sums.other_pixels);
+    }
+  }
+  // Colour jump: where neighbours lie in different cells, compare pixels `offset` away on each
+  // side, so the jump is seen wherever the tiles' overlap puts it.
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
+        const int x1 = x + dx, y1 = y + dy;
+        if (x1 >= w || y1 >= h) continue;
+        const int ca = cells[at(x, y)], cb = cells[at(x1, y1)];
+        if (ca < 0 || cb < 0 || ca == cb) continue;
+        const int xa = x - offset * dx, ya = y - offset * dy, xb = x1 + offset * dx, yb = y1 + offset * dy;
+        if (xa < 0 || ya < 0 || xb >= w || yb >= h) continue;
+        const std::size_t a = at(xa, ya), b = at(xb, yb);
+        if (cells[a] != ca || cells[b] != cb || !pair.valid[a] || !pair.valid[b]) continue;
+        double jump = 0, truth_jump = 0;
+        for (int c = 0; c < 3; ++c) {
+          jump += std::fabs(gain[c] * (pair.result[a * 3 + c] - pair.result[b * 3 + c]));
+          truth_jump += std::fabs(pair.reference[a * 3 + c] - pair.reference[b * 3 + c]);
+        }
+        sums.jump += jump / 3;
+        sums.truth_jump += truth_jump / 3;
+        ++sums.jump_pairs;
+      }
+    }
+  }
+}
+
+json read_json_file(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ResultError(path.string() + ": cannot open (is this a `utexgen synth` scene?)");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw ResultError(path.string() + ": " + e.what());
+  }
+}
+
+json stats_json(const ErrorStats& s) {
+  return {{"psnr", s.psnr()}, {"mae", s.mae()}, {"gross_error_rate", s.gross_rate()}, {"coverage", s.coverage()},
+          {"pixels", s.pixels}};
+}
+
+}  // namespace
+
+json evaluate_truth(const EvalOptions& options) {
+  const fs::path truth_dir = options.scene / "truth";
+  const json truth = read_json_file(truth_dir / "truth.json");
+  GridInfo grid;
+  int supersample = options.supersample;
+  try {
+    const json& g = truth.at("tile_grid");
+    grid = {g.at("origin").at(0).get<double>(), g.at("origin").at(1).get<double>(), g.at("tile_size").get<double>(),
+            g.at("nx").get<int>(), g.at("ny").get<int>()};
+    if (supersample <= 0) {
+      const auto preset = synth::preset_by_name(truth.at("preset").get<std::string>());
+      supersample = preset ? preset->supersample : 2;
+    }
+  } catch (const json::exception& e) {
+    throw ResultError((truth_dir / "truth.json").string() + ": " + e.what());
+  }
+
+  const scene::ImageStore images;
+  const scene::TriangleMesh truth_mesh = scene::load_mesh(truth_dir / "mesh.ply");
+  scene::RayCaster truth_caster;
+  truth_caster.add_mesh(truth_mesh);
+  truth_caster.commit();
+
+  std::vector<TexturedMesh> meshes;
+  for (const fs::path& obj : find_obj_files(options.result)) meshes.push_back(load_textured_obj(obj, images));
+  if (meshes.empty()) throw ResultError(options.result.string() + ": no *.obj found");
+  const std::size_t mesh_count = meshes.size();
+  const ResultScene result(std::move(meshes));
+
+  const fs::path eval_dir = truth_dir / "eval_cameras";
+  const std::vector<scene::View> cameras = scene::read_colmap_model(eval_dir, eval_dir);
+  std::vector<CameraImages> renders;
+  std::vector<std::vector<int>> cells;
+  GainFit fit;
+  for (const scene::View& view : cameras) {
+    CameraImages ci;
+    ci.name = view.name;
+    const ResultRender r = result.render(view.camera, supersample);
+    ImagePair& pair = ci.pair;
+    pair.width = r.width, pair.height = r.height;
+    pair.result = r.rgb;
+    pair.reference = images.read_rgb(view.image_path).data();
+    const scene::ImageRegion mask = images.read_channel(eval_dir / (fs::path(view.name).stem().string() + "_mask.png"),
+                                                        {0, 0, r.width, r.height});
+    const std::size_t n = static_cast<std::size_t>(r.width) * r.height;
+    if (pair.reference.size() != n * 3 || mask.data().size() != n)
+      throw ResultError(view.image_path.string() + ": size differs from its evaluation camera");
+    pair.valid.assign(n, 0);
+    pair.reference_mask.assign(n, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+      pair.reference_mask[p] = mask.data()[p] > 0.5f;
+      pair.valid[p] = pair.reference_mask[p] && r.coverage[p] >= 0.999f;
+    }
+    fit.add(pair);
+    cells.push_back(pixel_cells(view.camera, truth_caster, grid));
+    renders.push_back(std::move(ci));
+  }
+  const std::array<double, 3> gain = fit.gain();
+
+  ErrorStats total;
+  SeamSums seams;
+  json per_camera = json::array();
+  for (std::size_t i = 0; i < renders.size(); ++i) {
+    renders[i].gain = gain;
+    const ErrorStats s = error_stats(renders[i].pair, gain, options.gross_threshold);
+    total.add(s);
+    add_seams(renders[i].pair, cells[i], gain, options.border_px, options.jump_offset_px, seams);
+    json entry = stats_json(s);
+    entry["name"] = renders[i].name;
+    per_camera.push_back(entry);
+    if (options.write_images) write_camera_images(options.report, renders[i]);
+  }
+  const double band = seams.band_pixels ? seams.band_error / seams.band_pixels : 0;
+  const double other = seams.other_pixels ? seams.other_error / seams.other_pixels : 0;
+  const double jump = seams.jump_pairs ? seams.jump / seams.jump_pairs : 0;
+  const double truth_jump = seams.jump_pairs ? seams.truth_jump / seams.jump_pairs : 0;
+
+  json out = stats_json(total);
+  out["mode"] = "truth";
+  out["scene"] = options.scene.string();
+  out["result"] = options.result.string();
+  out["meshes"] = mesh_count;
+  out["gain"] = gain;
+  out["seams"] = {{"border_band_px", options.border_px}, {"border_error", band}, {"other_error", other},
+                  {"seam_error_ratio", other > 0 ? band / other : 0.0}, {"border_pixels", seams.band_pixels},
+                  {"jump", jump}, {"truth_jump", truth_jump}, {"jump_excess", jump - truth_jump}, {"jump_pairs", seams.jump_pairs}};
+  out["faces"] = check_faces(result.meshes(), truth_caster, read_photo_truth(truth_dir));
+  out["cameras"] = per_camera;
+  write_report(options.report, out, "truth (albedo x shading)");
+  return out;
+}
+
+}  // namespace utx::eval
