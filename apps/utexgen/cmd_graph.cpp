@@ -30,7 +30,9 @@ struct GraphOptions {
 };
 
 void add_plugin_dir_option(CLI::App& cmd, GraphOptions& options) {
-  cmd.add_option("--plugin-dir", options.plugin_dirs, "also load every plugin (*.so) in DIR")->type_name("DIR");
+  cmd.add_option("--plugin-dir", options.plugin_dirs, "also load every plugin (*.so) in DIR (repeatable)")
+      ->type_name("DIR")
+      ->allow_extra_args(false);  // one value per occurrence: the positional pipeline stays positional
 }
 
 // Built-ins plus search-path plugins. A plugin that fails to load is an error: prints it, false.
@@ -174,13 +176,14 @@ void add_graph_commands(CLI::App& app, CommandStatus& status) {
 
   auto* validate = app.add_subcommand("validate", "check a pipeline file and report every problem");
   validate->add_option("pipeline", options->pipeline, "pipeline JSON file")->required();
-  validate->add_option("--set", options->overrides, "override a parameter: NODE.PARAM=VALUE (VALUE as JSON, else string)");
+  validate->add_option("--set", options->overrides, "override a parameter: NODE.PARAM=VALUE (VALUE as JSON, else string)")
+      ->allow_extra_args(false);
   add_plugin_dir_option(*validate, *options);
   validate->callback([options, &status] { status.exit_code = cmd_validate(*options); });
 
   auto* dot = app.add_subcommand("dot", "Graphviz dot of a pipeline");
   dot->add_option("pipeline", options->pipeline, "pipeline JSON file")->required();
-  dot->add_option("--set", options->overrides, "override a parameter: NODE.PARAM=VALUE");
+  dot->add_option("--set", options->overrides, "override a parameter: NODE.PARAM=VALUE")->allow_extra_args(false);
   dot->add_option("-o,--output", options->output, "write to FILE instead of stdout")->type_name("FILE");
   add_plugin_dir_option(*dot, *options);
   dot->callback([options, &status] { status.exit_code = cmd_dot(*options); });
