@@ -53,7 +53,9 @@ inline constexpr const char* kTileSourceNode = "<tile source>";
 struct TileOutcome {
   const TileReport& report;
   std::size_t index;  // position in TileSource::tile_ids
-  // Outputs no per-tile node consumes, as "node.port" (what the tile produced, e.g. "bake.result").
+  // Outputs no per-tile node consumes, as "node.port" (what the tile produced, e.g. "bake.result"),
+  // plus the tile's per-tile source packets by source name ("tile"). Consumed intermediate
+  // packets were released on the way and are not here.
   const std::map<std::string, Packet>& outputs;
 };
 
