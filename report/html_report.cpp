@@ -108,9 +108,14 @@ std::string evaluation_table(const nlohmann::json& evaluation) {
   if (!evaluation.is_object() || evaluation.empty()) return "";
   std::ostringstream s;
   s << "<h2>Quality (utexgen eval)</h2><table>";
-  for (const auto& [key, value] : evaluation.items()) {
+  // Top-level numbers, and those one level down (seams, faces) prefixed by their group.
+  auto row = [&s](const std::string& key, const nlohmann::json& value) {
     if (value.is_number()) s << "<tr><th>" << escape(key) << "</th><td>" << number(value.get<double>(), 4) << "</td></tr>";
-    else if (value.is_string()) s << "<tr><th>" << escape(key) << "</th><td>" << escape(value.get<std::string>()) << "</td></tr>";
+  };
+  for (const auto& [key, value] : evaluation.items()) {
+    row(key, value);
+    if (value.is_object())
+      for (const auto& [inner, inner_value] : value.items()) row(key + "." + inner, inner_value);
   }
   s << "</table>";
   return s.str();

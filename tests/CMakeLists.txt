@@ -18,4 +18,6 @@ add_subdirectory(graph)
 add_subdirectory(nodes)
 add_subdirectory(scene)
 add_subdirectory(synth)
+add_subdirectory(eval)
+add_subdirectory(pipelines)
 # --- end test folders ---
