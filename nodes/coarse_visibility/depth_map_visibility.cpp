@@ -24,7 +24,8 @@ class DepthMapVisibility : public graph::Node {
  public:
   explicit DepthMapVisibility(const graph::Params& p)
       : cos_limit_(std::cos(p.get_float("angle_limit_deg") * std::numbers::pi / 180.0)),
-        uncertainty_(p.get_float("uncertainty")) {}
+        uncertainty_(p.get_float("uncertainty")),
+        same_surface_(p.get_float("same_surface")) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -51,7 +52,7 @@ class DepthMapVisibility : public graph::Node {
       const scene::PixelRect rect = depth_window(projected, info.width, info.height);
       if (rect.empty()) return;
       const scene::ImageRegion region = depth.read(out.view, rect);
-      const DepthMapWindow map{&region, info.width, info.height, zone};
+      const DepthMapWindow map{&region, info.width, info.height, zone, static_cast<float>(same_surface_ * zone)};
       std::size_t passed = 0;
       for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
         std::optional<Candidate> cand = test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
@@ -80,6 +81,7 @@ class DepthMapVisibility : public graph::Node {
  private:
   double cos_limit_;
   double uncertainty_;
+  double same_surface_;
 };
 
 }  // namespace
@@ -100,7 +102,10 @@ void register_depth_map_visibility(graph::Registry& registry) {
   d.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidate views per face and vertex")};
   d.params = {visibility_angle_param(),
               graph::ParamSpec::real("uncertainty", 0.001, 0.0, 0.1,
-                                     "zone of uncertainty as a fraction of the global depth range (paper: 0.1%)")};
+                                     "zone of uncertainty as a fraction of the global depth range (paper: 0.1%)"),
+              graph::ParamSpec::real("same_surface", 0.5, 0.0, 1.0,
+                                     "fraction of the zone within which a face behind the map at all samples is "
+                                     "taken as the surface the map saw (visible) without a ray")};
   d.create = [](const graph::Params& p) { return std::make_unique<DepthMapVisibility>(p); };
   registry.add(std::move(d));
 }

@@ -17,8 +17,8 @@ std::array<std::array<int, 2>, 4> surrounding_pixels(const Eigen::Vector2d& q, i
   return {{{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}}};
 }
 
-// Float rounding between the rasteriser's and our evaluation is the only slack "in front" needs.
-bool at_or_in_front(float face, float map) { return face <= map + 1e-6f * map; }
+// The relative term absorbs float rounding between the rasteriser's evaluation and ours.
+bool on_or_in_front(float face, float map, float same_surface) { return face <= map + same_surface + 1e-6f * map; }
 
 }  // namespace
 
@@ -34,7 +34,7 @@ DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex&
       continue;
     }
     const float face = tri.valid() ? tri.depth_at(Eigen::Vector2d(x + 0.5, y + 0.5)) : centroid_depth;
-    if (at_or_in_front(face, stored)) ++in_front;
+    if (on_or_in_front(face, stored, map.same_surface)) ++in_front;
     else if (face > stored + map.zone) ++behind;
   }
   if (in_front == 4) return DepthVerdict::Visible;

@@ -2,9 +2,11 @@
 // The depth-map half of the coarse test. A face is compared with the global depth map at the four
 // depth-map pixel centres around its projected centroid, using its own plane's depth at each
 // centre (exactly what DepthRender stored if the face won that pixel):
-//   all four at or in front of the map           -> Visible
-//   all four behind the map by more than `zone`   -> Occluded
-//   otherwise (inside the zone, or a silhouette)  -> Undecided, for RayRefine.
+//   all four in front of the map, or behind it by at most `same_surface` -> Visible
+//   all four behind the map by more than `zone`                          -> Occluded
+//   otherwise (inside the zone, or a silhouette)                         -> Undecided, for RayRefine.
+// `same_surface` < `zone`: a face that close behind the map at every sample is on the surface the
+// map saw (its own, or a neighbour tile's slightly different copy of it), not hidden by it.
 
 #include "nodes/depth_render/screen_triangle.h"
 #include "scene/image_store.h"
@@ -17,6 +19,7 @@ struct DepthMapWindow {
   const scene::ImageRegion* region = nullptr;  // must cover every pixel asked for
   int width = 0, height = 0;                   // of the whole depth map
   float zone = 0;                              // zone of uncertainty, scene units
+  float same_surface = 0;                      // depth differences taken as the same surface
   float depth(int x, int y) const { return *region->pixel(x, y); }
 };
 

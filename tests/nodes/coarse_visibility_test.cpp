@@ -155,7 +155,7 @@ struct ZoneScene {
 };
 
 TEST(CoarseVisibility, FaceJustInsideTheZoneOfUncertaintyIsUndecided) {
-  ZoneScene z(0.002);
+  ZoneScene z(0.003);  // behind the map by 3 mm: more than same_surface (2 mm), less than the zone
   const SceneContext ctx = z.scene.context();
   const TileInput tile = z.scene.tile("a");
   const DepthMaps depth = render(ctx);
@@ -170,6 +170,18 @@ TEST(CoarseVisibility, FaceJustInsideTheZoneOfUncertaintyIsUndecided) {
   const Candidate* open = entry(c, face_nearest(*tile.mesh, {3.7, 1.7, 0}), 0);
   ASSERT_NE(open, nullptr);
   EXPECT_EQ(open->status, PairStatus::Visible);
+}
+
+TEST(CoarseVisibility, FaceBehindTheMapByLessThanSameSurfaceIsVisible) {
+  ZoneScene z(0.001);
+  const SceneContext ctx = z.scene.context();
+  const TileInput tile = z.scene.tile("a");
+  graph::NodeHarness h(registry(), "CoarseVisibility");
+  h.input("scene", ctx).input("tile", tile).input("depth", render(ctx)).run();
+  const Candidate* under_copy = entry(h.output<Candidates>("candidates"), face_nearest(*tile.mesh, {2.1, 0.1, 0}), 0);
+  ASSERT_NE(under_copy, nullptr);
+  EXPECT_EQ(under_copy->status, PairStatus::Visible);
+  EXPECT_EQ(h.stats().at("undecided_pairs"), 0.0);
 }
 
 TEST(CoarseVisibility, FaceBeyondTheZoneOfUncertaintyIsOccluded) {

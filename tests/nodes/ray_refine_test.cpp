@@ -101,8 +101,9 @@ TEST(RayRefine, NeighboursCopyOfTheSameSurfaceInsideTheZoneIsNoOccluder) {
   testing::TestScene s;
   s.add_view("top", look_at({2, 0, 8}, {2, 0, 0}));
   s.add_tile("a", horizontal_plane(0, 4, -2, 2, 0, 8), box(0, -2, -0.001, 4, 2, 0.001));
-  // Tile b's slightly different copy of tile a's ground, 2 mm higher, just outside a's box.
-  s.add_tile("b", merge({horizontal_plane(1, 3, -1, 1, 0.002, 4), horizontal_plane(0, 0.5, -1, -0.5, 4, 1)}),
+  // Tile b's slightly different copy of tile a's ground, 3 mm higher (inside the 4 mm zone of
+  // uncertainty, beyond same_surface), just outside a's box.
+  s.add_tile("b", merge({horizontal_plane(1, 3, -1, 1, 0.003, 4), horizontal_plane(0, 0.5, -1, -0.5, 4, 1)}),
              box(4, -2, -1, 8, 2, 5));
   const SceneContext ctx = s.context();
   const TileInput tile = s.tile("a");
