@@ -31,6 +31,12 @@ double value_noise(std::uint64_t seed, double x, double y) {
 
 Eigen::Vector3f lerp(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float t) { return a + (b - a) * t; }
 
+// 0 -> 1 over 8 cm around signed distance 0 (positive inside): detail edges are sharp at photo
+// resolution but not infinitely, so a texture of finite resolution can reproduce them.
+float edge(double signed_distance) {
+  return static_cast<float>(smooth(std::clamp(signed_distance / 0.08 + 0.5, 0.0, 1.0)));
+}
+
 }  // namespace
 
 World::World(const Preset& preset, std::uint64_t seed) : preset_(preset), seed_(seed) {
@@ -143,12 +149,15 @@ Eigen::Vector3f World::ground_albedo(double x, double y) const {
     const double px = (sx + 0.2 + 0.6 * ((h >> 8) & 255) / 255.0) * spot_cell;
     const double py = (sy + 0.2 + 0.6 * ((h >> 16) & 255) / 255.0) * spot_cell;
     const double r = 0.15 + 0.3 * ((h >> 24) & 255) / 255.0;
-    if ((x - px) * (x - px) + (y - py) * (y - py) < r * r)
-      c = ((h >> 32) & 1) ? Eigen::Vector3f(0.85f, 0.82f, 0.7f) : Eigen::Vector3f(0.06f, 0.05f, 0.05f);
+    const double d = std::sqrt((x - px) * (x - px) + (y - py) * (y - py));
+    const Eigen::Vector3f spot = ((h >> 32) & 1) ? Eigen::Vector3f(0.85f, 0.82f, 0.7f) : Eigen::Vector3f(0.06f, 0.05f, 0.05f);
+    c = lerp(c, spot, edge(r - d));
   }
-  // Painted lines: 0.3 m wide, every 7 m in x and every 11 m in y, like road markings.
-  const double lx = std::fmod(std::fabs(x), 7.0), ly = std::fmod(std::fabs(y), 11.0);
-  if (lx < 0.3 || ly < 0.3) c = Eigen::Vector3f(0.9f, 0.88f, 0.8f);
+  // Painted lines: 0.3 m wide, every 7 m in x and every 11 m in y, like road markings; placed
+  // off the tile borders so borders are not special.
+  const double lx = x - 2.3 - 7.0 * std::floor((x - 2.3) / 7.0), ly = y - 4.1 - 11.0 * std::floor((y - 4.1) / 11.0);
+  const float line = std::max(edge(0.15 - std::fabs(lx - 0.15)), edge(0.15 - std::fabs(ly - 0.15)));
+  c = lerp(c, Eigen::Vector3f(0.9f, 0.88f, 0.8f), line);
   return c.cwiseMax(0.0f).cwiseMin(1.0f);
 }
 
@@ -159,13 +168,14 @@ Eigen::Vector3f World::albedo(const Eigen::Vector3d& point, const Eigen::Vector3
     const bool above_ground = point.z() > terrain_height(point.x(), point.y()) + 0.3;
     if (above_ground && normal.z() > 0.7) {
       // Roof: the building's colour with ridges every metre so misplaced roof texture shows.
-      const float ridge = std::fmod(std::fabs(point.x() - bd.x0), 1.0) < 0.15 ? 0.7f : 1.0f;
-      return bd.roof_albedo * ridge;
+      const double along = std::fmod(std::fabs(point.x() - bd.x0), 1.0);
+      return bd.roof_albedo * (1.0f - 0.3f * edge(0.075 - std::fabs(along - 0.075)));
     }
     if (above_ground) {
       const double along = std::fabs(normal.x()) > std::fabs(normal.y()) ? point.y() : point.x();
-      const bool window = std::fmod(std::fabs(along), 2.0) < 0.8 && std::fmod(std::fabs(point.z() - bd.base_z), 3.0) > 1.2;
-      return window ? Eigen::Vector3f(0.12f, 0.15f, 0.2f) : bd.wall_albedo;
+      const double u = std::fmod(std::fabs(along), 2.0), v = std::fmod(std::fabs(point.z() - bd.base_z), 3.0);
+      const float window = std::min(edge(0.4 - std::fabs(u - 0.4)), edge(0.9 - std::fabs(v - 2.1)));
+      return lerp(bd.wall_albedo, Eigen::Vector3f(0.12f, 0.15f, 0.2f), window);
     }
   }
   return ground_albedo(point.x(), point.y());
