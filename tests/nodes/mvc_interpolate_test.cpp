@@ -123,6 +123,19 @@ TEST(MeanValueInterpolation, ReproducesAFunctionLinearInTheEmbeddingExactly) {
   EXPECT_EQ(inner, 11u * 11u);
 }
 
+TEST(MeanValueInterpolation, LargePatchWithAThousandBoundaryVerticesKeepsLinearPrecision) {
+  Fixture fixture({tilted_camera()});
+  const scene::TriangleMesh mesh = jittered_grid(150, 0.033);
+  TexturePatches patches = build_texture_patches(mesh, labels(mesh, 0), 1);
+  set_boundary(patches, *fixture.scene, mesh, linear_in_pixels);
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "MVCInterpolate");
+  std::size_t inner = 0;
+  expect_linear_reproduced(run_mvc(harness, fixture, mesh, patches).patches[0], fixture.scene->views[0].camera, mesh,
+                           inner);
+  EXPECT_EQ(inner, 149u * 149u);
+}
+
 TEST(MeanValueInterpolation, PatchWithAHoleKeepsLinearPrecisionAndTheMaximumPrinciple) {
   Fixture fixture({tilted_camera()});
   const scene::TriangleMesh mesh = jittered_grid(10, 0.4);

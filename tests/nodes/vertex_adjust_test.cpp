@@ -124,7 +124,7 @@ TEST(GlobalReference, BoundaryTargetIsMeanOfCandidateWindowsAtColmapPixelCentres
   auto flat = [constant](double, double) { return constant; };
   const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
   const Candidates candidates = all_see(mesh, {0, 1});
-  for (const Eigen::Vector2d centre : {Eigen::Vector2d(2, 2), Eigen::Vector2d(2.05, 1.95)}) {
+  for (const Eigen::Vector2d& centre : {Eigen::Vector2d(2, 2), Eigen::Vector2d(2.05, 1.95)}) {
     testing::TempDir dir("utx_colour");
     const scene::Camera camera = camera_at(centre.x(), centre.y());
     auto scene = testing::make_scene(dir.path(), {camera, camera}, {ramp, flat});
