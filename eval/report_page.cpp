@@ -40,7 +40,7 @@ void write_report(const fs::path& dir, const nlohmann::json& numbers, const std:
   for (const char* group : {"seams", "faces"}) {
     if (!numbers.contains(group)) continue;
     for (const auto& [key, value] : numbers[group].items())
-      html << "<tr><th>" << group << '.' << key << "</th><td>" << value.dump() << "</td></tr>\n";
+      if (!value.is_array()) html << "<tr><th>" << group << '.' << key << "</th><td>" << value.dump() << "</td></tr>\n";
   }
   html << "</table>\n<p>Columns: result (after the gain fit), " << reference_label
        << ", error (black 0, red 0.15, yellow &ge; 0.3; blue: not covered; grey: no reference).</p>\n";

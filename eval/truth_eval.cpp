@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 
 #include "eval/evaluate.h"
 #include "eval/face_checks.h"
@@ -49,8 +50,12 @@ std::vector<int> pixel_cells(const scene::Camera& camera, const scene::RayCaster
 struct SeamSums {
   double band_error = 0, other_error = 0;
   std::size_t band_pixels = 0, other_pixels = 0;
-  double jump = 0, truth_jump = 0;
-  std::size_t jump_pairs = 0;
+  // Per tile border (lower cell id, higher cell id): summed signed colour differences across it.
+  struct Border {
+    std::array<double, 3> result{0, 0, 0}, truth{0, 0, 0};
+    std::size_t pairs = 0;
+  };
+  std::map<std::pair<int, int>, Border> borders;
 };
 
 void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::array<double, 3>& gain, int band, int offset,
@@ -85,14 +90,14 @@ void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::
         if (xa < 0 || ya < 0 || xb >= w || yb >= h) continue;
         const std::size_t a = at(xa, ya), b = at(xb, yb);
         if (cells[a] != ca || cells[b] != cb || !pair.valid[a] || !pair.valid[b]) continue;
-        double jump = 0, truth_jump = 0;
+        // Signed and oriented by cell id: texture detail averages out, a colour step does not.
+        const double sign = ca < cb ? 1.0 : -1.0;
+        SeamSums::Border& border = sums.borders[{std::min(ca, cb), std::max(ca, cb)}];
         for (int c = 0; c < 3; ++c) {
-          jump += std::fabs(gain[c] * (pair.result[a * 3 + c] - pair.result[b * 3 + c]));
-          truth_jump += std::fabs(pair.reference[a * 3 + c] - pair.reference[b * 3 + c]);
+          border.result[c] += sign * gain[c] * (pair.result[a * 3 + c] - pair.result[b * 3 + c]);
+          border.truth[c] += sign * (pair.reference[a * 3 + c] - pair.reference[b * 3 + c]);
         }
-        sums.jump += jump / 3;
-        sums.truth_jump += truth_jump / 3;
-        ++sums.jump_pairs;
+        ++border.pairs;
       }
     }
   }
@@ -189,8 +194,23 @@ json evaluate_truth(const EvalOptions& options) {
   }
   const double band = seams.band_pixels ? seams.band_error / seams.band_pixels : 0;
   const double other = seams.other_pixels ? seams.other_error / seams.other_pixels : 0;
-  const double jump = seams.jump_pairs ? seams.jump / seams.jump_pairs : 0;
-  const double truth_jump = seams.jump_pairs ? seams.truth_jump / seams.jump_pairs : 0;
+  // Mean colour step across each border (mean of the channels' absolute mean differences),
+  // weighted by the border's pixel pairs; the excess is the step the truth does not have.
+  double jump = 0, truth_jump = 0, excess = 0;
+  std::size_t jump_pairs = 0;
+  json per_border = json::array();
+  for (const auto& [cells_of_border, b] : seams.borders) {
+    double r = 0, t = 0, e = 0;
+    for (int c = 0; c < 3; ++c) {
+      r += std::fabs(b.result[c] / b.pairs) / 3;
+      t += std::fabs(b.truth[c] / b.pairs) / 3;
+      e += std::fabs((b.result[c] - b.truth[c]) / b.pairs) / 3;
+    }
+    jump += r * b.pairs, truth_jump += t * b.pairs, excess += e * b.pairs, jump_pairs += b.pairs;
+    per_border.push_back({{"cells", {cells_of_border.first, cells_of_border.second}}, {"jump", r}, {"truth_jump", t},
+                          {"jump_excess", e}, {"pairs", b.pairs}});
+  }
+  if (jump_pairs) jump /= jump_pairs, truth_jump /= jump_pairs, excess /= jump_pairs;
 
   json out = stats_json(total);
   out["mode"] = "truth";
@@ -200,7 +220,8 @@ json evaluate_truth(const EvalOptions& options) {
   out["gain"] = gain;
   out["seams"] = {{"border_band_px", options.border_px}, {"border_error", band}, {"other_error", other},
                   {"seam_error_ratio", other > 0 ? band / other : 0.0}, {"border_pixels", seams.band_pixels},
-                  {"jump", jump}, {"truth_jump", truth_jump}, {"jump_excess", jump - truth_jump}, {"jump_pairs", seams.jump_pairs}};
+                  {"jump", jump}, {"truth_jump", truth_jump}, {"jump_excess", excess}, {"jump_pairs", jump_pairs},
+                  {"borders", per_border}};
   out["faces"] = check_faces(result.meshes(), truth_caster, read_photo_truth(truth_dir));
   out["cameras"] = per_camera;
   write_report(options.report, out, "truth (albedo x shading)");
