@@ -11,6 +11,7 @@ add_executable(utexgen
   cmd_synth.cpp
   cmd_scene.cpp
   cmd_graph.cpp
+  cmd_eval.cpp
   # --- end command sources ---
 )
 target_include_directories(utexgen PRIVATE ${PROJECT_SOURCE_DIR})
@@ -20,5 +21,6 @@ target_link_libraries(utexgen PRIVATE CLI11::CLI11 utexgen_nodes
   utexgen_report TBB::tbb
   utexgen_synth
   utexgen_scene
+  utexgen_eval
   # --- end command libraries ---
 )

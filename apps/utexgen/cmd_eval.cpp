@@ -1,0 +1,56 @@
+// `utexgen eval`: scores a textured result against a synth scene's truth or held-out photos.
+
+#include <chrono>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/utexgen/commands.h"
+#include "eval/evaluate.h"
+#include "eval/textured_mesh.h"
+
+namespace utx::app {
+
+namespace {
+
+int run_eval(eval::EvalOptions options) {
+  if (options.report.empty()) options.report = options.result / "eval";
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const nlohmann::json r = options.holdout > 0 ? eval::evaluate_holdout(options) : eval::evaluate_truth(options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << "eval: PSNR " << r["psnr"].get<double>() << " dB, MAE " << r["mae"].get<double>() << ", gross errors "
+              << 100.0 * r["gross_error_rate"].get<double>() << " %, coverage " << 100.0 * r["coverage"].get<double>() << " %";
+    if (r.contains("seams"))
+      std::cout << ", seam ratio " << r["seams"]["seam_error_ratio"].get<double>() << ", seam jump excess "
+                << r["seams"]["jump_excess"].get<double>();
+    if (r.contains("faces") && r["faces"]["faces_json"].get<bool>())
+      std::cout << ", visibility errors " << 100.0 * r["faces"]["visibility_error_rate"].get<double>() << " %, occluders "
+                << 100.0 * r["faces"]["occluder_rate"].get<double>() << " %";
+    std::cout << "\neval: report in " << options.report.string() << " (" << seconds << " s)\n";
+    return 0;
+  } catch (const eval::ResultError& e) {
+    std::cerr << "eval: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "eval: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app, CommandStatus& status) {
+  auto options = std::make_shared<eval::EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Score a textured result (every *.obj under --result) against truth or held-out photos");
+  cmd->add_option("--scene", options->scene, "synth scene folder, or (with --holdout) any folder with scene.json")->required();
+  cmd->add_option("--result", options->result, "result folder")->required();
+  cmd->add_option("--report", options->report, "report folder (default RESULT/eval)");
+  cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)");
+  cmd->add_option("--supersample", options->supersample, "samples per pixel side (default: the preset's, or 2)");
+  cmd->add_option("--gross-threshold", options->gross_threshold, "error counted as gross")->capture_default_str();
+  cmd->callback([options, &status] { status.exit_code = run_eval(*options); });
+}
+
+}  // namespace utx::app
