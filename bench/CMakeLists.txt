@@ -19,4 +19,5 @@ utexgen_add_bench(utexgen_bake_bench SOURCES bake_bench.cpp LIBS utexgen_node_ba
 utexgen_add_bench(utexgen_scene_bench SOURCES scene_bench.cpp LIBS utexgen_scene)
 utexgen_add_bench(utexgen_colour_seams SOURCES colour_seams.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
+utexgen_add_bench(utexgen_synth_timing SOURCES synth_timing.cpp LIBS utexgen_eval utexgen_synth)
 # --- end benchmarks ---
