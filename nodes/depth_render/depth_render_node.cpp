@@ -46,6 +46,9 @@ class DepthRenderNode : public graph::Node {
     if (!maps) {
       maps = render(ctx, scene, dir);
       write_depth_manifest(manifest, fp.hex(), *maps);
+      // The cache may still hold maps of an earlier run under the same names.
+      if (sc.images)
+        for (const DepthMapInfo& info : maps->views) sc.images->invalidate(info.path);
     }
     maps->images = sc.images;
     ctx.stat("views", static_cast<double>(maps->views.size()));
