@@ -83,11 +83,22 @@ std::unique_ptr<SyntheticTile> make_tile(int nx, int ny) {
       mesh->vertices.emplace_back(static_cast<float>(x), static_cast<float>(y), height_at(x, y));
     }
   const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (nx + 1) + i); };
-  // Patches: blocks of quads whose size varies between 4 and 19 quads, each from one photo.
+  // Patches: rectangular blocks of 4 to 18 quads a side (bands of rows, each cut into columns of
+  // its own widths), each from one photo.
+  std::vector<int> band_of_row(static_cast<std::size_t>(ny));
+  for (int j = 0, band = 0; j < ny; ++band)
+    for (int k = 0; k < 4 + (band * 7) % 15 && j < ny; ++k) band_of_row[static_cast<std::size_t>(j++)] = band;
+  const auto column_block = [](int band, int i) {
+    int block = 0;
+    for (int start = 0;; ++block) {
+      start += 4 + (band * 5 + block * 3) % 15;
+      if (i < start) return block;
+    }
+  };
   std::map<std::pair<int, int>, std::uint32_t> patch_of_block;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      const int bi = i / (4 + (j / 8) % 16), bj = j / (4 + (i / 8) % 16);
+      const int bj = band_of_row[static_cast<std::size_t>(j)], bi = column_block(bj, i);
       const auto [it, added] = patch_of_block.emplace(std::make_pair(bi, bj), static_cast<std::uint32_t>(t->patches.patches.size()));
       if (added) {
         t->patches.patches.emplace_back();
