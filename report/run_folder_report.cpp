@@ -118,7 +118,8 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
   summary.scene = run.value("scene", "");
   summary.wall_seconds = run.value("wall_seconds", 0.0);
   summary.peak_rss_mib = run.value("peak_rss_mib", 0.0);
-  for (const auto& n : run.value("global_nodes", nlohmann::json::array()))
+  const nlohmann::json global_nodes = run.value("global_nodes", nlohmann::json::array());
+  for (const auto& n : global_nodes)
     summary.global_node_seconds[n.value("node", "")] += n.value("seconds", 0.0);
   for (const auto& v : scene.views) summary.camera_centres.push_back(v.camera.center());
   summary.evaluation = read_json(run_dir / "eval" / "eval.json");
@@ -126,7 +127,8 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
     summary.evaluation = summary.evaluation["summary"];
 
   std::map<std::string, nlohmann::json> tile_records;
-  for (const auto& t : run.value("tiles", nlohmann::json::array())) tile_records[t.value("tile", "")] = t;
+  const nlohmann::json tiles = run.value("tiles", nlohmann::json::array());
+  for (const auto& t : tiles) tile_records[t.value("tile", "")] = t;
 
   for (const auto& tile : scene.tiles) {
     TileSummary t;
@@ -138,10 +140,12 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
     t.status = status == "Done" || status == "done" ? "done" : status;
     if (record->second.contains("error"))
       t.error = record->second.value("failed_node", "") + ": " + record->second.value("error", "");
-    for (const auto& n : record->second.value("nodes", nlohmann::json::array())) {
+    const nlohmann::json node_runs = record->second.value("nodes", nlohmann::json::array());
+    for (const auto& n : node_runs) {
       const std::string node = n.value("node", "");
       t.node_seconds[node] = n.value("seconds", 0.0);
-      for (const auto& [key, value] : n.value("stats", nlohmann::json::object()).items())
+      const nlohmann::json stats = n.value("stats", nlohmann::json::object());
+      for (const auto& [key, value] : stats.items())
         if (value.is_number()) t.numbers[node + "." + key] = value.get<double>();
     }
 
@@ -159,7 +163,8 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
       const nlohmann::json faces = read_json(run_dir / "tiles" / tile.id / (tile.id + ".faces.json"));
       if (faces.is_object()) {
         std::vector<std::int64_t> label_of_view;  // sidecar view index -> scene view index, for stable colours
-        for (const auto& name : faces.value("views", nlohmann::json::array())) {
+        const nlohmann::json view_names = faces.value("views", nlohmann::json::array());
+        for (const auto& name : view_names) {
           const auto index = scene.find_view(name.get<std::string>());
           label_of_view.push_back(index ? static_cast<std::int64_t>(*index) : 100000 + label_of_view.size());
         }
