@@ -218,12 +218,16 @@ std::size_t uv_overlaps(const ObjFile& obj, const std::map<std::string, std::pai
       }
       tris.push_back(t);
     }
-    for (double y = 0.125; y < size.second; y += 0.25)
-      for (double x = 0.125; x < size.first; x += 0.25) {
-        int covering = 0;
-        for (const auto& t : tris) covering += strictly_inside({x, y}, t[0], t[1], t[2], 1e-4) ? 1 : 0;
-        if (covering > 1) ++overlaps;
-      }
+    // Sample points every quarter texel; each triangle marks the points inside it.
+    const int w = size.first * 4, h = size.second * 4;
+    std::vector<std::uint8_t> covering(static_cast<std::size_t>(w) * h, 0);
+    for (const auto& t : tris) {
+      const Eigen::Vector2d lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]), hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
+      for (int j = std::max(0, static_cast<int>(lo.y() * 4)); j < std::min(h, static_cast<int>(hi.y() * 4) + 1); ++j)
+        for (int i = std::max(0, static_cast<int>(lo.x() * 4)); i < std::min(w, static_cast<int>(hi.x() * 4) + 1); ++i)
+          if (strictly_inside({(i + 0.5) / 4, (j + 0.5) / 4}, t[0], t[1], t[2], 1e-4))
+            if (++covering[static_cast<std::size_t>(j) * w + i] == 2) ++overlaps;
+    }
   }
   return overlaps;
 }
