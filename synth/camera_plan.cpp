@@ -57,14 +57,20 @@ scene::Camera look_at(const scene::Intrinsics& intrinsics, const Eigen::Vector3d
   return scene::Camera(intrinsics, r, -r * centre);
 }
 
+double nadir_photo_gsd(const World& world) {
+  const Preset& p = world.preset();
+  const double spacing = (world.grid().x_max() - world.grid().x_min()) / p.nadir_x;
+  // 80% forward overlap along x: the footprint is five spacings wide.
+  return 5.0 * spacing / p.width;
+}
+
 std::vector<PlannedCamera> plan_photos(const World& world) {
   const Preset& p = world.preset();
   const TileGrid& g = world.grid();
   const scene::Intrinsics k = pinhole(p.width, p.height, kPhotoFov);
   const double extent_x = g.x_max() - g.x_min(), extent_y = g.y_max() - g.y_min();
   const double dx = extent_x / p.nadir_x, dy = extent_y / p.nadir_y;
-  // 80% forward overlap along x: the footprint is five spacings wide.
-  const double altitude = 5.0 * dx * k.fx / p.width;
+  const double altitude = nadir_photo_gsd(world) * k.fx;
 
   std::vector<PlannedCamera> out;
   for (int j = 0; j < p.nadir_y; ++j) {
@@ -91,7 +97,7 @@ std::vector<PlannedCamera> plan_eval_cameras(const World& world) {
   const Preset& p = world.preset();
   const TileGrid& g = world.grid();
   const scene::Intrinsics k = pinhole(p.eval_width, p.eval_height, kPhotoFov);
-  const double altitude = p.eval_gsd * k.fx;
+  const double altitude = p.eval_gsd_ratio * nadir_photo_gsd(world) * k.fx;
   const double s = g.tile_size;
   std::vector<PlannedCamera> out;
   auto add_nadir = [&](const char* kind, double x, double y) {

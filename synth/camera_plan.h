@@ -17,6 +17,9 @@ struct PlannedCamera {
   scene::Camera camera;
 };
 
+// Metres per pixel of the nadir photos on flat ground at terrain height zero.
+double nadir_photo_gsd(const World& world);
+
 std::vector<PlannedCamera> plan_photos(const World& world);
 std::vector<PlannedCamera> plan_eval_cameras(const World& world);
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "synth/preset.h"
 
 namespace utx::synth {
@@ -7,7 +8,7 @@ namespace {
 Preset make(const std::string& name) {
   Preset p;
   p.name = name;
-  if (name == "tiny") return p;  // defaults: ~12 photos of 320x240, ~8k faces, 2x2 tiles
+  if (name == "tiny") return p;  // defaults: ~20 photos of 320x240, ~8k faces, 2x2 tiles
   if (name == "small") {
     p.grid_cells_per_tile = 85;
     p.buildings_per_tile = 5;
@@ -16,7 +17,6 @@ Preset make(const std::string& name) {
     p.width = 640, p.height = 480;
     p.eval_width = 480, p.eval_height = 360;
     p.cars_per_photo = 3;
-    p.eval_gsd = 0.06;
     return p;
   }
   if (name == "medium") {
@@ -29,7 +29,6 @@ Preset make(const std::string& name) {
     p.width = 1280, p.height = 960;
     p.eval_width = 640, p.eval_height = 480;
     p.cars_per_photo = 4;
-    p.eval_gsd = 0.05;
     return p;
   }
   if (name == "large") {  // the paper's 8x6 tile layout
@@ -42,7 +41,6 @@ Preset make(const std::string& name) {
     p.width = 1280, p.height = 960;
     p.eval_width = 640, p.eval_height = 480;
     p.cars_per_photo = 4;
-    p.eval_gsd = 0.05;
     return p;
   }
   p.name.clear();
@@ -58,5 +56,16 @@ std::optional<Preset> preset_by_name(const std::string& name) {
 }
 
 std::vector<std::string> preset_names() { return {"tiny", "small", "medium", "large"}; }
+
+Preset with_tile_grid(Preset p, int tiles_x, int tiles_y) {
+  auto scaled = [](int count, int to, int from) { return std::max(1, (count * to + from / 2) / from); };
+  p.nadir_x = scaled(p.nadir_x, tiles_x, p.tiles_x);
+  p.nadir_y = scaled(p.nadir_y, tiles_y, p.tiles_y);
+  p.oblique_x = scaled(p.oblique_x, tiles_x, p.tiles_x);
+  p.oblique_y = scaled(p.oblique_y, tiles_y, p.tiles_y);
+  p.tiles_x = tiles_x;
+  p.tiles_y = tiles_y;
+  return p;
+}
 
 }  // namespace utx::synth

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +19,7 @@ struct SynthArgs {
   std::string preset = "tiny";
   std::uint64_t seed = 1;
   std::string out;
+  std::string tiles;  // "NXxNY", empty: the preset's grid
   synth::SynthOptions options;
 };
 
@@ -27,9 +29,20 @@ int run_synth(const SynthArgs& args) {
     std::cerr << "synth: unknown preset '" << args.preset << "' (tiny, small, medium, large)\n";
     return 2;
   }
+  synth::Preset chosen = *preset;
+  if (!args.tiles.empty()) {
+    int nx = 0, ny = 0;
+    char x = 0;
+    std::istringstream grid(args.tiles);
+    if (!(grid >> nx >> x >> ny) || x != 'x' || nx < 1 || ny < 1 || !grid.eof()) {
+      std::cerr << "synth: --tiles '" << args.tiles << "' is not a grid like 4x4\n";
+      return 2;
+    }
+    chosen = synth::with_tile_grid(chosen, nx, ny);
+  }
   const auto start = std::chrono::steady_clock::now();
   try {
-    const synth::SynthSummary s = synth::generate_scene(*preset, args.seed, args.options, args.out);
+    const synth::SynthSummary s = synth::generate_scene(chosen, args.seed, args.options, args.out);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "synth: wrote " << args.out << ": " << s.photos << " photos, " << s.eval_cameras << " evaluation cameras, "
               << s.faces << " faces in " << s.tiles << " tiles, " << s.cars << " cars, in " << seconds << " s\n";
@@ -47,6 +60,7 @@ void add_synth_command(CLI::App& app, CommandStatus& status) {
   CLI::App* cmd = app.add_subcommand("synth", "Write a synthetic aerial scene with ground truth for testing and evaluation");
   cmd->add_option("--preset", args->preset, "tiny | small | medium | large")->capture_default_str();
   cmd->add_option("--seed", args->seed, "random seed; same preset and seed give identical files")->capture_default_str();
+  cmd->add_option("--tiles", args->tiles, "tile grid NXxNY instead of the preset's, same tile size and survey density");
   cmd->add_option("--out", args->out, "output folder (must not exist or be empty)")->required();
   cmd->add_option("--pose-noise-m", args->options.pose_noise_m, "std. dev. of camera centre error written to the model (m)")
       ->capture_default_str();

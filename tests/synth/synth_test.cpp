@@ -46,7 +46,7 @@ TEST_F(SynthTiny, WritesTheDocumentedLayout) {
                         "truth/truth.json", "truth/moving_objects.json", "truth/eval_cameras/images.txt"})
     EXPECT_TRUE(fs::exists(a / f)) << f;
   const auto views = scene::read_colmap_model(a / "colmap", a / "images");
-  EXPECT_EQ(views.size(), 12u);
+  EXPECT_EQ(views.size(), 20u);  // 4x3 nadir + 2 oblique sites x 4 directions
   for (const auto& v : views) EXPECT_TRUE(fs::exists(v.image_path)) << v.image_path;
   const nlohmann::json tiles = read_json(a / "tiles.json");
   ASSERT_EQ(tiles["tiles"].size(), 4u);
@@ -117,7 +117,7 @@ TEST_F(SynthTiny, ObliquePhotosSeeAcrossTileBordersBehindBuildings) {
 TEST_F(SynthTiny, RecordsWhichFacesEachCarCovers) {
   const nlohmann::json moving = read_json(dir_ / "a/truth/moving_objects.json");
   const scene::TriangleMesh truth = scene::load_mesh(dir_ / "a/truth/mesh.ply");
-  ASSERT_EQ(moving["photos"].size(), 12u);
+  ASSERT_EQ(moving["photos"].size(), 20u);
   std::size_t cars = 0, covered = 0;
   for (const auto& photo : moving["photos"]) {
     for (const auto& car : photo["cars"]) {
