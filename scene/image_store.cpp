@@ -125,6 +125,8 @@ ImageStore::ImageStore(Options options) : impl_(std::make_unique<Impl>()) {
   impl_->cache->attribute("autoscanline", 0);
   impl_->cache->attribute("automip", 0);
   impl_->cache->attribute("max_open_files", 64);
+  // PNG/TIFF alpha would otherwise be premultiplied into the colour on read.
+  impl_->cache->attribute("unassociatedalpha", 1);
 }
 
 ImageStore::~ImageStore() { OIIO::ImageCache::destroy(impl_->cache); }
@@ -143,7 +145,8 @@ ImageInfo ImageStore::info(const std::filesystem::path& path) const {
 ImageRegion ImageStore::read_rgb(const std::filesystem::path& path, PixelRect rect) const {
   const OIIO::ImageSpec s = impl_->spec(path);
   const PixelRect r = clip(rect, s.width, s.height);
-  const int channels = std::min(s.nchannels, 3);
+  // Grey (+ alpha) photos are read as grey and replicated; alpha is never colour.
+  const int channels = s.nchannels >= 3 ? 3 : 1;
   const std::size_t count = static_cast<std::size_t>(r.width()) * r.height();
   std::vector<float> rgb(count * 3, 0.0f);
   if (count == 0) return ImageRegion(r, 3, std::move(rgb));

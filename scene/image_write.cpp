@@ -34,8 +34,8 @@ void write_image(const std::filesystem::path& path, int width, int height, int c
     const float scale = eight ? 255.0f : 65535.0f;
     if (eight) bytes8.resize(count); else bytes16.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
-      // Alpha (4th channel) is coverage, not colour: it is stored without the sRGB curve.
-      const bool is_alpha = channels == 4 && i % 4 == 3;
+      // Alpha (last of 2 or 4 channels) is coverage, not colour: stored without the sRGB curve.
+      const bool is_alpha = (channels == 2 || channels == 4) && i % channels == static_cast<std::size_t>(channels - 1);
       const float v = std::clamp(pixels[i], 0.0f, 1.0f);
       const float encoded = (is_alpha ? v : linear_to_srgb(v)) * scale + 0.5f;
       if (eight) bytes8[i] = static_cast<std::uint8_t>(encoded);
@@ -50,7 +50,11 @@ void write_image(const std::filesystem::path& path, int width, int height, int c
   if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
   OIIO::ImageSpec spec(width, height, channels, type);
   if (encoding != Encoding::LinearFloat) spec.attribute("oiio:ColorSpace", "sRGB");
-  if (channels == 4) spec.alpha_channel = 3;
+  if (channels == 2 || channels == 4) {
+    spec.alpha_channel = channels - 1;
+    // Our colour is never premultiplied; without this the PNG writer divides it by alpha.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+  }
   const bool ok = out->open(temp.string(), spec) && out->write_image(type, data) && out->close();
   if (!ok) {
     const std::string why = out->geterror();

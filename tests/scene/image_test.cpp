@@ -72,6 +72,16 @@ TEST(ImageStore, SixteenBitAndFloatAndWindowClipping) {
   EXPECT_NEAR(f.bilinear(2.0, 1.5).x(), 0.15f, 1e-6f);
 }
 
+TEST(ImageStore, GreyWithAlphaIsReadAsGreyNotAlpha) {
+  TempDir dir;
+  // Grey 0.5 linear with alpha 0.1.
+  write_image(dir / "ga.png", 2, 1, 2, {0.5f, 0.1f, 0.5f, 0.1f}, Encoding::Srgb8);
+  ImageStore store;
+  const ImageRegion r = store.read_rgb(dir / "ga.png");
+  EXPECT_NEAR(r.rgb(1, 0).x(), 0.5f, 0.004f);
+  EXPECT_NEAR(r.rgb(1, 0).z(), 0.5f, 0.004f);
+}
+
 TEST(ImageStore, DepthChannelIsReadWithoutConversion) {
   TempDir dir;
   std::vector<float> depth = {1.5f, 2.5f, 1e6f, 0.25f};

@@ -39,10 +39,11 @@ TEST(Tiling, WithoutOverlapEveryFaceLandsInExactlyOneTile) {
 
 TEST(Tiling, OverlapSharesABandOfFaces) {
   const TriangleMesh mesh = strip();
-  // Cell size in x is 5, overlap 0.1 -> grown by 0.5: the column of squares x in [5, 6] has
-  // centroids at x = 5.33 and 5.67, outside; with 0.2 (grown by 1) they are inside.
+  // Cell size in x is 5. The column of squares x in [5, 6] has triangle centroids at x = 5.33
+  // and 5.67. Overlap 0.1 grows the cell to 5.5: only the 4 triangles at 5.33 join; overlap 0.2
+  // grows it to 6: all 8 join.
   const auto tight = grid_cells(mesh.bounds(), {2, 1, 0.1});
-  EXPECT_EQ(extract_cell(mesh, tight[0]).num_faces(), 40u);
+  EXPECT_EQ(extract_cell(mesh, tight[0]).num_faces(), 44u);
   const auto wide = grid_cells(mesh.bounds(), {2, 1, 0.2});
   const TriangleMesh left = extract_cell(mesh, wide[0]), right = extract_cell(mesh, wide[1]);
   EXPECT_EQ(left.num_faces(), 48u);   // 5 columns + the next one (8 triangles)
