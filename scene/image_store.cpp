@@ -1,7 +1,6 @@
 #include "scene/image_store.h"
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -75,6 +74,19 @@ struct ImageStore::Impl {
   OIIO::ImageCache* cache = nullptr;
   std::size_t cache_mib = 0;
   mutable std::atomic<std::size_t> peak_bytes{0};
+
+  // Every read gets a Perthread of its own. OIIO's implicit per-thread info outlives the cache it
+  // was made for: with several ImageStores in one process (one per run, per test), a TBB worker's
+  // stale micro-cache tile is released into the wrong cache, which aborts in ~ImageCacheTile
+  // ('m_mem_used >= 0') or crashes.
+  bool read_pixels(const OIIO::ustring& name, const PixelRect& r, int channels, OIIO::TypeDesc type, void* out) const {
+    OIIO::ImageCache::Perthread* thread_info = cache->create_thread_info();
+    OIIO::ImageCache::ImageHandle* handle = cache->get_image_handle(name, thread_info);
+    const bool ok = handle != nullptr && cache->get_pixels(handle, thread_info, 0, 0, r.x0, r.x1, r.y0, r.y1, 0, 1, 0,
+                                                           channels, type, out);
+    cache->destroy_thread_info(thread_info);
+    return ok;
+  }
 
   void record_peak() const {
     long long used = 0;
@@ -153,7 +165,7 @@ ImageRegion ImageStore::read_rgb(const std::filesystem::path& path, PixelRect re
 
   const OIIO::ustring name(path.string());
   auto fetch = [&](OIIO::TypeDesc type, void* out) {
-    if (!impl_->cache->get_pixels(name, 0, 0, r.x0, r.x1, r.y0, r.y1, 0, 1, 0, channels, type, out)) {
+    if (!impl_->read_pixels(name, r, channels, type, out)) {
       throw ImageError("image '" + path.string() + "': cannot read pixels (" + impl_->cache->geterror() + ")");
     }
   };
@@ -196,9 +208,8 @@ ImageRegion ImageStore::read_channel(const std::filesystem::path& path, PixelRec
   const OIIO::ImageSpec s = impl_->spec(path);
   const PixelRect r = clip(rect, s.width, s.height);
   std::vector<float> values(static_cast<std::size_t>(r.width()) * r.height(), 0.0f);
-  if (!values.empty() &&
-      !impl_->cache->get_pixels(OIIO::ustring(path.string()), 0, 0, r.x0, r.x1, r.y0, r.y1, 0, 1, 0, 1, OIIO::TypeDesc::FLOAT,
-                                values.data())) {
+  const OIIO::ustring name(path.string());
+  if (!values.empty() && !impl_->read_pixels(name, r, 1, OIIO::TypeDesc::FLOAT, values.data())) {
     throw ImageError("image '" + path.string() + "': cannot read pixels (" + impl_->cache->geterror() + ")");
   }
   impl_->record_peak();
