@@ -30,13 +30,32 @@ struct VertexView {
   auto operator<=>(const VertexView&) const = default;
 };
 
+Eigen::Vector3f mean(const std::vector<Eigen::Vector3f>& colours) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& c : colours) sum += c.cast<double>();
+  return (sum / static_cast<double>(colours.size())).cast<float>();
+}
+
+// Per channel; the mean of the two middle values for an even count.
+Eigen::Vector3f channel_median(const std::vector<Eigen::Vector3f>& colours) {
+  Eigen::Vector3f out;
+  std::vector<float> values(colours.size());
+  for (int c = 0; c < 3; ++c) {
+    for (std::size_t i = 0; i < colours.size(); ++i) values[i] = colours[i](c);
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    out(c) = n % 2 == 1 ? values[n / 2] : 0.5f * (values[n / 2 - 1] + values[n / 2]);
+  }
+  return out;
+}
+
 }  // namespace
 
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
                                                            const Candidates& candidates, int window,
-                                                           TexturePatches& patches) {
+                                                           TargetStatistic statistic, TexturePatches& patches) {
   check_candidates(candidates, mesh, scene.views.size());
   GlobalReferenceStats stats;
 
@@ -68,25 +87,23 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
     return samples[static_cast<std::size_t>(it - keys.begin())];
   };
 
-  // Target per boundary vertex; views are summed in ascending order, so the mean is the same in
-  // every tile that holds this position with this candidate set.
+  // Target per boundary vertex, from the windows of its candidate views taken in ascending view
+  // order, so it is the same in every tile that holds this position with this candidate set.
   std::vector<Eigen::Vector3f> target(mesh.num_vertices(), Eigen::Vector3f::Zero());
   std::vector<std::uint8_t> has_target(mesh.num_vertices(), 0);
+  std::vector<Eigen::Vector3f> colours;
   for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) {
     if (!on_boundary[v]) continue;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int count = 0;
+    colours.clear();
     for (std::uint32_t view : candidates.of_vertex(v)) {
       const WindowSample& s = sample_of(view, v);
-      if (!s.valid) continue;
-      sum += s.mean.cast<double>();
-      ++count;
+      if (s.valid) colours.push_back(s.mean);
     }
-    if (count == 0) {
+    if (colours.empty()) {
       ++stats.vertices_without_target;
       continue;
     }
-    target[v] = (sum / count).cast<float>();
+    target[v] = statistic == TargetStatistic::Median ? channel_median(colours) : mean(colours);
     has_target[v] = 1;
   }
 

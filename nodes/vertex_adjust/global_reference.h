@@ -22,10 +22,15 @@ struct GlobalReferenceStats {
 
 // Fills the adjustments of the boundary vertices of every patch; inner vertices are left as they
 // are. Throws std::invalid_argument when the candidates do not fit the mesh or the scene.
+// How the candidate photos' windows are combined into the target. The paper takes the mean; the
+// per-channel median gives the same target in every tile too, and ignores a minority of candidates
+// that see something else (a car, an occluder missing from the mesh, a misregistered photo).
+enum class TargetStatistic { Mean, Median };
+
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
                                                            const Candidates& candidates, int window,
-                                                           TexturePatches& patches);
+                                                           TargetStatistic statistic, TexturePatches& patches);
 
 }  // namespace utx::nodes

@@ -46,13 +46,13 @@ void patch_stats(graph::NodeContext& ctx, const TexturePatches& patches) {
 
 class GlobalReferenceNode final : public graph::Node {
  public:
-  explicit GlobalReferenceNode(int window) : window_(window) {}
+  GlobalReferenceNode(int window, TargetStatistic statistic) : window_(window), statistic_(statistic) {}
   void process(graph::NodeContext& ctx) const override {
     const TileData data = tile_data(ctx);
     TexturePatches patches = patches_of(ctx, data);
     ctx.check_cancelled();
     const GlobalReferenceStats stats = adjust_boundaries_to_global_reference(
-        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), window_, patches);
+        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), window_, statistic_, patches);
     patch_stats(ctx, patches);
     ctx.stat("vertices_without_target", static_cast<double>(stats.vertices_without_target));
     ctx.stat("window_samples", static_cast<double>(stats.samples));
@@ -64,6 +64,7 @@ class GlobalReferenceNode final : public graph::Node {
 
  private:
   int window_;
+  TargetStatistic statistic_;
 };
 
 class NoAdjustmentNode final : public graph::Node {
@@ -134,13 +135,17 @@ void register_vertex_adjust(graph::Registry& registry) {
   graph::NodeDescriptor global = descriptor(
       "global_reference",
       "Groups faces with the same view into texture patches and moves every patch-boundary vertex "
-      "(tile border included) to a globally consistent target: the mean n x n window colour over the "
-      "vertex's candidate views (paper, equation 1). Inner vertices are left to MVCInterpolate.",
+      "(tile border included) to a globally consistent target: the mean (or median) n x n window colour "
+      "over the vertex's candidate views (paper, equation 1). Inner vertices are left to MVCInterpolate.",
       true);
   global.default_impl = true;
-  global.params = {window_param()};
+  global.params = {window_param(),
+                   graph::ParamSpec::choice("target", "mean", {"mean", "median"},
+                                            "how the candidate views' windows make the target: the paper's mean, or "
+                                            "the per-channel median (ignores a minority that sees something else)")};
   global.create = [](const graph::Params& p) {
-    return std::make_unique<GlobalReferenceNode>(static_cast<int>(p.get_int("window")));
+    const auto statistic = p.get_string("target") == "median" ? TargetStatistic::Median : TargetStatistic::Mean;
+    return std::make_unique<GlobalReferenceNode>(static_cast<int>(p.get_int("window")), statistic);
   };
   registry.add(std::move(global));
 
