@@ -46,7 +46,9 @@ struct RunOptions {
   int threads = 0;
   int holdout = 0;
   int tiles_in_flight = 0;
-  std::size_t cache_mib = 1024;
+  // Each photo region is read by three nodes of a tile, then rarely again: a modest cap keeps the
+  // peak memory of a city-sized run flat without costing re-reads.
+  std::size_t cache_mib = 384;
   std::string progress = "auto";
   bool force = false;
   bool report = true;
