@@ -5,4 +5,4 @@ add_library(utexgen_node_graph_cut_select STATIC
   select_nodes.cpp
   selection_problem.cpp
 )
-target_link_libraries(utexgen_node_graph_cut_select PUBLIC utexgen_node_types PRIVATE Boost::graph)
+target_link_libraries(utexgen_node_graph_cut_select PUBLIC utexgen_node_types)
