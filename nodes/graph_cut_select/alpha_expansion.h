@@ -1,7 +1,7 @@
 #pragma once
 // Alpha-expansion (Boykov, Veksler, Zabih) on the view-selection MRF: for each view alpha in turn,
 // the faces that may take alpha choose between keeping their view and switching to alpha; the
-// best such move is a minimum s-t cut (Boykov-Kolmogorov max-flow, Boost.Graph). Cycles over all
+// best such move is a minimum s-t cut (Boykov-Kolmogorov max-flow, max_flow.h). Cycles over all
 // views repeat until one brings no decrease.
 
 #include <cstdint>

@@ -1,10 +1,12 @@
 // GraphCutSelect on hand-made MRFs: a grid of faces, candidates and scores filled by hand, energies
 // checked against an independent brute force.
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -15,6 +17,7 @@
 #include "nodes/common/labeling.h"
 #include "nodes/common/photo_scores.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/graph_cut_select/max_flow.h"
 #include "nodes/graph_cut_select/register.h"
 
 namespace utx::nodes {
@@ -212,6 +215,49 @@ TEST_F(GraphCutSelectTest, MismatchedScoresAreReportedNotMisread) {
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("3 qualities"), std::string::npos) << e.what();
+  }
+}
+
+// The max-flow of alpha_expansion against brute force on random small cuts: the cut it returns is
+// optimal and has the smallest source side (the one every max flow gives, hence reproducible).
+TEST(MaxFlowTest, MinimumCutMatchesBruteForceAndHasTheMinimalSourceSide) {
+  std::mt19937 rng(7);
+  MaxFlow flow;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = 1 + static_cast<int>(rng() % 9);
+    std::vector<std::int64_t> cost0(n), cost1(n);
+    std::vector<std::tuple<int, int, std::int64_t>> arcs;
+    flow.reset(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      cost0[i] = rng() % 6;
+      cost1[i] = rng() % 6;
+      flow.set_terminal(static_cast<std::size_t>(i), cost0[i], cost1[i]);
+    }
+    for (int k = static_cast<int>(rng() % 20); k > 0; --k) {
+      const int a = static_cast<int>(rng() % n), b = static_cast<int>(rng() % n);
+      if (a == b) continue;
+      const std::int64_t c = 1 + rng() % 5;
+      arcs.emplace_back(a, b, c);
+      flow.add_edge(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b), c);
+    }
+    flow.solve();
+    auto cut = [&](unsigned x) {  // bit i set: node i on the sink side
+      std::int64_t s = 0;
+      for (int i = 0; i < n; ++i) s += (x >> i & 1) ? cost1[i] : cost0[i];
+      for (const auto& [a, b, c] : arcs)
+        if (!(x >> a & 1) && (x >> b & 1)) s += c;
+      return s;
+    };
+    unsigned got = 0;
+    for (int i = 0; i < n; ++i)
+      if (!flow.in_source_set(static_cast<std::size_t>(i))) got |= 1u << i;
+    std::int64_t best = cut(0);
+    for (unsigned x = 1; x < (1u << n); ++x) best = std::min(best, cut(x));
+    ASSERT_EQ(cut(got), best) << "trial " << trial;
+    for (unsigned x = 0; x < (1u << n); ++x)
+      if (cut(x) == best) {
+        ASSERT_EQ(x & ~got, 0u) << "trial " << trial << ": a smaller source side is optimal";
+      }
   }
 }
 
