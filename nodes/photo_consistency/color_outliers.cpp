@@ -45,28 +45,47 @@ ColorOutlierResult find_color_outliers(std::span<const Eigen::Vector3f> colors,
   };
   if (count_of(result.inlier) < options.min_inliers) return result;
 
-  std::vector<Eigen::Vector3d> c(n);
+  // Scratch reused across the faces a thread handles (no allocation per face).
+  thread_local std::vector<Eigen::Vector3d> c;
+  thread_local std::vector<std::uint8_t> next;
+  c.resize(n);
+  next.resize(n);
   for (std::size_t i = 0; i < n; ++i) c[i] = colors[i].cast<double>();
 
-  std::vector<std::uint8_t> next(n);
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     Moments all;
     for (std::size_t i = 0; i < n; ++i)
       if (result.inlier[i]) all.add(c[i], 1);
+    // The statistics of all inliers serve every view judged against them (outliers, or every view
+    // without leave-one-out): computed once per iteration, when first needed.
+    int all_state = -1;  // -1 not computed, 0 degenerate, 1 valid
+    Eigen::Vector3d all_mean;
+    Eigen::LLT<Eigen::Matrix3d> all_llt;
     bool degenerate = false;
     for (std::size_t i = 0; i < n && !degenerate; ++i) {
       next[i] = 0;
       if (!usable[i]) continue;
-      Moments m = all;
-      if (options.leave_one_out && result.inlier[i]) m.add(c[i], -1);
-      Eigen::Vector3d mean;
-      Eigen::LLT<Eigen::Matrix3d> llt;
-      if (!gaussian_of(m, options.variance_floor, mean, llt)) {
-        degenerate = true;
-        break;
+      double mahalanobis_sq = 0;
+      if (options.leave_one_out && result.inlier[i]) {
+        Moments m = all;
+        m.add(c[i], -1);
+        Eigen::Vector3d mean;
+        Eigen::LLT<Eigen::Matrix3d> llt;
+        if (!gaussian_of(m, options.variance_floor, mean, llt)) {
+          degenerate = true;
+          break;
+        }
+        const Eigen::Vector3d d = c[i] - mean;
+        mahalanobis_sq = d.dot(llt.solve(d));
+      } else {
+        if (all_state < 0) all_state = gaussian_of(all, options.variance_floor, all_mean, all_llt) ? 1 : 0;
+        if (all_state == 0) {
+          degenerate = true;
+          break;
+        }
+        const Eigen::Vector3d d = c[i] - all_mean;
+        mahalanobis_sq = d.dot(all_llt.solve(d));
       }
-      const Eigen::Vector3d d = c[i] - mean;
-      const double mahalanobis_sq = d.dot(llt.solve(d));
       next[i] = std::exp(-0.5 * mahalanobis_sq) > options.gauss_threshold ? 1 : 0;
     }
     if (degenerate || count_of(next) < options.min_inliers) break;

@@ -1,11 +1,14 @@
 // PhotoConsistency on hand-made scenes: one triangle in front of cameras whose photos are written
 // to a temporary folder, so every expected value can be worked out by hand.
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -15,6 +18,7 @@
 #include "nodes/common/photo_scores.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/photo_consistency/color_outliers.h"
+#include "nodes/photo_consistency/gradient_image.h"
 #include "nodes/photo_consistency/projected_triangle.h"
 #include "nodes/photo_consistency/register.h"
 #include "scene/image_write.h"
@@ -233,6 +237,106 @@ TEST_F(PhotoConsistencyTest, ResultsDoNotDependOnTheNumberOfThreads) {
   EXPECT_EQ(one.outlier, many.outlier);
   ASSERT_EQ(one.mean_color.size(), many.mean_color.size());
   for (std::size_t e = 0; e < one.mean_color.size(); ++e) EXPECT_EQ(one.mean_color[e], many.mean_color[e]);
+}
+
+TEST_F(PhotoConsistencyTest, BandedSamplingEqualsOneWholeRegionRead) {
+  // A photo taller than several read bands, a noisy texture and faces of every size (sub-pixel to
+  // spanning bands, some partly outside the photo): the node's band-by-band sampling must give
+  // exactly what one read of the tile's whole rectangle and a whole-region Sobel give.
+  constexpr int w = 150, h = 230;
+  scene::Intrinsics k;
+  k.model = scene::CameraModel::Pinhole;
+  k.width = w;
+  k.height = h;
+  k.fx = k.fy = 100;
+  k.cx = w / 2.0;
+  k.cy = h / 2.0;
+  const scene::Camera camera(k, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  std::vector<float> data(static_cast<std::size_t>(w) * h * 3);
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<float>((i * 2654435761u) % 1000) / 1000.0f;
+  scene::View view;
+  view.name = "big.exr";
+  view.image_path = dir_ / view.name;
+  view.camera = camera;
+  scene::write_image(view.image_path, w, h, 3, data, scene::Encoding::LinearFloat);
+  scene_->views.push_back(view);
+
+  auto mesh = std::make_shared<scene::TriangleMesh>();
+  const float sizes[] = {0.4f, 1.5f, 4.0f, 25.0f, 140.0f};  // pixels
+  std::uint32_t seed = 12345;
+  auto next = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<float>(seed >> 8) / static_cast<float>(1u << 24);
+  };
+  for (int i = 0; i < 300; ++i) {
+    const float size = sizes[i % 5];
+    const float px = -20 + (w + 40) * next(), py = -20 + (h + 40) * next();
+    const auto base = static_cast<std::uint32_t>(mesh->vertices.size());
+    for (int c = 0; c < 3; ++c) {
+      const float qx = px + size * (next() - 0.5f), qy = py + size * (next() - 0.5f);
+      mesh->vertices.push_back({static_cast<float>((qx - k.cx) / k.fx * 10), static_cast<float>((qy - k.cy) / k.fy * 10), 10.0f});
+    }
+    mesh->faces.push_back({base, base + 1, base + 2});
+  }
+
+  graph::NodeHarness harness(registry_, "PhotoConsistency");
+  harness.param("outlier_test", false);
+  const PhotoScores& s = run(harness, mesh);
+
+  // The reference: the tile's bounding rectangle (+1 pixel) read at once.
+  std::vector<ProjectedTriangle> tris(mesh->num_faces());
+  Eigen::AlignedBox2f bounds;
+  for (std::size_t f = 0; f < tris.size(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      Eigen::Vector2d pixel;
+      ASSERT_TRUE(camera.project(mesh->vertices[mesh->faces[f][c]].cast<double>(), pixel));
+      tris[f].corners[c] = pixel.cast<float>();
+      bounds.extend(tris[f].corners[c]);
+    }
+  auto to_pixel = [](float value, int size) { return static_cast<int>(std::clamp(value, 0.0f, static_cast<float>(size))); };
+  const scene::PixelRect rect{to_pixel(std::floor(bounds.min().x()) - 1, w), to_pixel(std::floor(bounds.min().y()) - 1, h),
+                              to_pixel(std::ceil(bounds.max().x()) + 1, w), to_pixel(std::ceil(bounds.max().y()) + 1, h)};
+  scene::ImageStore images;
+  const scene::ImageRegion region = images.read_rgb(view.image_path, rect);
+  const GradientImage gradient(region);
+  ASSERT_EQ(s.quality.size(), tris.size());
+  int sub_pixel = 0, covered_faces = 0, unusable = 0;
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    const float area = tris[f].area();
+    double gradient_sum = 0;
+    Eigen::Vector3d color_sum = Eigen::Vector3d::Zero();
+    std::size_t covered = 0;
+    if (area >= 1.0f)
+      for_each_covered_pixel(tris[f], region.rect(), [&](int x, int y) {
+        gradient_sum += gradient.at(x, y);
+        color_sum += region.rgb(x, y).cast<double>();
+        ++covered;
+      });
+    float quality = 0;
+    Eigen::Vector3f color = Eigen::Vector3f::Zero();
+    bool usable = true;
+    if (covered > 0) {
+      quality = static_cast<float>(gradient_sum);
+      color = (color_sum / static_cast<double>(covered)).cast<float>();
+      ++covered_faces;
+    } else {
+      const Eigen::Vector2f centroid = tris[f].centroid();
+      const int x = static_cast<int>(std::floor(centroid.x())), y = static_cast<int>(std::floor(centroid.y()));
+      usable = region.contains_pixel(x, y);
+      if (usable) {
+        quality = gradient.at(x, y) * std::min(area, 1.0f);
+        color = region.rgb(x, y);
+        ++sub_pixel;
+      }
+    }
+    unusable += usable ? 0 : 1;
+    EXPECT_EQ(s.quality[f], quality) << "face " << f;
+    EXPECT_EQ(s.mean_color[f], color) << "face " << f;
+    EXPECT_EQ(s.outlier[f], usable ? 0 : 1) << "face " << f;
+  }
+  EXPECT_GT(sub_pixel, 20);
+  EXPECT_GT(covered_faces, 100);
+  EXPECT_GT(unusable, 0);
 }
 
 // The outlier test alone, on colours given directly.
