@@ -88,12 +88,14 @@ TEST_F(TinySurvey, RerunSkipsUnchangedTilesAndRedoesChangedOnes) {
   const auto first_write = fs::last_write_time(obj);
 
   ASSERT_EQ(utexgen(base, root() / "rerun2.log"), 0) << read_text(root() / "rerun2.log");
-  for (const auto& tile : read_json(out / "run.json")["tiles"]) EXPECT_EQ(tile["status"], "skipped") << tile["tile"];
+  const json second = read_json(out / "run.json");
+  for (const auto& tile : second["tiles"]) EXPECT_EQ(tile["status"], "skipped") << tile["tile"];
   EXPECT_EQ(fs::last_write_time(obj), first_write);
 
   // A changed parameter changes every tile's key.
   ASSERT_EQ(utexgen(base + " --set bake.padding=3", root() / "rerun3.log"), 0) << read_text(root() / "rerun3.log");
-  for (const auto& tile : read_json(out / "run.json")["tiles"]) EXPECT_NE(tile["status"], "skipped") << tile["tile"];
+  const json third = read_json(out / "run.json");
+  for (const auto& tile : third["tiles"]) EXPECT_NE(tile["status"], "skipped") << tile["tile"];
 }
 
 TEST_F(TinySurvey, DefaultBeatsTheTileLocalBaselineAtTileBorders) {
