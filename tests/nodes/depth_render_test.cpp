@@ -4,10 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "graph/harness.h"
-#include "nodes/coarse_visibility/register.h"
-#include "nodes/depth_render/register.h"
-#include "nodes/ray_refine/register.h"
-#include "nodes/scene_index/register.h"
+#include "tests/nodes/visibility_registry.h"
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
 #include "nodes/depth_render/depth_maps.h"
 
@@ -18,17 +15,7 @@ using testing::box;
 using testing::horizontal_plane;
 using testing::look_at;
 
-graph::Registry& registry() {
-  static graph::Registry r = [] {
-    graph::Registry reg;
-    register_depth_render(reg);
-    register_scene_index(reg);
-    register_coarse_visibility(reg);
-    register_ray_refine(reg);
-    return reg;
-  }();
-  return r;
-}
+graph::Registry& registry() { return visibility_registry(); }
 
 // Depth-map value at the depth-map pixel containing the projection of `world`.
 float depth_at(const DepthMaps& maps, const scene::Camera& camera, std::uint32_t view, const Eigen::Vector3d& world) {

@@ -3,10 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "graph/harness.h"
-#include "nodes/coarse_visibility/register.h"
-#include "nodes/depth_render/register.h"
-#include "nodes/ray_refine/register.h"
-#include "nodes/scene_index/register.h"
+#include "tests/nodes/visibility_registry.h"
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
 #include "nodes/common/candidates.h"
 #include "nodes/depth_render/depth_maps.h"
@@ -21,17 +18,7 @@ using testing::look_at;
 using testing::merge;
 using testing::wall_x;
 
-graph::Registry& registry() {
-  static graph::Registry r = [] {
-    graph::Registry reg;
-    register_depth_render(reg);
-    register_scene_index(reg);
-    register_coarse_visibility(reg);
-    register_ray_refine(reg);
-    return reg;
-  }();
-  return r;
-}
+graph::Registry& registry() { return visibility_registry(); }
 
 SceneIndexPacket build_index(const SceneContext& ctx) {
   graph::NodeHarness h(registry(), "SceneIndex");

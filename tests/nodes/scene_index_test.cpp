@@ -6,10 +6,7 @@
 #include <tbb/global_control.h>
 
 #include "graph/harness.h"
-#include "nodes/coarse_visibility/register.h"
-#include "nodes/depth_render/register.h"
-#include "nodes/ray_refine/register.h"
-#include "nodes/scene_index/register.h"
+#include "tests/nodes/visibility_registry.h"
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
 #include "nodes/scene_index/scene_index_packet.h"
 #include "scene/index/scene_index.h"
@@ -23,17 +20,7 @@ using testing::horizontal_plane;
 using testing::merge;
 using testing::wall_x;
 
-graph::Registry& registry() {
-  static graph::Registry r = [] {
-    graph::Registry reg;
-    register_depth_render(reg);
-    register_scene_index(reg);
-    register_coarse_visibility(reg);
-    register_ray_refine(reg);
-    return reg;
-  }();
-  return r;
-}
+graph::Registry& registry() { return visibility_registry(); }
 
 // Rolling terrain z = 0.5 sin(x) cos(0.7 y) over [0, 10]^2.
 scene::TriangleMesh terrain(int n) {
