@@ -3,6 +3,7 @@ add_library(utexgen_eval STATIC
   compare.cpp
   face_checks.cpp
   holdout_eval.cpp
+  json_file.cpp
   reference_baker.cpp
   report_page.cpp
   result_render.cpp

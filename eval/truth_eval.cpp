@@ -6,6 +6,7 @@
 
 #include "eval/evaluate.h"
 #include "eval/face_checks.h"
+#include "eval/json_file.h"
 #include "eval/report_page.h"
 #include "eval/result_render.h"
 #include "scene/colmap.h"
@@ -103,16 +104,6 @@ void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::
   }
 }
 
-json read_json_file(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ResultError(path.string() + ": cannot open (is this a `utexgen synth` scene?)");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw ResultError(path.string() + ": " + e.what());
-  }
-}
-
 json stats_json(const ErrorStats& s) {
   return {{"psnr", s.psnr()}, {"mae", s.mae()}, {"gross_error_rate", s.gross_rate()}, {"coverage", s.coverage()},
           {"pixels", s.pixels}};
@@ -122,7 +113,7 @@ json stats_json(const ErrorStats& s) {
 
 json evaluate_truth(const EvalOptions& options) {
   const fs::path truth_dir = options.scene / "truth";
-  const json truth = read_json_file(truth_dir / "truth.json");
+  const json truth = read_json_file(truth_dir / "truth.json", "is this a `utexgen synth` scene?");
   GridInfo grid;
   int supersample = options.supersample;
   try {

@@ -26,5 +26,5 @@ if(UTEXGEN_SANITIZE)
   # oneTBB 2021.8's graph_task::destruct_and_deallocate downcasts `this` after running its
   # destructor; UBSan's vptr check flags that inside TBB's own header. Only this file
   # instantiates flow-graph tasks.
-  set_source_files_properties(executor.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+  set_source_files_properties(executor.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
