@@ -19,32 +19,14 @@ namespace {
 
 }  // namespace
 
-void write_image(const std::filesystem::path& path, int width, int height, int channels,
-                 const std::vector<float>& pixels, Encoding encoding) {
-  if (width <= 0 || height <= 0 || channels <= 0) fail(path, "empty image");
-  const std::size_t count = static_cast<std::size_t>(width) * height * channels;
-  if (pixels.size() != count) fail(path, "pixel buffer holds " + std::to_string(pixels.size()) + " values, expected " + std::to_string(count));
+std::uint8_t srgb8_from_linear(float linear) {
+  return static_cast<std::uint8_t>(linear_to_srgb(std::clamp(linear, 0.0f, 1.0f)) * 255.0f + 0.5f);
+}
 
-  OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
-  std::vector<std::uint8_t> bytes8;
-  std::vector<std::uint16_t> bytes16;
-  const void* data = pixels.data();
-  if (encoding == Encoding::Srgb8 || encoding == Encoding::Srgb16) {
-    const bool eight = encoding == Encoding::Srgb8;
-    const float scale = eight ? 255.0f : 65535.0f;
-    if (eight) bytes8.resize(count); else bytes16.resize(count);
-    for (std::size_t i = 0; i < count; ++i) {
-      // Alpha (last of 2 or 4 channels) is coverage, not colour: stored without the sRGB curve.
-      const bool is_alpha = (channels == 2 || channels == 4) && i % channels == static_cast<std::size_t>(channels - 1);
-      const float v = std::clamp(pixels[i], 0.0f, 1.0f);
-      const float encoded = (is_alpha ? v : linear_to_srgb(v)) * scale + 0.5f;
-      if (eight) bytes8[i] = static_cast<std::uint8_t>(encoded);
-      else bytes16[i] = static_cast<std::uint16_t>(encoded);
-    }
-    type = eight ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16;
-    data = eight ? static_cast<const void*>(bytes8.data()) : static_cast<const void*>(bytes16.data());
-  }
+namespace {
 
+void write_typed(const std::filesystem::path& path, int width, int height, int channels, OIIO::TypeDesc type,
+                 const void* data, Encoding encoding) {
   const std::filesystem::path temp = temporary_sibling(path);
   auto out = OIIO::ImageOutput::create(path.string());  // format from the target's extension
   if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
@@ -67,6 +49,48 @@ void write_image(const std::filesystem::path& path, int width, int height, int c
   } catch (const FileWriteError& e) {
     throw ImageError(e.what());
   }
+}
+
+std::size_t checked_count(const std::filesystem::path& path, int width, int height, int channels, std::size_t held) {
+  if (width <= 0 || height <= 0 || channels <= 0) fail(path, "empty image");
+  const std::size_t count = static_cast<std::size_t>(width) * height * channels;
+  if (held != count) fail(path, "pixel buffer holds " + std::to_string(held) + " values, expected " + std::to_string(count));
+  return count;
+}
+
+}  // namespace
+
+void write_image(const std::filesystem::path& path, int width, int height, int channels,
+                 const std::vector<float>& pixels, Encoding encoding) {
+  const std::size_t count = checked_count(path, width, height, channels, pixels.size());
+  if (encoding == Encoding::LinearFloat) {
+    write_typed(path, width, height, channels, OIIO::TypeDesc::FLOAT, pixels.data(), encoding);
+    return;
+  }
+  const auto is_alpha = [channels](std::size_t i) {
+    // Alpha (last of 2 or 4 channels) is coverage, not colour: stored without the sRGB curve.
+    return (channels == 2 || channels == 4) && i % channels == static_cast<std::size_t>(channels - 1);
+  };
+  if (encoding == Encoding::Srgb8) {
+    std::vector<std::uint8_t> bytes(count);
+    for (std::size_t i = 0; i < count; ++i)
+      bytes[i] = is_alpha(i) ? static_cast<std::uint8_t>(std::clamp(pixels[i], 0.0f, 1.0f) * 255.0f + 0.5f)
+                             : srgb8_from_linear(pixels[i]);
+    write_typed(path, width, height, channels, OIIO::TypeDesc::UINT8, bytes.data(), encoding);
+    return;
+  }
+  std::vector<std::uint16_t> words(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const float v = std::clamp(pixels[i], 0.0f, 1.0f);
+    words[i] = static_cast<std::uint16_t>((is_alpha(i) ? v : linear_to_srgb(v)) * 65535.0f + 0.5f);
+  }
+  write_typed(path, width, height, channels, OIIO::TypeDesc::UINT16, words.data(), encoding);
+}
+
+void write_srgb8_image(const std::filesystem::path& path, int width, int height, int channels,
+                       const std::vector<std::uint8_t>& srgb8) {
+  checked_count(path, width, height, channels, srgb8.size());
+  write_typed(path, width, height, channels, OIIO::TypeDesc::UINT8, srgb8.data(), Encoding::Srgb8);
 }
 
 }  // namespace utx::scene

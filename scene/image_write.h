@@ -2,6 +2,7 @@
 // Writing images: photos and atlas pages (8/16-bit, sRGB-encoded) and float maps (EXR, linear).
 // Every write is atomic: a temporary file in the same folder, then a rename.
 
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -17,5 +18,13 @@ enum class Encoding {
 // extension. Throws ImageError naming the file on failure; no partial file remains.
 void write_image(const std::filesystem::path& path, int width, int height, int channels,
                  const std::vector<float>& pixels, Encoding encoding);
+
+// The 8-bit sRGB code of a linear value in [0, 1] (clamped), exactly as `write_image` encodes it,
+// so large images can be held already encoded (one byte per channel instead of four).
+std::uint8_t srgb8_from_linear(float linear);
+
+// `srgb8` holds width*height*channels sRGB-encoded bytes (alpha, if any, stored as is).
+void write_srgb8_image(const std::filesystem::path& path, int width, int height, int channels,
+                       const std::vector<std::uint8_t>& srgb8);
 
 }  // namespace utx::scene

@@ -200,7 +200,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     PageImage page;
     page.width = layout.pages[p].width;
     page.height = layout.pages[p].height;
-    page.rgb.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0.0f);
+    page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0);
     tbb::parallel_for(std::size_t{0}, page_charts[p].size(), [&](std::size_t k) {
       const std::uint32_t c = page_charts[p][k];
       const Chart& chart = layout.charts[c];
@@ -213,7 +213,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     result.sample_seconds += seconds_since(sample_start);
     const auto write_start = Clock::now();
     files.push_back(layout.page_file(static_cast<int>(p)));
-    scene::write_image(staging.dir() / files.back(), page.width, page.height, 3, page.rgb, scene::Encoding::Srgb8);
+    scene::write_srgb8_image(staging.dir() / files.back(), page.width, page.height, 3, page.srgb8);
     result.write_seconds += seconds_since(write_start);
     progress(0.2 + 0.7 * static_cast<double>(p + 1) / layout.pages.size(), "page " + std::to_string(p));
   }

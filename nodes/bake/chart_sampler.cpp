@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "nodes/bake/raster.h"
+#include "scene/image_write.h"
 
 namespace utx::nodes::bake {
 
@@ -100,13 +101,13 @@ std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, cons
   }
 
   for (int j = 0; j < h; ++j) {
-    float* row = &page.rgb[(static_cast<std::size_t>(chart.y + j) * page.width + chart.x) * 3];
+    std::uint8_t* row = &page.srgb8[(static_cast<std::size_t>(chart.y + j) * page.width + chart.x) * 3];
     for (int i = 0; i < w; ++i) {
       const std::size_t t = static_cast<std::size_t>(j) * w + i;
       const Eigen::Vector3f& c = filled[t] ? color[t] : mean;
-      row[3 * i + 0] = c.x();
-      row[3 * i + 1] = c.y();
-      row[3 * i + 2] = c.z();
+      row[3 * i + 0] = scene::srgb8_from_linear(c.x());
+      row[3 * i + 1] = scene::srgb8_from_linear(c.y());
+      row[3 * i + 2] = scene::srgb8_from_linear(c.z());
     }
   }
   return covered;

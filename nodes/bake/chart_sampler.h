@@ -5,6 +5,7 @@
 // filtering never reaches another chart, and the rest of the rectangle gets the chart's mean.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -16,7 +17,9 @@ namespace utx::nodes::bake {
 
 struct PageImage {
   int width = 0, height = 0;
-  std::vector<float> rgb;  // width * height * 3, row-major, top row first, linear RGB
+  // width * height * 3 sRGB-encoded bytes, row-major, top row first: a 4096² page is 48 MiB
+  // this way against 192 MiB as linear floats, and the PNG holds these bytes anyway.
+  std::vector<std::uint8_t> srgb8;
 };
 
 // The photo rectangle a chart samples from (clamped to the image; never empty).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include <tbb/parallel_for.h>
 
@@ -13,13 +14,15 @@ namespace utx::nodes {
 
 namespace {
 
-// Image blocks of this side bound how much of a photo one read brings into memory at once.
-inline constexpr int kBlockSide = 256;
+// Bands of this many rows bound how much of a photo one read brings into memory at once. A
+// photo's bands are read top to bottom by one task: JPEG decodes sequentially, so reading in any
+// other order (or from two threads) makes the cache decode the same rows again and again.
+inline constexpr int kBandRows = 256;
 
 struct WindowPlan {
   scene::PixelRect rect;  // clipped to the photo; empty when nothing of the window is visible
   std::uint32_t view = 0;
-  int block_x = 0, block_y = 0;
+  int band = 0;
 };
 
 WindowPlan plan_window(const scene::Scene& scene, const WindowRequest& request, int window) {
@@ -40,8 +43,7 @@ WindowPlan plan_window(const scene::Scene& scene, const WindowRequest& request, 
     plan.rect = {};
     return plan;
   }
-  plan.block_x = plan.rect.x0 / kBlockSide;
-  plan.block_y = plan.rect.y0 / kBlockSide;
+  plan.band = plan.rect.y0 / kBandRows;
   return plan;
 }
 
@@ -70,18 +72,17 @@ std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene:
   order.reserve(requests.size());
   for (std::size_t i = 0; i < requests.size(); ++i)
     if (!plans[i].rect.empty()) order.push_back(i);
-  auto group_key = [&](std::size_t i) { return std::tie(plans[i].view, plans[i].block_y, plans[i].block_x); };
+  auto band_key = [&](std::size_t i) { return std::make_pair(plans[i].view, plans[i].band); };
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return std::make_tuple(group_key(a), a) < std::make_tuple(group_key(b), b);
+    return std::make_tuple(band_key(a), a) < std::make_tuple(band_key(b), b);
   });
-  std::vector<std::size_t> group_begin;
+  std::vector<std::size_t> view_begin;
   for (std::size_t k = 0; k < order.size(); ++k)
-    if (k == 0 || group_key(order[k]) != group_key(order[k - 1])) group_begin.push_back(k);
-  group_begin.push_back(order.size());
+    if (k == 0 || plans[order[k]].view != plans[order[k - 1]].view) view_begin.push_back(k);
+  view_begin.push_back(order.size());
 
   std::vector<WindowSample> samples(requests.size());
-  tbb::parallel_for(std::size_t{0}, group_begin.size() - 1, [&](std::size_t g) {
-    const std::size_t begin = group_begin[g], end = group_begin[g + 1];
+  const auto sample_band = [&](std::size_t begin, std::size_t end) {
     scene::PixelRect bounds = plans[order[begin]].rect;
     for (std::size_t k = begin + 1; k < end; ++k) {
       const scene::PixelRect& r = plans[order[k]].rect;
@@ -100,6 +101,14 @@ std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene:
                                 std::to_string(scene.views[plans[i].view].camera.height()) + ")");
       samples[i] = window_mean(region, r);
     }
+  };
+  tbb::parallel_for(std::size_t{0}, view_begin.size() - 1, [&](std::size_t v) {
+    std::size_t begin = view_begin[v];
+    for (std::size_t k = begin + 1; k <= view_begin[v + 1]; ++k)
+      if (k == view_begin[v + 1] || plans[order[k]].band != plans[order[begin]].band) {
+        sample_band(begin, k);
+        begin = k;
+      }
   });
   return samples;
 }

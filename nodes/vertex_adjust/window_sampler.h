@@ -1,7 +1,7 @@
 #pragma once
 // Mean linear colour of an n x n pixel window around the projection of a 3D point into a photo
-// (paper, equation 1). Requests are grouped by photo and image block so that each region of a
-// photo is read once per call through the shared image cache; groups run in parallel and every
+// (paper, equation 1). Requests are grouped by photo and band of rows so that each region of a
+// photo is read once per call through the shared image cache; photos run in parallel and every
 // result depends only on its own request, so the output does not depend on the thread count.
 
 #include <cstdint>
