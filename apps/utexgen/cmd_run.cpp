@@ -46,9 +46,10 @@ struct RunOptions {
   int threads = 0;
   int holdout = 0;
   int tiles_in_flight = 0;
-  // Each photo region is read by three nodes of a tile, then rarely again: a modest cap keeps the
-  // peak memory of a city-sized run flat without costing re-reads.
-  std::size_t cache_mib = 384;
+  // Each photo region is read by three nodes of a tile and by the neighbouring tiles. Medium
+  // scene (737 MiB of decoded photos): 384 MiB -> 39.6 s / 1.19 GiB peak, 512 -> 34.9 s / 1.20 GiB,
+  // 768 -> 28.7 s / 1.40 GiB; the cap bounds the photo part of the peak, not the whole.
+  std::size_t cache_mib = 512;
   std::string progress = "auto";
   bool force = false;
   bool report = true;
