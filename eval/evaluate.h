@@ -17,7 +17,8 @@ struct EvalOptions {
   int supersample = 0;           // 0: the synth preset's (truth mode), 2 (held-out mode)
   double gross_threshold = 0.15;
   int border_px = 3;             // seam band half-width
-  int jump_offset_px = 6;        // colour jump measured this far on either side of a border
+  int jump_offset_px = 6;        // colour jump measured from this far on either side of a border
+  int jump_span_px = 10;         // ... at this many consecutive offsets (6..15 px)
   bool write_images = true;
 };
 

@@ -55,12 +55,16 @@ struct SeamSums {
   struct Border {
     std::array<double, 3> result{0, 0, 0}, truth{0, 0, 0};
     std::size_t pairs = 0;
+    // The same measurement on lines parallel to the border inside each of its two cells: what the
+    // excess reads where there is no tile border (texture, noise and patch seams).
+    std::array<double, 3> control{0, 0, 0};
+    std::size_t control_pairs = 0;
   };
   std::map<std::pair<int, int>, Border> borders;
 };
 
 void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::array<double, 3>& gain, int band, int offset,
-               SeamSums& sums) {
+               int span, SeamSums& sums) {
   const int w = pair.width, h = pair.height;
   const std::vector<float> errors = pixel_errors(pair, gain);
   auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
@@ -78,8 +82,10 @@ void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::
       ++(near_border ? sums.band_pixels : sums.other_pixels);
     }
   }
-  // Colour jump: where neighbours lie in different cells, compare pixels `offset` away on each
-  // side, so the jump is seen wherever the tiles' overlap puts it.
+  // Colour jump: where neighbours lie in different cells, compare the pixels `offset`,
+  // `offset + 1`, ... `offset + span - 1` away on each side, so the jump is seen wherever the
+  // tiles' overlap puts it. A tile step is the same at every offset, while the texture detail and
+  // the result's pixel noise it is measured against average out over `span` times more samples.
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}}) {
@@ -87,18 +93,34 @@ void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::
         if (x1 >= w || y1 >= h) continue;
         const int ca = cells[at(x, y)], cb = cells[at(x1, y1)];
         if (ca < 0 || cb < 0 || ca == cb) continue;
-        const int xa = x - offset * dx, ya = y - offset * dy, xb = x1 + offset * dx, yb = y1 + offset * dy;
-        if (xa < 0 || ya < 0 || xb >= w || yb >= h) continue;
-        const std::size_t a = at(xa, ya), b = at(xb, yb);
-        if (cells[a] != ca || cells[b] != cb || !pair.valid[a] || !pair.valid[b]) continue;
         // Signed and oriented by cell id: texture detail averages out, a colour step does not.
         const double sign = ca < cb ? 1.0 : -1.0;
         SeamSums::Border& border = sums.borders[{std::min(ca, cb), std::max(ca, cb)}];
-        for (int c = 0; c < 3; ++c) {
-          border.result[c] += sign * gain[c] * (pair.result[a * 3 + c] - pair.result[b * 3 + c]);
-          border.truth[c] += sign * (pair.reference[a * 3 + c] - pair.reference[b * 3 + c]);
+        for (int o = offset; o < offset + span; ++o) {
+          const int xa = x - o * dx, ya = y - o * dy, xb = x1 + o * dx, yb = y1 + o * dy;
+          if (xa < 0 || ya < 0 || xb >= w || yb >= h) break;
+          const std::size_t a = at(xa, ya), b = at(xb, yb);
+          if (cells[a] != ca || cells[b] != cb || !pair.valid[a] || !pair.valid[b]) continue;
+          for (int c = 0; c < 3; ++c) {
+            border.result[c] += sign * gain[c] * (pair.result[a * 3 + c] - pair.result[b * 3 + c]);
+            border.truth[c] += sign * (pair.reference[a * 3 + c] - pair.reference[b * 3 + c]);
+          }
+          ++border.pairs;
         }
-        ++border.pairs;
+        // Control: the pair moved `shift` px into cell a, then into cell b.
+        const int shift = 2 * (offset + span);
+        for (const auto& [s, cell] : {std::pair{-shift, ca}, std::pair{shift, cb}}) {
+          for (int o = offset; o < offset + span; ++o) {
+            const int xa = x + (s - o) * dx, ya = y + (s - o) * dy, xb = x1 + (s + o) * dx, yb = y1 + (s + o) * dy;
+            if (xa < 0 || ya < 0 || xb >= w || yb >= h || xb < 0 || yb < 0 || xa >= w || ya >= h) break;
+            const std::size_t a = at(xa, ya), b = at(xb, yb);
+            if (cells[a] != cell || cells[b] != cell || !pair.valid[a] || !pair.valid[b]) continue;
+            for (int c = 0; c < 3; ++c)
+              border.control[c] += sign * (gain[c] * (pair.result[a * 3 + c] - pair.result[b * 3 + c]) -
+                                           (pair.reference[a * 3 + c] - pair.reference[b * 3 + c]));
+            ++border.control_pairs;
+          }
+        }
       }
     }
   }
@@ -177,7 +199,7 @@ json evaluate_truth(const EvalOptions& options) {
     renders[i].gain = gain;
     const ErrorStats s = error_stats(renders[i].pair, gain, options.gross_threshold);
     total.add(s);
-    add_seams(renders[i].pair, cells[i], gain, options.border_px, options.jump_offset_px, seams);
+    add_seams(renders[i].pair, cells[i], gain, options.border_px, options.jump_offset_px, options.jump_span_px, seams);
     json entry = stats_json(s);
     entry["name"] = renders[i].name;
     per_camera.push_back(entry);
@@ -187,10 +209,11 @@ json evaluate_truth(const EvalOptions& options) {
   const double other = seams.other_pixels ? seams.other_error / seams.other_pixels : 0;
   // Mean colour step across each border (mean of the channels' absolute mean differences),
   // weighted by the border's pixel pairs; the excess is the step the truth does not have.
-  double jump = 0, truth_jump = 0, excess = 0;
-  std::size_t jump_pairs = 0;
+  double jump = 0, truth_jump = 0, excess = 0, control = 0;
+  std::size_t jump_pairs = 0, control_pairs = 0;
   json per_border = json::array();
   for (const auto& [cells_of_border, b] : seams.borders) {
+    if (b.pairs == 0) continue;  // cells that touch only where no offset pixel is usable
     double r = 0, t = 0, e = 0;
     for (int c = 0; c < 3; ++c) {
       r += std::fabs(b.result[c] / b.pairs) / 3;
@@ -198,10 +221,15 @@ json evaluate_truth(const EvalOptions& options) {
       e += std::fabs((b.result[c] - b.truth[c]) / b.pairs) / 3;
     }
     jump += r * b.pairs, truth_jump += t * b.pairs, excess += e * b.pairs, jump_pairs += b.pairs;
+    double k = 0;
+    for (int c = 0; c < 3 && b.control_pairs; ++c) k += std::fabs(b.control[c] / b.control_pairs) / 3;
+    control += k * b.control_pairs, control_pairs += b.control_pairs;
     per_border.push_back({{"cells", {cells_of_border.first, cells_of_border.second}}, {"jump", r}, {"truth_jump", t},
-                          {"jump_excess", e}, {"pairs", b.pairs}});
+                          {"jump_excess", e}, {"pairs", b.pairs}, {"control_excess", k},
+                          {"control_pairs", b.control_pairs}});
   }
   if (jump_pairs) jump /= jump_pairs, truth_jump /= jump_pairs, excess /= jump_pairs;
+  if (control_pairs) control /= control_pairs;
 
   json out = stats_json(total);
   out["mode"] = "truth";
@@ -212,7 +240,7 @@ json evaluate_truth(const EvalOptions& options) {
   out["seams"] = {{"border_band_px", options.border_px}, {"border_error", band}, {"other_error", other},
                   {"seam_error_ratio", other > 0 ? band / other : 0.0}, {"border_pixels", seams.band_pixels},
                   {"jump", jump}, {"truth_jump", truth_jump}, {"jump_excess", excess}, {"jump_pairs", jump_pairs},
-                  {"borders", per_border}};
+                  {"control_excess", control}, {"control_pairs", control_pairs}, {"borders", per_border}};
   out["faces"] = check_faces(result.meshes(), truth_caster, read_photo_truth(truth_dir));
   out["cameras"] = per_camera;
   write_report(options.report, out, "truth (albedo x shading)");

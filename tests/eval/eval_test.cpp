@@ -107,6 +107,8 @@ TEST_F(EvalTiny, PerfectResultScoresHighWithoutSeams) {
   EXPECT_GT(r["coverage"].get<double>(), 0.95);
   EXPECT_NEAR(r["seams"]["seam_error_ratio"].get<double>(), 1.0, 0.3);
   EXPECT_LT(std::fabs(r["seams"]["jump_excess"].get<double>()), 0.01);
+  EXPECT_LT(r["seams"]["control_excess"].get<double>(), 0.01);
+  EXPECT_GT(r["seams"]["control_pairs"].get<double>(), r["seams"]["jump_pairs"].get<double>() / 2);
   EXPECT_FALSE(r["faces"]["faces_json"].get<bool>());
   for (const char* f : {"eval.json", "index.html", "eval_0000_result.png", "eval_0000_error.png", "eval_0000_reference.png"})
     EXPECT_TRUE(fs::exists(dir_ / "perfect/eval" / f)) << f;
@@ -125,6 +127,8 @@ TEST_F(EvalTiny, TilesTintedDifferentlyShowASeamJump) {
   const double jump = r["seams"]["jump_excess"].get<double>();
   EXPECT_GT(jump, 0.01) << r["seams"].dump();
   EXPECT_GT(jump, 5 * std::fabs((*perfect_)["seams"]["jump_excess"].get<double>()));
+  // A tint per tile is a step at the borders only: lines inside the tiles stay at the perfect level.
+  EXPECT_LT(r["seams"]["control_excess"].get<double>(), jump / 4) << r["seams"].dump();
   EXPECT_LT(r["psnr"].get<double>(), (*perfect_)["psnr"].get<double>() - 5);
 }
 
