@@ -16,7 +16,10 @@ struct TexturePatch {
   std::int32_t view = -1;               // the patch's photo (never kNoView: untextured faces form no patch)
   std::vector<std::uint32_t> faces;     // tile face indices
   std::vector<std::uint32_t> vertices;  // tile vertex indices used by the patch, sorted ascending
-  std::vector<std::uint8_t> boundary;   // per patch vertex: 1 if on the patch boundary
+  // Per patch vertex: 1 where the adjustment is given (a patch-boundary vertex with a colour
+  // target), 0 where MVCInterpolate derives it from the given ones (inner vertices, and boundary
+  // vertices VertexAdjust found no target for).
+  std::vector<std::uint8_t> boundary;
   // Per patch vertex: linear RGB to add to the photo's colour. A vertex shared by several patches
   // has one adjustment in each.
   std::vector<Eigen::Vector3f> adjustment;

@@ -48,6 +48,8 @@ void solve_patch(const scene::Scene& scene, const scene::TriangleMesh& mesh, std
   const std::size_t n = patch.vertices.size();
   std::vector<std::int64_t> unknown(n, -1);
   Eigen::Index num_unknowns = 0;
+  // A patch is edge-connected, so one given value anywhere makes the system non-singular; a patch
+  // without any (closed, or no target found) is left at zero by the caller.
   for (std::size_t i = 0; i < n; ++i)
     if (!patch.boundary[i]) unknown[i] = num_unknowns++;
   if (num_unknowns == 0) return;

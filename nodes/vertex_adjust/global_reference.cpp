@@ -113,8 +113,15 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
       if (!patch.boundary[i]) continue;
       const std::uint32_t v = patch.vertices[i];
       const WindowSample& own = sample_of(static_cast<std::uint32_t>(patch.view), v);
-      patch.adjustment[i] = (has_target[v] && own.valid) ? Eigen::Vector3f(target[v] - own.mean)
-                                                          : Eigen::Vector3f::Zero();
+      if (has_target[v] && own.valid) {
+        patch.adjustment[i] = target[v] - own.mean;
+      } else {
+        // No colour to aim at: MVCInterpolate fills it from its neighbours like an inner vertex.
+        // Kept at zero instead, it pinned its patch to the raw photo colour right where the
+        // neighbouring patch or tile is pulled to the target, a local step.
+        patch.adjustment[i] = Eigen::Vector3f::Zero();
+        patch.boundary[i] = 0;
+      }
     }
   });
   return stats;

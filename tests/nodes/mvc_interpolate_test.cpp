@@ -197,6 +197,49 @@ TEST(MeanValueInterpolation, SingleFacePatchKeepsItsBoundaryAdjustments) {
   EXPECT_EQ(inner, 1u);  // 3 of the 4 grid-inner vertices touch the single face
 }
 
+TEST(MeanValueInterpolation, BoundaryVerticesWithoutATargetAreFilledFromTheirNeighbours) {
+  // VertexAdjust clears the flag of boundary vertices it found no colour target for; what they
+  // hold must not leak into the result, and a constant is reproduced exactly there too.
+  Fixture fixture({tilted_camera()});
+  const scene::TriangleMesh mesh = jittered_grid(12, 0.4);
+  TexturePatches patches = build_texture_patches(mesh, labels(mesh, 0), 1);
+  const Eigen::Vector3f constant(0.05f, -0.02f, 0.01f);
+  set_boundary(patches, *fixture.scene, mesh, [&](const Eigen::Vector2d&) { return constant; });
+  TexturePatch& patch = patches.patches[0];
+  std::vector<std::size_t> freed;
+  for (std::size_t i = 0, k = 0; i < patch.vertices.size(); ++i)
+    if (patch.boundary[i] && k++ % 3 == 0) {
+      patch.boundary[i] = 0;
+      patch.adjustment[i] = Eigen::Vector3f::Constant(5.0f);
+      freed.push_back(i);
+    }
+  ASSERT_GT(freed.size(), 10u);
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "MVCInterpolate");
+  const TexturePatches& out = run_mvc(harness, fixture, mesh, patches);
+  for (std::size_t i = 0; i < patch.vertices.size(); ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(out.patches[0].adjustment[i][c], constant[c], 1e-5) << "vertex " << i;
+}
+
+TEST(MeanValueInterpolation, PartOfAPatchWithoutAnyTargetStaysAtZero) {
+  Fixture fixture({tilted_camera(), tilted_camera()});
+  const scene::TriangleMesh mesh = grid_mesh(3, 3, 0.5);
+  Labeling labeling = labels(mesh, 0);
+  labeling.face_view[8] = 1;
+  TexturePatches patches = build_texture_patches(mesh, labeling, 2);
+  ASSERT_EQ(patches.patches.size(), 2u);
+  set_boundary(patches, *fixture.scene, mesh, linear_in_pixels);
+  TexturePatch& single = patches.patches[1];
+  std::fill(single.boundary.begin(), single.boundary.end(), 0);
+  std::fill(single.adjustment.begin(), single.adjustment.end(), Eigen::Vector3f::Constant(1.0f));
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "MVCInterpolate");
+  const TexturePatches& out = run_mvc(harness, fixture, mesh, patches);
+  EXPECT_THAT(out.patches[1].adjustment, ::testing::Each(Eigen::Vector3f::Zero()));
+  std::size_t inner = 0;
+  expect_linear_reproduced(out.patches[0], fixture.scene->views[0].camera, mesh, inner);
+}
+
 TEST(MeanValueInterpolation, CompleteInputPassesThroughUnchanged) {
   Fixture fixture({tilted_camera()});
   const scene::TriangleMesh mesh = grid_mesh(3, 3, 0.5);

@@ -248,6 +248,48 @@ TEST(SeamMeasure, UnadjustedSeamIsThePhotosOffset) {
   EXPECT_NEAR(measure_patch_seams(*scene, images, mesh, patches).mean_difference, 0.0, 1e-5);
 }
 
+TEST(GlobalReference, BoundaryVertexWithoutCandidatesIsLeftToInterpolation) {
+  // Keeping such a vertex at zero pinned its patch to the raw photo colour beside vertices pulled
+  // to the target; clearing its flag lets MVCInterpolate fill it from its neighbours.
+  testing::TempDir dir("utx_colour");
+  const std::vector<scene::Camera> cameras = {camera_at(2, 2), camera_at(2.2, 2.1)};
+  auto flat = [](float v) { return [v](double, double) { return Eigen::Vector3f(v, v, v); }; };
+  auto scene = testing::make_scene(dir.path(), cameras, {flat(0.3f), flat(0.5f)});
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  const TileInput tile = testing::tile_input("t", mesh, *scene);
+  Candidates candidates = all_see(mesh, {0, 1});
+  const std::uint32_t blind = 0;  // a corner vertex, on the patch boundary
+  Candidates without;
+  without.face_offsets = candidates.face_offsets;
+  without.entries = candidates.entries;
+  without.vertex_offsets.push_back(0);
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) {
+    if (v != blind)
+      for (std::uint32_t view : candidates.of_vertex(v)) without.vertex_views.push_back(view);
+    without.vertex_offsets.push_back(static_cast<std::uint32_t>(without.vertex_views.size()));
+  }
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "VertexAdjust");
+  const TexturePatches& patches = run_adjust(harness, context, tile, without, uniform_labeling(mesh, 0));
+  ASSERT_EQ(patches.patches.size(), 1u);
+  const TexturePatch& patch = patches.patches[0];
+  std::size_t given = 0;
+  for (std::size_t i = 0; i < patch.vertices.size(); ++i) {
+    const bool on_border = mesh.vertices[patch.vertices[i]].x() == 0 || mesh.vertices[patch.vertices[i]].y() == 0 ||
+                           mesh.vertices[patch.vertices[i]].x() == 4 || mesh.vertices[patch.vertices[i]].y() == 4;
+    if (patch.vertices[i] == blind) {
+      EXPECT_EQ(patch.boundary[i], 0) << "the vertex without candidates must be left to MVCInterpolate";
+      expect_near(patch.adjustment[i], Eigen::Vector3f::Zero(), 0);
+    } else if (on_border) {
+      EXPECT_EQ(patch.boundary[i], 1) << "vertex " << patch.vertices[i];
+      expect_near(patch.adjustment[i], Eigen::Vector3f::Constant(0.1f), 1e-5);  // mean 0.4 - own 0.3
+      ++given;
+    }
+  }
+  EXPECT_EQ(given, 15u);
+}
+
 TEST(GlobalReference, SameResultWhateverTheThreadCount) {
   testing::TempDir dir("utx_colour");
   std::vector<scene::Camera> cameras;
