@@ -27,8 +27,8 @@ def scene(binary, preset, out, tiles=None):
     return path
 
 
-def run(binary, pipeline, scene_dir, out_dir):
-    wall = utexgen(binary, "run", pipeline, "--scene", scene_dir, "--out", out_dir, "--force", "--progress", "none",
+def run(binary, pipeline, scene_dir, out_dir, *extra):
+    wall = utexgen(binary, "run", pipeline, "--scene", scene_dir, "--out", out_dir, "--force", "--progress", "none", *extra,
                    "--no-report")
     with open(os.path.join(out_dir, "run.json")) as f:
         record = json.load(f)
@@ -84,26 +84,32 @@ def main():
         print(f"| {node} | " + " | ".join(cells) + " |")
 
     print(f"\n## {args.preset}: whole run and quality\n")
-    print("| pipeline | wall s | peak RSS MiB | PSNR dB | gross error % | tile-seam jump excess | seam error ratio | visibility error % | occluder % | coverage % |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| pipeline | wall s | peak RSS MiB | PSNR dB | gross error % | tile-seam jump excess | jump control | seam error ratio | visibility error % | occluder % | coverage % |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, (record, ev) in rows.items():
         faces = ev.get("faces", {})
         seams = ev.get("seams", {})
         print(f"| {name} | {record['measured_wall_seconds']:.1f} | {record.get('peak_rss_mib', 0):.0f} | {ev['psnr']:.2f} | "
-              f"{100 * ev['gross_error_rate']:.2f} | {seams.get('jump_excess', 0):.4f} | {seams.get('seam_error_ratio', 0):.3f} | "
+              f"{100 * ev['gross_error_rate']:.2f} | {seams.get('jump_excess', 0):.4f} | {seams.get('control_excess', 0):.4f} | "
+              f"{seams.get('seam_error_ratio', 0):.3f} | "
               f"{100 * faces.get('visibility_error_rate', 0):.3f} | {100 * faces.get('occluder_rate', 0):.3f} | {100 * ev['coverage']:.1f} |")
 
+    # The image cache holds up to its cap of whatever the scene's photos are, so a scene with more
+    # photos fills more of it; the second cap is small enough to be full in every grid, so what
+    # grows there grows outside the cache.
     print("\n## scaling: same tile size, more tiles (default pipeline)\n")
-    print("| grid | tiles | faces | wall s | s per tile | peak RSS MiB |")
-    print("|---|---|---|---|---|---|")
-    for grid in ("2x2", "4x4"):
-        sdir = scene(binary, "small", args.out, tiles=grid)
-        record = run(binary, os.path.join("pipelines", "utexgen.json"), sdir, os.path.join(args.out, f"scale_{grid}"))
-        faces = sum(n.get("stats", {}).get("faces", 0) for t in record["tiles"] for n in t.get("nodes", [])
-                    if n["node"] == "coarse_visibility")
-        tiles = len(record["tiles"])
-        print(f"| {grid} | {tiles} | {int(faces)} | {record['measured_wall_seconds']:.1f} | "
-              f"{record['measured_wall_seconds'] / tiles:.2f} | {record.get('peak_rss_mib', 0):.0f} |")
+    print("| grid | tiles | photos | faces | image cache cap MiB | wall s | s per tile | peak RSS MiB |")
+    print("|---|---|---|---|---|---|---|---|")
+    for cache_mib in (512, 64):
+        for grid in ("2x2", "4x4"):
+            sdir = scene(binary, "small", args.out, tiles=grid)
+            record = run(binary, os.path.join("pipelines", "utexgen.json"), sdir,
+                         os.path.join(args.out, f"scale_{grid}_{cache_mib}"), "--cache-mib", str(cache_mib))
+            faces = sum(n.get("stats", {}).get("faces", 0) for t in record["tiles"] for n in t.get("nodes", [])
+                        if n["node"] == "coarse_visibility")
+            tiles = len(record["tiles"])
+            print(f"| {grid} | {tiles} | {record.get('views', 0)} | {int(faces)} | {cache_mib} | {record['measured_wall_seconds']:.1f} | "
+                  f"{record['measured_wall_seconds'] / tiles:.2f} | {record.get('peak_rss_mib', 0):.0f} |")
 
 
 if __name__ == "__main__":
