@@ -15,8 +15,8 @@ namespace utx::nodes {
 namespace {
 
 // Bands of this many rows bound how much of a photo one read brings into memory at once. A
-// photo's bands are read top to bottom by one task: JPEG decodes sequentially, so reading in any
-// other order (or from two threads) makes the cache decode the same rows again and again.
+// photo's bands are read top to bottom by one task: JPEG and PNG decode sequentially, so reading
+// in any other order (or from two threads) makes a full cache decode the same rows again.
 inline constexpr int kBandRows = 256;
 
 struct WindowPlan {
