@@ -24,7 +24,7 @@ int run_eval(eval::EvalOptions options) {
               << 100.0 * r["gross_error_rate"].get<double>() << " %, coverage " << 100.0 * r["coverage"].get<double>() << " %";
     if (r.contains("seams"))
       std::cout << ", seam ratio " << r["seams"]["seam_error_ratio"].get<double>() << ", seam jump excess "
-                << r["seams"]["jump_excess"].get<double>();
+                << r["seams"]["jump_excess"].get<double>() << " (inside tiles " << r["seams"]["control_excess"].get<double>() << ")";
     if (r.contains("faces") && r["faces"]["faces_json"].get<bool>())
       std::cout << ", visibility errors " << 100.0 * r["faces"]["visibility_error_rate"].get<double>() << " %, occluders "
                 << 100.0 * r["faces"]["occluder_rate"].get<double>() << " %";
