@@ -7,6 +7,7 @@
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/texture_patches.h"
 #include "nodes/mvc_interpolate/mean_value_interpolation.h"
+#include "nodes/vertex_adjust/seam_measure.h"
 
 namespace utx::nodes {
 
@@ -14,16 +15,19 @@ namespace {
 
 class MeanValueNode final : public graph::Node {
  public:
+  explicit MeanValueNode(bool measure_patch_seams) : measure_patch_seams_(measure_patch_seams) {}
+
   void process(graph::NodeContext& ctx) const override {
     const graph::Packet& input = ctx.input("patches");
     const auto& patches = input.get<TexturePatches>();
+    const auto& scene_context = ctx.in<SceneContext>("scene");
+    const auto& tile = ctx.in<TileInput>("tile");
     if (patches.adjustments_complete) {
       ctx.stat("inner_vertices", 0);
+      if (measure_patch_seams_) report_patch_seams(ctx, scene_context, tile, patches);
       ctx.set_output("patches", input);  // already complete (e.g. tile_leveling): shared, not copied
       return;
     }
-    const auto& scene_context = ctx.in<SceneContext>("scene");
-    const auto& tile = ctx.in<TileInput>("tile");
     if (!scene_context.scene) throw std::invalid_argument("scene packet holds no scene");
     if (!tile.mesh) throw std::invalid_argument("tile '" + tile.id + "' holds no mesh");
     TexturePatches result = patches;
@@ -34,8 +38,24 @@ class MeanValueNode final : public graph::Node {
     if (stats.patches_without_boundary > 0)
       ctx.warn(std::to_string(stats.patches_without_boundary) +
                " closed patches have no boundary to interpolate from and stay unadjusted");
+    if (measure_patch_seams_) report_patch_seams(ctx, scene_context, tile, result);
     ctx.out("patches", std::move(result));
   }
+
+ private:
+  // The patch-seam measure of docs/colour.md over the tile's final adjustments: one number per
+  // tile to compare colour methods by (VertexAdjust impls all end here).
+  static void report_patch_seams(graph::NodeContext& ctx, const SceneContext& scene, const TileInput& tile,
+                                 const TexturePatches& patches) {
+    if (!scene.scene || !scene.images) throw std::invalid_argument("scene packet holds no scene or image store");
+    if (!tile.mesh) throw std::invalid_argument("tile '" + tile.id + "' holds no mesh");
+    const PatchSeamMeasure m = measure_patch_seams(*scene.scene, *scene.images, *tile.mesh, patches);
+    ctx.stat("patch_seam", m.mean_difference);
+    ctx.stat("patch_seam_unadjusted", m.mean_unadjusted);
+    ctx.stat("patch_seam_samples", static_cast<double>(m.samples));
+  }
+
+  bool measure_patch_seams_;
 };
 
 }  // namespace
@@ -57,7 +77,11 @@ void register_mvc_interpolate(graph::Registry& registry) {
       graph::PortSpec::of<TexturePatches>("patches", "patches with boundary adjustments"),
   };
   d.outputs = {graph::PortSpec::of<TexturePatches>("patches", "patches with every vertex adjusted")};
-  d.create = [](const graph::Params&) { return std::make_unique<MeanValueNode>(); };
+  d.params = {graph::ParamSpec::boolean(
+      "measure_patch_seams", false,
+      "also report stats patch_seam / patch_seam_unadjusted: mean colour difference across patch seams in linear RGB "
+      "(reads photo windows again; for comparing colour methods)")};
+  d.create = [](const graph::Params& p) { return std::make_unique<MeanValueNode>(p.get_bool("measure_patch_seams")); };
   registry.add(std::move(d));
 }
 

@@ -301,6 +301,15 @@ TEST(GlobalReferenceWithMvc, ConstantOffsetsAreRemovedEverywhere) {
     }
   }
   EXPECT_GT(inner, 0u);
+  EXPECT_EQ(mvc.stats().count("patch_seam"), 0u);  // off by default: it reads photos again
+
+  // The patch-seam stat: the photos' offset difference (|(0.2, -0.1, 0.1)| = 0.245) before, ~0 after.
+  graph::NodeHarness measured(registry, "MVCInterpolate");
+  measured.param("measure_patch_seams", true);
+  measured.input("scene", context).input("tile", tile).input("patches", adjust.output_packet("patches")).run();
+  EXPECT_NEAR(measured.stats().at("patch_seam_unadjusted"), 0.245, 0.01);
+  EXPECT_LT(measured.stats().at("patch_seam"), 0.005);
+  EXPECT_GT(measured.stats().at("patch_seam_samples"), 10.0);
 }
 
 }  // namespace
