@@ -9,7 +9,7 @@ add_executable(utexgen
   cmd_run.cpp node_registry.cpp run_report_writer.cpp tile_inputs_key.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_pipeline.cpp
   cmd_report.cpp
   cmd_synth.cpp
-  cmd_scene.cpp
+  cmd_scene.cpp grid_arg.cpp
   cmd_graph.cpp
   cmd_eval.cpp
   # --- end command sources ---

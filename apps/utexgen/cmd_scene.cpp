@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/utexgen/commands.h"
+#include "apps/utexgen/grid_arg.h"
 #include "scene/colmap.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
@@ -31,19 +32,6 @@ struct TileArgs {
   double overlap = 0.01;
   double max_gsd_ratio = 3.0;
 };
-
-bool parse_grid(const std::string& text, int& nx, int& ny) {
-  const auto x = text.find_first_of("xX");
-  if (x == std::string::npos) return false;
-  try {
-    std::size_t used_x = 0, used_y = 0;
-    nx = std::stoi(text.substr(0, x), &used_x);
-    ny = std::stoi(text.substr(x + 1), &used_y);
-    return used_x == x && used_y == text.size() - x - 1;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
 
 // --scene may name a scene.json, a folder holding one, a COLMAP model folder or a .cam folder.
 scene::SceneDescription describe_camera_source(const fs::path& path, const std::string& images_override) {

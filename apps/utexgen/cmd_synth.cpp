@@ -2,12 +2,12 @@
 
 #include <chrono>
 #include <iostream>
-#include <sstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "apps/utexgen/commands.h"
+#include "apps/utexgen/grid_arg.h"
 #include "synth/generate.h"
 #include "synth/preset.h"
 
@@ -32,9 +32,7 @@ int run_synth(const SynthArgs& args) {
   synth::Preset chosen = *preset;
   if (!args.tiles.empty()) {
     int nx = 0, ny = 0;
-    char x = 0;
-    std::istringstream grid(args.tiles);
-    if (!(grid >> nx >> x >> ny) || x != 'x' || nx < 1 || ny < 1 || !grid.eof()) {
+    if (!parse_grid(args.tiles, nx, ny) || nx < 1 || ny < 1) {
       std::cerr << "synth: --tiles '" << args.tiles << "' is not a grid like 4x4\n";
       return 2;
     }
