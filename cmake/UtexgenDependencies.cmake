@@ -5,7 +5,6 @@ find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
-find_package(Boost 1.74 REQUIRED COMPONENTS graph)
 
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)
 # Debian's OIIO target names /usr/include/opencv4, absent without OpenCV's dev files; OIIO's

@@ -1,5 +1,6 @@
-#include <algorithm>
 #include "synth/preset.h"
+
+#include <algorithm>
 
 namespace utx::synth {
 

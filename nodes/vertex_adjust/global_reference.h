@@ -20,13 +20,14 @@ struct GlobalReferenceStats {
   std::size_t samples = 0;                  // window means computed
 };
 
-// Fills the adjustments of the boundary vertices of every patch; inner vertices are left as they
-// are. Throws std::invalid_argument when the candidates do not fit the mesh or the scene.
 // How the candidate photos' windows are combined into the target. The paper takes the mean; the
 // per-channel median gives the same target in every tile too, and ignores a minority of candidates
 // that see something else (a car, an occluder missing from the mesh, a misregistered photo).
 enum class TargetStatistic { Mean, Median };
 
+// Fills the adjustments of the boundary vertices of every patch; inner vertices are left as they
+// are. A boundary vertex without a target gets its flag cleared, so MVCInterpolate fills it.
+// Throws std::invalid_argument when the candidates do not fit the mesh or the scene.
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
