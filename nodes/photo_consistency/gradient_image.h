@@ -1,14 +1,10 @@
 #pragma once
-// Sobel gradient magnitude of the luminance of a photo region. `GradientImage` computes it for a
-// whole region; `sobel_magnitude` at one pixel of a luminance buffer, with the same arithmetic, so
-// that callers that need only some pixels (the face sampler) get bit-identical values.
+// Sobel gradient magnitude of the luminance of linear RGB, at one pixel of a luminance buffer: the
+// face sampler evaluates it only at the pixels faces cover, band by band.
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <vector>
-
-#include "scene/image_store.h"
 
 namespace utx::nodes {
 
@@ -30,21 +26,5 @@ inline float sobel_magnitude(const float* luminance, int w, int h, int x, int y)
   // A unit ramp gives 8 with the raw kernel.
   return std::sqrt(gx * gx + gy * gy) / 8.0f;
 }
-
-class GradientImage {
- public:
-  // Luminance is Rec. 709 on linear RGB. Neighbours outside the region repeat its border pixels,
-  // so a region read with a 1-pixel margin gives exact values everywhere but at the photo border.
-  explicit GradientImage(const scene::ImageRegion& region);
-
-  // Magnitude at photo pixel (x, y), scaled so that a ramp rising by 1 per pixel gives 1.
-  float at(int x, int y) const {
-    return magnitude_[static_cast<std::size_t>(y - rect_.y0) * rect_.width() + (x - rect_.x0)];
-  }
-
- private:
-  scene::PixelRect rect_;
-  std::vector<float> magnitude_;
-};
 
 }  // namespace utx::nodes

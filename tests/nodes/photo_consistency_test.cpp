@@ -21,6 +21,7 @@
 #include "nodes/photo_consistency/gradient_image.h"
 #include "nodes/photo_consistency/projected_triangle.h"
 #include "nodes/photo_consistency/register.h"
+#include "scene/image_store.h"
 #include "scene/image_write.h"
 
 namespace utx::nodes {
@@ -298,7 +299,12 @@ TEST_F(PhotoConsistencyTest, BandedSamplingEqualsOneWholeRegionRead) {
                               to_pixel(std::ceil(bounds.max().x()) + 1, w), to_pixel(std::ceil(bounds.max().y()) + 1, h)};
   scene::ImageStore images;
   const scene::ImageRegion region = images.read_rgb(view.image_path, rect);
-  const GradientImage gradient(region);
+  const scene::PixelRect& r = region.rect();
+  std::vector<float> luminance(static_cast<std::size_t>(r.width()) * r.height());
+  for (std::size_t p = 0; p < luminance.size(); ++p) luminance[p] = luminance_of(region.data().data() + 3 * p);
+  const auto gradient_at = [&](int x, int y) {
+    return sobel_magnitude(luminance.data(), r.width(), r.height(), x - r.x0, y - r.y0);
+  };
   ASSERT_EQ(s.quality.size(), tris.size());
   int sub_pixel = 0, covered_faces = 0, unusable = 0;
   for (std::size_t f = 0; f < tris.size(); ++f) {
@@ -308,7 +314,7 @@ TEST_F(PhotoConsistencyTest, BandedSamplingEqualsOneWholeRegionRead) {
     std::size_t covered = 0;
     if (area >= 1.0f)
       for_each_covered_pixel(tris[f], region.rect(), [&](int x, int y) {
-        gradient_sum += gradient.at(x, y);
+        gradient_sum += gradient_at(x, y);
         color_sum += region.rgb(x, y).cast<double>();
         ++covered;
       });
@@ -324,7 +330,7 @@ TEST_F(PhotoConsistencyTest, BandedSamplingEqualsOneWholeRegionRead) {
       const int x = static_cast<int>(std::floor(centroid.x())), y = static_cast<int>(std::floor(centroid.y()));
       usable = region.contains_pixel(x, y);
       if (usable) {
-        quality = gradient.at(x, y) * std::min(area, 1.0f);
+        quality = gradient_at(x, y) * std::min(area, 1.0f);
         color = region.rgb(x, y);
         ++sub_pixel;
       }
