@@ -47,8 +47,8 @@ struct RunOptions {
   int holdout = 0;
   int tiles_in_flight = 0;
   // Each photo region is read by three nodes of a tile and by the neighbouring tiles. Medium
-  // scene (737 MiB of decoded photos): 384 MiB -> 39.6 s / 1.19 GiB peak, 512 -> 34.9 s / 1.20 GiB,
-  // 768 -> 28.7 s / 1.40 GiB; the cap bounds the photo part of the peak, not the whole.
+  // scene (703 MiB of decoded photos): 384 MiB -> 39.6 s / 1158 MiB peak, 512 -> 34.9 s / 1174 MiB,
+  // 768 -> 28.7 s / 1372 MiB; the cap bounds the photo part of the peak, not the whole.
   std::size_t cache_mib = 512;
   std::string progress = "auto";
   bool force = false;
