@@ -221,7 +221,7 @@ TEST(MeanValueInterpolation, BoundaryVerticesWithoutATargetAreFilledFromTheirNei
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(out.patches[0].adjustment[i][c], constant[c], 1e-5) << "vertex " << i;
 }
 
-TEST(MeanValueInterpolation, PartOfAPatchWithoutAnyTargetStaysAtZero) {
+TEST(MeanValueInterpolation, PatchWithoutAnyGivenVertexStaysAtZero) {
   Fixture fixture({tilted_camera(), tilted_camera()});
   const scene::TriangleMesh mesh = grid_mesh(3, 3, 0.5);
   Labeling labeling = labels(mesh, 0);
