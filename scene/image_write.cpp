@@ -32,6 +32,18 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
   if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
   OIIO::ImageSpec spec(width, height, channels, type);
   if (encoding != Encoding::LinearFloat) spec.attribute("oiio:ColorSpace", "sRGB");
+  const std::string format = out->format_name();
+  // Stated rather than left to the library default, so photos written here have a known quality.
+  if (format == "jpeg") spec.attribute("Compression", "jpeg:95");
+  // Level 3 instead of zlib's 6: atlas pages are written once per tile, and deflate was the largest
+  // part of Bake's time for 4% smaller files.
+  if (format == "png") spec.attribute("png:compressionLevel", 3);
+  if (format == "openexr") {
+    // Float maps (depth maps) are read back window by window many times: tiles, so a window reads
+    // only what it covers, and no compression, since inflating them dominated those reads.
+    spec.attribute("compression", "none");
+    spec.tile_width = spec.tile_height = 64;
+  }
   if (channels == 2 || channels == 4) {
     spec.alpha_channel = channels - 1;
     // Our colour is never premultiplied; without this the PNG writer divides it by alpha.

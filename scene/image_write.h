@@ -15,7 +15,8 @@ enum class Encoding {
 };
 
 // `pixels` holds width*height*channels floats, row-major, top row first. The format follows the
-// extension. Throws ImageError naming the file on failure; no partial file remains.
+// extension: JPEG at quality 95, PNG at zlib level 3, EXR uncompressed in 64x64 tiles. Throws
+// ImageError naming the file on failure; no partial file remains.
 void write_image(const std::filesystem::path& path, int width, int height, int channels,
                  const std::vector<float>& pixels, Encoding encoding);
 

@@ -60,6 +60,8 @@ void report(const SynthOptions& options, const std::string& step, double fractio
 }  // namespace
 
 SynthSummary generate_scene(const Preset& preset, std::uint64_t seed, const SynthOptions& options, const fs::path& out) {
+  if (options.photo_format != "jpg" && options.photo_format != "png")
+    throw std::runtime_error("synth: photo format '" + options.photo_format + "' is not jpg or png");
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)))
     throw std::runtime_error("synth: output folder " + out.string() + " exists and is not empty");
   const fs::path target = fs::absolute(out).lexically_normal();
@@ -91,7 +93,8 @@ SynthSummary generate_scene(const Preset& preset, std::uint64_t seed, const Synt
     json photos_truth = json::array(), moving = json::array();
     for (std::size_t p = 0; p < photos.size(); ++p) {
       report(options, "photos", static_cast<double>(p) / photos.size());
-      const PlannedCamera& plan = photos[p];
+      PlannedCamera plan = photos[p];
+      plan.name = stem(plan.name) + "." + options.photo_format;
       const std::vector<Car> cars = place_cars(world, caster, truth, plan.camera, preset.cars_per_photo, p);
       ViewRender render = render_view(world, caster, truth, plan.camera, preset.supersample, cars);
       const PhotoExposure exposure = draw_exposure(seed, p);
@@ -147,7 +150,7 @@ SynthSummary generate_scene(const Preset& preset, std::uint64_t seed, const Synt
         {"sun", {{"direction", vec(world.sun().direction)}, {"sun_radiance", vec(world.sun().sun_radiance)},
                  {"sky_radiance", vec(world.sun().sky_radiance)}}},
         {"photo_noise", options.photo_noise}, {"pose_noise_m", options.pose_noise_m}, {"pose_noise_deg", options.pose_noise_deg},
-        {"photos", photos_truth}, {"eval_cameras", evals_truth}, {"buildings", buildings},
+        {"photo_format", options.photo_format}, {"photos", photos_truth}, {"eval_cameras", evals_truth}, {"buildings", buildings},
         {"faces", summary.faces}};
     write_json(work / "truth/truth.json", truth_record);
     write_json(work / "truth/moving_objects.json", {{"mesh", "mesh.ply"}, {"photos", moving}});

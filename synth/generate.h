@@ -15,6 +15,9 @@ struct SynthOptions {
   double pose_noise_deg = 0;  // std. dev. of the error added to the written camera rotations
   double photo_noise = 0.01;  // std. dev. of the pixel noise, linear RGB
   double tile_overlap = 0.01; // fraction of the tile size each tile mesh extends into its neighbours
+  // Extension of the survey photos: "jpg" (what drone cameras deliver, quality 95) or "png"
+  // (lossless, but decoding it costs the pipeline about 3x more CPU per pixel).
+  std::string photo_format = "jpg";
   std::function<void(const std::string& step, double fraction)> progress;  // optional
 };
 

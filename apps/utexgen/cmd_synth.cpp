@@ -65,6 +65,9 @@ void add_synth_command(CLI::App& app, CommandStatus& status) {
   cmd->add_option("--pose-noise-deg", args->options.pose_noise_deg, "std. dev. of camera rotation error written (degrees)")
       ->capture_default_str();
   cmd->add_option("--photo-noise", args->options.photo_noise, "std. dev. of pixel noise, linear RGB")->capture_default_str();
+  cmd->add_option("--photo-format", args->options.photo_format, "survey photo files: jpg (quality 95, as drones write) or png")
+      ->check(CLI::IsMember({"jpg", "png"}))
+      ->capture_default_str();
   cmd->callback([args, &status] { status.exit_code = run_synth(*args); });
 }
 

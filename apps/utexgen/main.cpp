@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/utexgen/allocator_tuning.h"
 #include "apps/utexgen/commands.h"
 
 #ifndef UTEXGEN_VERSION
@@ -9,6 +10,7 @@
 #endif
 
 int main(int argc, char** argv) {
+  utx::app::tune_allocator_for_large_buffers();
   CLI::App app{"utexgen: seamless texture reconstruction for tiled photogrammetry scenes"};
   app.set_version_flag("--version", std::string("utexgen ") + UTEXGEN_VERSION);
   app.require_subcommand(1);
