@@ -14,6 +14,7 @@ struct EvalOptions {
   std::filesystem::path result;  // every *.obj below it is part of the result
   std::filesystem::path report;  // default: result/eval
   int holdout = 0;               // > 1: held-out photo mode (eval/holdout.h)
+  int holdout_fold = -1;         // which residue is held out; -1: K - 1
   int supersample = 0;           // 0: the synth preset's (truth mode), 2 (held-out mode)
   double gross_threshold = 0.15;
   int border_px = 3;             // seam band half-width

@@ -15,10 +15,13 @@ using nlohmann::json;
 
 json evaluate_holdout(const EvalOptions& options) {
   if (options.holdout < 2) throw ResultError("--holdout must be at least 2 (every K-th photo held out)");
+  if (options.holdout_fold >= options.holdout)
+    throw ResultError("--holdout-fold " + std::to_string(options.holdout_fold) + " must be below --holdout " +
+                      std::to_string(options.holdout));
   const scene::Scene scene = scene::load_scene(options.scene);
   std::vector<std::string> names;
   for (const scene::View& v : scene.views) names.push_back(v.name);
-  const std::vector<std::string> held = held_out_views(names, options.holdout);
+  const std::vector<std::string> held = held_out_views(names, options.holdout, options.holdout_fold);
   if (held.empty()) throw ResultError(options.scene.string() + ": no photo is held out with --holdout " + std::to_string(options.holdout));
 
   const scene::ImageStore images;
@@ -57,7 +60,8 @@ json evaluate_holdout(const EvalOptions& options) {
     if (options.write_images) write_camera_images(options.report, ci);
   }
   json out = {{"mode", "holdout"}, {"scene", options.scene.string()}, {"result", options.result.string()},
-              {"meshes", mesh_count}, {"holdout", options.holdout}, {"held_out", held},
+              {"meshes", mesh_count}, {"holdout", options.holdout},
+              {"holdout_fold", options.holdout_fold}, {"held_out", held},
               {"psnr", total.psnr()}, {"mean_photo_psnr", psnr_sum / held.size()}, {"mae", total.mae()},
               {"gross_error_rate", total.gross_rate()}, {"coverage", total.coverage()}, {"cameras", per_photo}};
   write_report(options.report, out, "held-out photo");

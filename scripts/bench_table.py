@@ -2,6 +2,7 @@
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -28,6 +29,8 @@ def scene(binary, preset, out, tiles=None):
 
 
 def run(binary, pipeline, scene_dir, out_dir, *extra):
+    # A fresh folder, so the global depth maps and scene index are timed too, not reused.
+    shutil.rmtree(out_dir, ignore_errors=True)
     wall = utexgen(binary, "run", pipeline, "--scene", scene_dir, "--out", out_dir, "--force", "--progress", "none", *extra,
                    "--no-report")
     with open(os.path.join(out_dir, "run.json")) as f:
@@ -100,7 +103,7 @@ def main():
     print("\n## scaling: same tile size, more tiles (default pipeline)\n")
     print("| grid | tiles | photos | faces | image cache cap MiB | wall s | s per tile | peak RSS MiB |")
     print("|---|---|---|---|---|---|---|---|")
-    for cache_mib in (512, 64):
+    for cache_mib in (256, 64):
         for grid in ("2x2", "4x4"):
             sdir = scene(binary, "small", args.out, tiles=grid)
             record = run(binary, os.path.join("pipelines", "utexgen.json"), sdir,

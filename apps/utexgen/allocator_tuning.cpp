@@ -11,7 +11,7 @@ void tune_allocator_for_large_buffers() {
   // Fixed values also switch off glibc's sliding thresholds, so the behaviour does not depend on
   // the order in which threads happened to free their first big blocks.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
 #endif
 }
 

@@ -48,6 +48,8 @@ void add_eval_command(CLI::App& app, CommandStatus& status) {
   cmd->add_option("--result", options->result, "result folder")->required();
   cmd->add_option("--report", options->report, "report folder (default RESULT/eval)");
   cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)");
+  cmd->add_option("--holdout-fold", options->holdout_fold, "hold out the photos at index F modulo K instead (0..K-1)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--supersample", options->supersample, "samples per pixel side (default: the preset's, or 2)");
   cmd->add_option("--gross-threshold", options->gross_threshold, "error counted as gross")->capture_default_str();
   cmd->callback([options, &status] { status.exit_code = run_eval(*options); });

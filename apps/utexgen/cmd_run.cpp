@@ -45,21 +45,22 @@ struct RunOptions {
   std::vector<std::string> only_tiles;
   int threads = 0;
   int holdout = 0;
+  int holdout_fold = -1;
   int tiles_in_flight = 0;
   // Each photo region is read by three nodes of a tile and by the neighbouring tiles. Medium
-  // scene (703 MiB of decoded photos): 384 MiB -> 39.6 s / 1158 MiB peak, 512 -> 34.9 s / 1174 MiB,
-  // 768 -> 28.7 s / 1372 MiB; the cap bounds the photo part of the peak, not the whole.
-  std::size_t cache_mib = 512;
+  // scene (703 MiB of decoded JPEG photos): 192 MiB -> 31.4 s / 876 MiB peak, 256 -> 27.0 s /
+  // 916 MiB, 384 -> 24.3 s / 1015 MiB; the cap bounds the photo part of the peak, not the whole.
+  std::size_t cache_mib = 256;
   std::string progress = "auto";
   bool force = false;
   bool report = true;
 };
 
 // Removes the held-out photos from the scene, so no node can see them.
-std::vector<std::string> apply_holdout(scene::Scene& scene, int k) {
+std::vector<std::string> apply_holdout(scene::Scene& scene, int k, int fold) {
   std::vector<std::string> names;
   for (const auto& v : scene.views) names.push_back(v.name);
-  const std::vector<std::string> held = eval::held_out_views(names, k);
+  const std::vector<std::string> held = eval::held_out_views(names, k, fold);
   const std::set<std::string> held_set(held.begin(), held.end());
   std::erase_if(scene.views, [&](const scene::View& v) { return held_set.count(v.name) > 0; });
   for (auto& tile : scene.tiles) std::erase_if(tile.cameras, [&](const std::string& c) { return held_set.count(c) > 0; });
@@ -99,7 +100,12 @@ int run_pipeline(const RunOptions& options) {
     return 2;
   }
   std::vector<std::string> held_out;
-  if (options.holdout > 0) held_out = apply_holdout(*scene, options.holdout);
+  if (options.holdout_fold >= 0 && options.holdout_fold >= options.holdout) {
+    std::cerr << "utexgen run: --holdout-fold " << options.holdout_fold << " must be below --holdout " << options.holdout
+              << "\nnothing was run\n";
+    return 2;
+  }
+  if (options.holdout > 0) held_out = apply_holdout(*scene, options.holdout, options.holdout_fold);
 
   std::vector<const scene::Tile*> tiles;
   for (const auto& tile : scene->tiles)
@@ -203,6 +209,8 @@ void add_run_command(CLI::App& app, CommandStatus& status) {
   run->add_option("--plugin-dir", options->plugin_dirs, "Folder of plugins to load (repeatable)");
   run->add_option("--tiles", options->only_tiles, "Only these tile ids (repeatable)");
   run->add_option("--holdout", options->holdout, "Leave out every K-th photo (sorted by name), for utexgen eval --holdout K")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--holdout-fold", options->holdout_fold, "Leave out the photos at index F modulo K instead (0..K-1)")
       ->check(CLI::NonNegativeNumber);
   run->add_option("--cache-mib", options->cache_mib, "Image cache memory cap in MiB")->check(CLI::PositiveNumber);
   run->add_option("--progress", options->progress, "Progress display: auto, bar, json or none")

@@ -223,4 +223,13 @@ TEST(Holdout, EveryKthViewByNameIsHeldOut) {
   EXPECT_TRUE(eval::held_out_views(names, 1).empty());
 }
 
+TEST(Holdout, FoldsHoldEveryViewOutExactlyOnce) {
+  const std::vector<std::string> names = {"c.png", "a.png", "e.png", "b.png", "d.png", "f.png", "g.png"};
+  EXPECT_EQ(eval::held_out_views(names, 3, 0), (std::vector<std::string>{"a.png", "d.png", "g.png"}));
+  EXPECT_EQ(eval::held_out_views(names, 3, 1), (std::vector<std::string>{"b.png", "e.png"}));
+  EXPECT_EQ(eval::held_out_views(names, 3, 2), eval::held_out_views(names, 3));
+  EXPECT_TRUE(eval::is_held_out("g.png", names, 3, 0));
+  EXPECT_FALSE(eval::is_held_out("g.png", names, 3, 1));
+}
+
 }  // namespace

@@ -118,10 +118,10 @@ TEST_F(TinySurvey, BadPipelineIsRejectedBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(out / "tiles"));
 }
 
-// The real drone scene, cut into 2x2 tiles; every 6th photo held out and used as the yardstick.
-// Measured: the default is 0.1 dB below tile_local here (21.19 vs 21.29 dB, same visibility; the gap
-// is tile_leveling's in-tile fit), so this guards against a real regression, not a win.
-TEST(BrightonBeach, DefaultStaysWithinATenthOfADecibelOfTileLocalOnHeldOutPhotos) {
+// The real drone scene, cut into 2x2 tiles; every 3rd photo (6 of 18) held out and used as the
+// yardstick. Measured over all three folds: the default is 0.24-0.87 dB above tile_local (the
+// earlier every-6th protocol scored only 3 photos, too few: one fold of six was 0.1 dB below).
+TEST(BrightonBeach, DefaultScoresAboveTileLocalOnHeldOutPhotos) {
   const fs::path root = fs::temp_directory_path() / ("utexgen_brighton_" + std::to_string(::getpid()));
   fs::remove_all(root);
   const fs::path data = fs::path(UTEXGEN_TEST_DATA_DIR) / "brighton_beach_1000";
@@ -135,11 +135,11 @@ TEST(BrightonBeach, DefaultStaysWithinATenthOfADecibelOfTileLocalOnHeldOutPhotos
   for (const std::string pipeline : {"ci.json", "tile_local.json"}) {
     const fs::path out = root / pipeline;
     ASSERT_EQ(utexgen("run " + (kSource / "pipelines" / pipeline).string() + " --scene " + (root / "scene").string() +
-                          " --out " + out.string() + " --holdout 6 --progress none --no-report",
+                          " --out " + out.string() + " --holdout 3 --progress none --no-report",
                       root.string() + "_run.log"),
               0)
         << read_text(root.string() + "_run.log");
-    ASSERT_EQ(utexgen("eval --holdout 6 --scene " + (root / "scene").string() + " --result " + out.string(),
+    ASSERT_EQ(utexgen("eval --holdout 3 --scene " + (root / "scene").string() + " --result " + out.string(),
                       root.string() + "_eval.log"),
               0)
         << read_text(root.string() + "_eval.log");
@@ -147,7 +147,7 @@ TEST(BrightonBeach, DefaultStaysWithinATenthOfADecibelOfTileLocalOnHeldOutPhotos
     EXPECT_GT(eval["coverage"].get<double>(), 0.3) << pipeline;  // no mesh over the forest strip
     psnr[pipeline] = eval["psnr"];
   }
-  EXPECT_GE(psnr["ci.json"].get<double>(), psnr["tile_local.json"].get<double>() - 0.15) << psnr.dump();
+  EXPECT_GT(psnr["ci.json"].get<double>(), psnr["tile_local.json"].get<double>()) << psnr.dump();
   fs::remove_all(root);
   fs::remove(root.string() + "_tile.log");
   fs::remove(root.string() + "_run.log");
