@@ -12,9 +12,9 @@ namespace utx::nodes {
 
 struct ViewResult {
   std::uint32_t view = 0;                            // index into Scene::views
-  std::vector<std::uint32_t> faces;                  // ascending
+  std::vector<std::uint32_t> faces;                  // in any order
   std::vector<Candidate> entries;                    // aligned with faces
-  std::vector<std::uint32_t> vertices;               // ascending: vertices that see this view
+  std::vector<std::uint32_t> vertices;               // vertices that see this view, in any order
 };
 
 // `results` sorted by view index (ascending).

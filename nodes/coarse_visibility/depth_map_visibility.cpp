@@ -37,6 +37,7 @@ class DepthMapVisibility : public graph::Node {
                                   " depth maps for " + std::to_string(scene.views.size()) + " views");
     const scene::TriangleMesh& mesh = *tile.mesh;
     const TileFaceFrames frames(mesh);
+    const std::vector<FaceBlock> blocks = make_face_blocks(mesh);
     const std::vector<std::uint32_t> views = sorted_views(tile.views);
     const float zone = static_cast<float>(uncertainty_ * depth.depth_range());
     std::vector<ViewResult> results(views.size());
@@ -48,27 +49,29 @@ class DepthMapVisibility : public graph::Node {
       out.view = views[i];
       const scene::Camera& camera = scene.views.at(out.view).camera;
       const DepthMapInfo& info = depth.views[out.view];
-      const std::vector<ProjectedVertex> projected = project_vertices(mesh, camera, info.scale);
+      std::vector<ProjectedVertex> projected;
+      const std::vector<const FaceBlock*> seen = project_seen_blocks(mesh, blocks, camera, info.scale, projected);
       const scene::PixelRect rect = depth_window(projected, info.width, info.height);
       if (rect.empty()) return;
       const scene::ImageRegion region = depth.read(out.view, rect);
       const DepthMapWindow map{&region, info.width, info.height, zone, static_cast<float>(same_surface_ * zone)};
       std::size_t passed = 0;
-      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-        std::optional<Candidate> cand = test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
-        if (!cand) continue;
-        ++passed;
-        const scene::Face& face = mesh.faces[f];
-        const DepthVerdict verdict =
-            face_depth_verdict(projected[face[0]], projected[face[1]], projected[face[2]], cand->depth, map);
-        if (verdict == DepthVerdict::Occluded) continue;
-        if (verdict == DepthVerdict::Undecided) cand->status = PairStatus::Undecided;
-        out.faces.push_back(static_cast<std::uint32_t>(f));
-        out.entries.push_back(*cand);
-      }
-      for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
-        if (vertex_in_image(projected[v], camera) && vertex_depth_visible(projected[v], map))
-          out.vertices.push_back(static_cast<std::uint32_t>(v));
+      for (const FaceBlock* block : seen)
+        for (const std::uint32_t f : block->faces) {
+          std::optional<Candidate> cand = test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
+          if (!cand) continue;
+          ++passed;
+          const scene::Face& face = mesh.faces[f];
+          const DepthVerdict verdict =
+              face_depth_verdict(projected[face[0]], projected[face[1]], projected[face[2]], cand->depth, map);
+          if (verdict == DepthVerdict::Occluded) continue;
+          if (verdict == DepthVerdict::Undecided) cand->status = PairStatus::Undecided;
+          out.faces.push_back(f);
+          out.entries.push_back(*cand);
+        }
+      for (const FaceBlock* block : seen)
+        for (const std::uint32_t v : block->own_vertices)
+          if (vertex_in_image(projected[v], camera) && vertex_depth_visible(projected[v], map)) out.vertices.push_back(v);
       geometric += passed;
     });
 

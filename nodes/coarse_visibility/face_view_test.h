@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "nodes/coarse_visibility/view_culling.h"
 #include "nodes/common/candidates.h"
 #include "nodes/depth_render/screen_triangle.h"
 #include "scene/camera.h"
@@ -26,6 +27,12 @@ struct TileFaceFrames {
 // Every vertex of the mesh projected into one view (depth-map coordinates use `depth_scale`).
 std::vector<ProjectedVertex> project_vertices(const scene::TriangleMesh& mesh, const scene::Camera& camera,
                                               const Eigen::Vector2d& depth_scale);
+
+// The blocks the view may see, with their vertices projected into `projected` (sized to the mesh;
+// the vertices of the other blocks stay invalid: they cannot be in the photo).
+std::vector<const FaceBlock*> project_seen_blocks(const scene::TriangleMesh& mesh, const std::vector<FaceBlock>& blocks,
+                                                  const scene::Camera& camera, const Eigen::Vector2d& depth_scale,
+                                                  std::vector<ProjectedVertex>& projected);
 
 bool vertex_in_image(const ProjectedVertex& v, const scene::Camera& camera);
 

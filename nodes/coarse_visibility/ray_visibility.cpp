@@ -49,6 +49,7 @@ class RayVisibility : public graph::Node {
     const scene::SegmentOcclusion occlusion(&tile_rays, box, index, options_);
 
     const TileFaceFrames frames(mesh);
+    const std::vector<FaceBlock> blocks = make_face_blocks(mesh);
     const std::vector<std::uint32_t> views = sorted_views(tile.views);
     std::vector<ViewResult> results(views.size());
     std::atomic<std::size_t> geometric{0};
@@ -57,21 +58,25 @@ class RayVisibility : public graph::Node {
       ViewResult& out = results[i];
       out.view = views[i];
       const scene::Camera& camera = scene.views.at(out.view).camera;
-      const std::vector<ProjectedVertex> projected = project_vertices(mesh, camera, Eigen::Vector2d::Ones());
+      std::vector<ProjectedVertex> projected;
+      const std::vector<const FaceBlock*> seen =
+          project_seen_blocks(mesh, blocks, camera, Eigen::Vector2d::Ones(), projected);
       std::size_t passed = 0;
-      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-        const std::optional<Candidate> cand =
-            test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
-        if (!cand) continue;
-        ++passed;
-        if (occlusion.occluded(frames.centroids[f], camera.center(), cand->cos_angle)) continue;
-        out.faces.push_back(static_cast<std::uint32_t>(f));
-        out.entries.push_back(*cand);
-      }
-      for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
-        if (vertex_in_image(projected[v], camera) &&
-            !occlusion.occluded(mesh.vertices[v].cast<double>(), camera.center(), kVertexCosAngle))
-          out.vertices.push_back(static_cast<std::uint32_t>(v));
+      for (const FaceBlock* block : seen)
+        for (const std::uint32_t f : block->faces) {
+          const std::optional<Candidate> cand =
+              test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
+          if (!cand) continue;
+          ++passed;
+          if (occlusion.occluded(frames.centroids[f], camera.center(), cand->cos_angle)) continue;
+          out.faces.push_back(f);
+          out.entries.push_back(*cand);
+        }
+      for (const FaceBlock* block : seen)
+        for (const std::uint32_t v : block->own_vertices)
+          if (vertex_in_image(projected[v], camera) &&
+              !occlusion.occluded(mesh.vertices[v].cast<double>(), camera.center(), kVertexCosAngle))
+            out.vertices.push_back(v);
       geometric += passed;
     });
 
