@@ -1,11 +1,15 @@
 #include "nodes/vertex_adjust/global_reference.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
 
 #include "nodes/vertex_adjust/window_sampler.h"
@@ -49,13 +53,50 @@ Eigen::Vector3f channel_median(const std::vector<Eigen::Vector3f>& colours) {
   return out;
 }
 
+// Area-weighted: the normal of the surface around the vertex, from the tile's faces at it.
+std::vector<Eigen::Vector3d> vertex_normals(const scene::TriangleMesh& mesh) {
+  std::vector<Eigen::Vector3d> normals(mesh.num_vertices(), Eigen::Vector3d::Zero());
+  for (const scene::Face& face : mesh.faces) {
+    const Eigen::Vector3d a = mesh.vertices[face[0]].cast<double>(), b = mesh.vertices[face[1]].cast<double>(),
+                          c = mesh.vertices[face[2]].cast<double>();
+    const Eigen::Vector3d twice_area_normal = (b - a).cross(c - a);
+    for (const std::uint32_t v : face) normals[v] += twice_area_normal;
+  }
+  return normals;
+}
+
+struct SurfaceSquare {
+  Eigen::Vector3d half_u = Eigen::Vector3d::Zero(), half_v = Eigen::Vector3d::Zero();
+};
+
+SurfaceSquare surface_square(const scene::Scene& scene, const Eigen::Vector3d& position, const Eigen::Vector3d& normal,
+                             std::span<const std::uint32_t> views, int window) {
+  double finest = std::numeric_limits<double>::infinity();  // metres per pixel
+  for (const std::uint32_t view : views) {
+    const scene::Camera& camera = scene.views[view].camera;
+    const double depth = camera.depth(position);
+    if (depth > 0) finest = std::min(finest, depth / std::max(camera.intrinsics().fx, camera.intrinsics().fy));
+  }
+  const double length = normal.norm();
+  if (!std::isfinite(finest) || !(length > 0)) return {};  // pixel window instead
+  const Eigen::Vector3d n = normal / length;
+  // A fixed rule for the square's rotation about the normal: its first side is perpendicular to
+  // the world axis least aligned with the normal.
+  Eigen::Index axis = 0;
+  n.cwiseAbs().minCoeff(&axis);
+  const Eigen::Vector3d u = n.cross(Eigen::Vector3d::Unit(axis)).normalized();
+  const double half = 0.5 * window * finest;
+  return {half * u, half * n.cross(u)};
+}
+
 }  // namespace
 
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
                                                            const Candidates& candidates, int window,
-                                                           TargetStatistic statistic, TexturePatches& patches) {
+                                                           TargetStatistic statistic, WindowFootprint footprint,
+                                                           TexturePatches& patches) {
   check_candidates(candidates, mesh, scene.views.size());
   GlobalReferenceStats stats;
 
@@ -77,9 +118,22 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
 
+  std::vector<SurfaceSquare> squares;
+  if (footprint == WindowFootprint::Surface) {
+    squares.resize(mesh.num_vertices());
+    const std::vector<Eigen::Vector3d> normals = vertex_normals(mesh);
+    for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v)
+      if (on_boundary[v])
+        squares[v] = surface_square(scene, mesh.vertices[v].cast<double>(), normals[v], candidates.of_vertex(v), window);
+  }
   std::vector<WindowRequest> requests(keys.size());
-  for (std::size_t i = 0; i < keys.size(); ++i)
+  for (std::size_t i = 0; i < keys.size(); ++i) {
     requests[i] = {keys[i].view, mesh.vertices[keys[i].vertex].cast<double>()};
+    if (!squares.empty()) {
+      requests[i].half_u = squares[keys[i].vertex].half_u;
+      requests[i].half_v = squares[keys[i].vertex].half_v;
+    }
+  }
   const std::vector<WindowSample> samples = sample_windows(scene, images, requests, window);
   stats.samples = samples.size();
   auto sample_of = [&](std::uint32_t view, std::uint32_t vertex) -> const WindowSample& {

@@ -25,6 +25,14 @@ struct GlobalReferenceStats {
 // that see something else (a car, an occluder missing from the mesh, a misregistered photo).
 enum class TargetStatistic { Mean, Median };
 
+// What "the n x n window" is. Pixels: n x n pixels of each photo, which cover more ground in a far
+// or oblique photo than in a near nadir one, so next to an edge (a kerb, a roof line) the photos
+// average different mixes of its two sides and the target leans towards the coarser photos.
+// Surface: one square on the surface per vertex, n x n points spaced by the pixel footprint of the
+// vertex's finest candidate photo, sampled in every photo; the same piece of surface everywhere.
+// Its size and orientation depend only on the vertex's position, normal and candidate set.
+enum class WindowFootprint { Pixels, Surface };
+
 // Fills the adjustments of the boundary vertices of every patch; inner vertices are left as they
 // are. A boundary vertex without a target gets its flag cleared, so MVCInterpolate fills it.
 // Throws std::invalid_argument when the candidates do not fit the mesh or the scene.
@@ -32,6 +40,7 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
                                                            const Candidates& candidates, int window,
-                                                           TargetStatistic statistic, TexturePatches& patches);
+                                                           TargetStatistic statistic, WindowFootprint footprint,
+                                                           TexturePatches& patches);
 
 }  // namespace utx::nodes

@@ -46,13 +46,14 @@ void patch_stats(graph::NodeContext& ctx, const TexturePatches& patches) {
 
 class GlobalReferenceNode final : public graph::Node {
  public:
-  GlobalReferenceNode(int window, TargetStatistic statistic) : window_(window), statistic_(statistic) {}
+  GlobalReferenceNode(int window, TargetStatistic statistic, WindowFootprint footprint)
+      : window_(window), statistic_(statistic), footprint_(footprint) {}
   void process(graph::NodeContext& ctx) const override {
     const TileData data = tile_data(ctx);
     TexturePatches patches = patches_of(ctx, data);
     ctx.check_cancelled();
     const GlobalReferenceStats stats = adjust_boundaries_to_global_reference(
-        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), window_, statistic_, patches);
+        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), window_, statistic_, footprint_, patches);
     patch_stats(ctx, patches);
     ctx.stat("vertices_without_target", static_cast<double>(stats.vertices_without_target));
     ctx.stat("window_samples", static_cast<double>(stats.samples));
@@ -65,6 +66,7 @@ class GlobalReferenceNode final : public graph::Node {
  private:
   int window_;
   TargetStatistic statistic_;
+  WindowFootprint footprint_;
 };
 
 class NoAdjustmentNode final : public graph::Node {
@@ -142,10 +144,15 @@ void register_vertex_adjust(graph::Registry& registry) {
   global.params = {window_param(),
                    graph::ParamSpec::choice("target", "mean", {"mean", "median"},
                                             "how the candidate views' windows make the target: the paper's mean, or "
-                                            "the per-channel median (ignores a minority that sees something else)")};
+                                            "the per-channel median (ignores a minority that sees something else)"),
+                   graph::ParamSpec::choice("footprint", "surface", {"surface", "pixels"},
+                                            "surface: every photo averages the same square of surface (n x n points "
+                                            "at the finest candidate's pixel spacing); pixels: n x n pixels of each "
+                                            "photo, more ground in coarser photos")};
   global.create = [](const graph::Params& p) {
     const auto statistic = p.get_string("target") == "median" ? TargetStatistic::Median : TargetStatistic::Mean;
-    return std::make_unique<GlobalReferenceNode>(static_cast<int>(p.get_int("window")), statistic);
+    const auto footprint = p.get_string("footprint") == "pixels" ? WindowFootprint::Pixels : WindowFootprint::Surface;
+    return std::make_unique<GlobalReferenceNode>(static_cast<int>(p.get_int("window")), statistic, footprint);
   };
   registry.add(std::move(global));
 

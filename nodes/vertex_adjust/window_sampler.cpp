@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -25,10 +26,38 @@ struct WindowPlan {
   int band = 0;
 };
 
+// Point (i, j) of the n x n grid of cell centres over the surface square.
+Eigen::Vector3d surface_point(const WindowRequest& request, int window, int i, int j) {
+  const double a = (2.0 * i + 1.0) / window - 1.0, b = (2.0 * j + 1.0) / window - 1.0;
+  return request.position + a * request.half_u + b * request.half_v;
+}
+
+// The photo pixels a surface window's points can fall on: the bounding box of its projected
+// corners plus a pixel for bilinear neighbours and for lens curvature between the corners.
+WindowPlan plan_surface_window(const scene::Camera& camera, const WindowRequest& request, WindowPlan plan) {
+  double x_lo = std::numeric_limits<double>::infinity(), y_lo = x_lo, x_hi = -x_lo, y_hi = -x_lo;
+  for (const double a : {-1.0, 1.0})
+    for (const double b : {-1.0, 1.0}) {
+      Eigen::Vector2d pixel;
+      if (!camera.project(request.position + a * request.half_u + b * request.half_v, pixel) || !pixel.allFinite())
+        return plan;
+      x_lo = std::min(x_lo, pixel.x()), x_hi = std::max(x_hi, pixel.x());
+      y_lo = std::min(y_lo, pixel.y()), y_hi = std::max(y_hi, pixel.y());
+    }
+  if (x_lo > camera.width() || y_lo > camera.height() || x_hi < 0 || y_hi < 0) return plan;
+  plan.rect = {std::max(static_cast<int>(std::floor(x_lo)) - 1, 0), std::max(static_cast<int>(std::floor(y_lo)) - 1, 0),
+               std::min(static_cast<int>(std::ceil(x_hi)) + 1, camera.width()),
+               std::min(static_cast<int>(std::ceil(y_hi)) + 1, camera.height())};
+  if (plan.rect.empty()) plan.rect = {};
+  plan.band = plan.rect.y0 / kBandRows;
+  return plan;
+}
+
 WindowPlan plan_window(const scene::Scene& scene, const WindowRequest& request, int window) {
   WindowPlan plan;
   plan.view = request.view;
   const scene::Camera& camera = scene.views[request.view].camera;
+  if (request.on_surface()) return plan_surface_window(camera, request, plan);
   Eigen::Vector2d pixel;
   if (!camera.project(request.position, pixel) || !std::isfinite(pixel.x()) || !std::isfinite(pixel.y()))
     return plan;
@@ -52,6 +81,23 @@ WindowSample window_mean(const scene::ImageRegion& region, const scene::PixelRec
   for (int y = rect.y0; y < rect.y1; ++y)
     for (int x = rect.x0; x < rect.x1; ++x) sum += region.rgb(x, y).cast<double>();
   const double count = static_cast<double>(rect.width()) * rect.height();
+  return {(sum / count).cast<float>(), true};
+}
+
+WindowSample surface_window_mean(const scene::Camera& camera, const WindowRequest& request, int window,
+                                 const scene::ImageRegion& region) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  const scene::PixelRect& r = region.rect();
+  for (int j = 0; j < window; ++j)
+    for (int i = 0; i < window; ++i) {
+      Eigen::Vector2d pixel;
+      if (!camera.project(surface_point(request, window, i, j), pixel)) continue;
+      if (!(pixel.x() >= r.x0 && pixel.y() >= r.y0 && pixel.x() <= r.x1 && pixel.y() <= r.y1)) continue;
+      sum += region.bilinear(pixel.x(), pixel.y()).cast<double>();
+      ++count;
+    }
+  if (count == 0) return {};
   return {(sum / count).cast<float>(), true};
 }
 
@@ -99,7 +145,10 @@ std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene:
         throw scene::ImageError(scene.views[plans[i].view].image_path.string() + ": photo is smaller than its camera (" +
                                 std::to_string(scene.views[plans[i].view].camera.width()) + "x" +
                                 std::to_string(scene.views[plans[i].view].camera.height()) + ")");
-      samples[i] = window_mean(region, r);
+      const WindowRequest& request = requests[i];
+      samples[i] = request.on_surface()
+                       ? surface_window_mean(scene.views[request.view].camera, request, window, region)
+                       : window_mean(region, r);
     }
   };
   // Photos in descending view order: PhotoConsistency has just read this tile's photos in

@@ -1,6 +1,7 @@
 #pragma once
-// Mean linear colour of an n x n pixel window around the projection of a 3D point into a photo
-// (paper, equation 1). Requests are grouped by photo and band of rows so that each region of a
+// Mean linear colour of a window around the projection of a 3D point into a photo (paper,
+// equation 1): either n x n pixels of that photo, or n x n points of a small square on the surface
+// projected into it, which covers the same piece of surface in every photo. Requests are grouped by photo and band of rows so that each region of a
 // photo is read once per call through the shared image cache; photos run in parallel and every
 // result depends only on its own request, so the output does not depend on the thread count.
 
@@ -18,6 +19,10 @@ namespace utx::nodes {
 struct WindowRequest {
   std::uint32_t view = 0;  // index into Scene::views
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  // Half sides of a square on the surface centred on `position`, sampled at n x n points (cell
+  // centres). Zero: the n x n pixel window around the projection instead.
+  Eigen::Vector3d half_u = Eigen::Vector3d::Zero(), half_v = Eigen::Vector3d::Zero();
+  bool on_surface() const { return !half_u.isZero() || !half_v.isZero(); }
 };
 
 struct WindowSample {
@@ -25,9 +30,10 @@ struct WindowSample {
   bool valid = false;  // false when the point is behind the camera or the window lies outside the photo
 };
 
-// `window` is the side n of the square window in pixels: the n pixels per axis whose centres are
-// nearest to the projection (COLMAP convention: pixel i's centre is at i + 0.5). Pixels outside
-// the photo are left out of the mean.
+// `window` is the side n of the square window: for a pixel window the n pixels per axis whose
+// centres are nearest to the projection (COLMAP convention: pixel i's centre is at i + 0.5); for a
+// surface window n points per axis, each looked up bilinearly. Pixels or points outside the photo
+// are left out of the mean.
 std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene::ImageStore& images,
                                          std::span<const WindowRequest> requests, int window);
 

@@ -133,7 +133,7 @@ TEST(GlobalReference, BoundaryTargetIsMeanOfCandidateWindowsAtColmapPixelCentres
     for (int window : {1, 5}) {
       auto registry = colour_registry();
       graph::NodeHarness harness(registry, "VertexAdjust");
-      harness.param("window", window);
+      harness.param("window", window).param("footprint", std::string("pixels"));
       const TexturePatches& patches = run_adjust(harness, context, tile, candidates, uniform_labeling(mesh, 1));
       ASSERT_EQ(patches.patches.size(), 1u);
       EXPECT_FALSE(patches.adjustments_complete);
@@ -153,6 +153,39 @@ TEST(GlobalReference, BoundaryTargetIsMeanOfCandidateWindowsAtColmapPixelCentres
       }
     }
   }
+}
+
+// A near and a far photo of the same ground, dark left of x = 1.5 and light right of it, without
+// any exposure difference: the right adjustment is zero everywhere. Five far pixels span 4 units
+// and mix both sides at the vertices next to the edge; the surface square there spans 1 unit in
+// both photos and stays on one side, up to the far photo's own blur (its pixels are 0.8 units).
+TEST(GlobalReference, SurfaceWindowsAverageTheSameGroundInNearAndFarPhotos) {
+  auto edge = [](double x, double) { return Eigen::Vector3f::Constant(x < 1.5 ? 0.2f : 0.8f); };
+  const scene::Camera near_camera = down_camera(257, 257, 50.0, {2, 2, 10});  // 5 px per unit
+  const scene::Camera far_camera = down_camera(257, 257, 50.0, {2, 2, 40});   // 1.25 px per unit
+  testing::TempDir dir("utx_colour");
+  auto scene = testing::make_scene(dir.path(), {near_camera, far_camera},
+                                   {photo_of_plane(near_camera, edge), photo_of_plane(far_camera, edge)});
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  const TileInput tile = testing::tile_input("t", mesh, *scene);
+  const Candidates candidates = all_see(mesh, {0, 1});
+  auto largest_adjustment_beside_edge = [&](const std::string& footprint) {
+    auto registry = colour_registry();
+    graph::NodeHarness harness(registry, "VertexAdjust");
+    harness.param("footprint", footprint);
+    const TexturePatch& patch = run_adjust(harness, context, tile, candidates, uniform_labeling(mesh, 0)).patches.at(0);
+    float largest = 0;
+    for (std::size_t i = 0; i < patch.vertices.size(); ++i) {
+      const Eigen::Vector3f& p = mesh.vertices[patch.vertices[i]];
+      if (patch.boundary[i] && (p.x() == 1.0f || p.x() == 2.0f)) largest = std::max(largest, patch.adjustment[i].cwiseAbs().maxCoeff());
+    }
+    return largest;
+  };
+  const float pixels = largest_adjustment_beside_edge("pixels");
+  const float surface = largest_adjustment_beside_edge("surface");
+  EXPECT_GT(pixels, 0.1f);  // the far photo's five pixels reach across the edge
+  EXPECT_LT(surface, 0.5f * pixels) << "pixels " << pixels;  // measured: 0.045 against 0.12
 }
 
 TEST(GlobalReference, TwoTilesSharingABorderVertexGetTheSameTarget) {
