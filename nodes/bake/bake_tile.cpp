@@ -208,7 +208,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
       const scene::ImageRegion photo = scene.images->read_rgb(
           view.image_path, chart_photo_rect(chart, view.camera.width(), view.camera.height()));
       covered[c] = bake_chart(chart, photo, chart_adjustments(chart, patches.patches[chart.patch], patches.adjustments_complete),
-                              options.padding, page);
+                              patches.model, options.padding, page);
     });
     result.sample_seconds += seconds_since(sample_start);
     const auto write_start = Clock::now();

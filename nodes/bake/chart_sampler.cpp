@@ -23,7 +23,7 @@ scene::PixelRect chart_photo_rect(const Chart& chart, int image_width, int image
 }
 
 std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, const std::vector<Eigen::Vector3f>& adjustment,
-                       int padding, PageImage& page) {
+                       AdjustmentModel model, int padding, PageImage& page) {
   const int w = chart.width, h = chart.height;
   const std::size_t texels = static_cast<std::size_t>(w) * h;
   std::vector<Eigen::Vector3f> color(texels, Eigen::Vector3f::Zero());
@@ -34,7 +34,7 @@ std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, cons
     const Eigen::Vector3f adjust = static_cast<float>(wa) * adjustment[c[0]] + static_cast<float>(wb) * adjustment[c[1]] +
                                    static_cast<float>(wc) * adjustment[c[2]];
     const std::size_t t = static_cast<std::size_t>(j) * w + i;
-    color[t] = (photo.bilinear(pixel.x(), pixel.y()) + adjust).cwiseMax(0.0f).cwiseMin(1.0f);
+    color[t] = apply_adjustment(photo.bilinear(pixel.x(), pixel.y()), adjust, model).cwiseMax(0.0f).cwiseMin(1.0f);
     filled[t] = 1;
   };
 

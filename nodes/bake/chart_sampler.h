@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "nodes/bake/chart.h"
+#include "nodes/common/texture_patches.h"
 #include "scene/image_store.h"
 
 namespace utx::nodes::bake {
@@ -26,8 +27,9 @@ struct PageImage {
 scene::PixelRect chart_photo_rect(const Chart& chart, int image_width, int image_height);
 
 // Writes only inside the chart's rectangle at (chart.x, chart.y), so charts of one page can be
-// baked concurrently. `adjustment` holds one colour per chart vertex. Returns the texels covered by faces.
+// baked concurrently. `adjustment` holds one adjustment per chart vertex, in `model`. Returns the
+// texels covered by faces.
 std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, const std::vector<Eigen::Vector3f>& adjustment,
-                       int padding, PageImage& page);
+                       AdjustmentModel model, int padding, PageImage& page);
 
 }  // namespace utx::nodes::bake

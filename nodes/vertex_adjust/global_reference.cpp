@@ -89,6 +89,12 @@ SurfaceSquare surface_square(const scene::Scene& scene, const Eigen::Vector3d& p
   return {half * u, half * n.cross(u)};
 }
 
+Eigen::Vector3f log_gain(const Eigen::Vector3f& target, const Eigen::Vector3f& own) {
+  const float limit = std::log(4.0f);
+  const Eigen::Array3f ratio = (target.array() + kGainDarkFloor) / (own.array().max(0.0f) + kGainDarkFloor);
+  return ratio.max(0.0f).log().min(limit).max(-limit).matrix();
+}
+
 }  // namespace
 
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
@@ -96,9 +102,10 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
                                                            const scene::TriangleMesh& mesh,
                                                            const Candidates& candidates, int window,
                                                            TargetStatistic statistic, WindowFootprint footprint,
-                                                           TexturePatches& patches) {
+                                                           AdjustmentModel model, TexturePatches& patches) {
   check_candidates(candidates, mesh, scene.views.size());
   GlobalReferenceStats stats;
+  patches.model = model;
 
   std::vector<std::uint8_t> on_boundary(mesh.num_vertices(), 0);
   for (const auto& patch : patches.patches)
@@ -168,7 +175,8 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
       const std::uint32_t v = patch.vertices[i];
       const WindowSample& own = sample_of(static_cast<std::uint32_t>(patch.view), v);
       if (has_target[v] && own.valid) {
-        patch.adjustment[i] = target[v] - own.mean;
+        patch.adjustment[i] = model == AdjustmentModel::Offset ? Eigen::Vector3f(target[v] - own.mean)
+                                                               : log_gain(target[v], own.mean);
       } else {
         // No colour to aim at: MVCInterpolate fills it from its neighbours like an inner vertex.
         // Kept at zero instead, it pinned its patch to the raw photo colour right where the

@@ -33,14 +33,19 @@ enum class TargetStatistic { Mean, Median };
 // Its size and orientation depend only on the vertex's position, normal and candidate set.
 enum class WindowFootprint { Pixels, Surface };
 
-// Fills the adjustments of the boundary vertices of every patch; inner vertices are left as they
-// are. A boundary vertex without a target gets its flag cleared, so MVCInterpolate fills it.
+// Added to both colours of a gain: in near-black windows the ratio of two small, noisy values says
+// nothing about the exposure (the synthetic photos' pixel noise is 0.01).
+inline constexpr float kGainDarkFloor = 0.02f;
+
+// Fills the adjustments of the boundary vertices of every patch, in `model` (an offset
+// target - own, or the log of the gain (target + d) / (own + d) with d = kGainDarkFloor, within
+// +-log 4); inner vertices are left as they are. A boundary vertex without a target gets its flag cleared, so MVCInterpolate fills it.
 // Throws std::invalid_argument when the candidates do not fit the mesh or the scene.
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
                                                            const Candidates& candidates, int window,
                                                            TargetStatistic statistic, WindowFootprint footprint,
-                                                           TexturePatches& patches);
+                                                           AdjustmentModel model, TexturePatches& patches);
 
 }  // namespace utx::nodes

@@ -46,14 +46,14 @@ void patch_stats(graph::NodeContext& ctx, const TexturePatches& patches) {
 
 class GlobalReferenceNode final : public graph::Node {
  public:
-  GlobalReferenceNode(int window, TargetStatistic statistic, WindowFootprint footprint)
-      : window_(window), statistic_(statistic), footprint_(footprint) {}
+  GlobalReferenceNode(int window, TargetStatistic statistic, WindowFootprint footprint, AdjustmentModel model)
+      : window_(window), statistic_(statistic), footprint_(footprint), model_(model) {}
   void process(graph::NodeContext& ctx) const override {
     const TileData data = tile_data(ctx);
     TexturePatches patches = patches_of(ctx, data);
     ctx.check_cancelled();
     const GlobalReferenceStats stats = adjust_boundaries_to_global_reference(
-        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), window_, statistic_, footprint_, patches);
+        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), window_, statistic_, footprint_, model_, patches);
     patch_stats(ctx, patches);
     ctx.stat("vertices_without_target", static_cast<double>(stats.vertices_without_target));
     ctx.stat("window_samples", static_cast<double>(stats.samples));
@@ -67,6 +67,7 @@ class GlobalReferenceNode final : public graph::Node {
   int window_;
   TargetStatistic statistic_;
   WindowFootprint footprint_;
+  AdjustmentModel model_;
 };
 
 class NoAdjustmentNode final : public graph::Node {
@@ -148,11 +149,15 @@ void register_vertex_adjust(graph::Registry& registry) {
                    graph::ParamSpec::choice("footprint", "surface", {"surface", "pixels"},
                                             "surface: every photo averages the same square of surface (n x n points "
                                             "at the finest candidate's pixel spacing); pixels: n x n pixels of each "
-                                            "photo, more ground in coarser photos")};
+                                            "photo, more ground in coarser photos"),
+                   graph::ParamSpec::choice("model", "offset", {"offset", "gain"},
+                                            "offset: add target - own (the paper); gain: multiply by target / own "
+                                            "per channel, interpolated as a log (an exposure difference)")};
   global.create = [](const graph::Params& p) {
     const auto statistic = p.get_string("target") == "median" ? TargetStatistic::Median : TargetStatistic::Mean;
     const auto footprint = p.get_string("footprint") == "pixels" ? WindowFootprint::Pixels : WindowFootprint::Surface;
-    return std::make_unique<GlobalReferenceNode>(static_cast<int>(p.get_int("window")), statistic, footprint);
+    const auto model = p.get_string("model") == "gain" ? AdjustmentModel::LogGain : AdjustmentModel::Offset;
+    return std::make_unique<GlobalReferenceNode>(static_cast<int>(p.get_int("window")), statistic, footprint, model);
   };
   registry.add(std::move(global));
 

@@ -57,8 +57,10 @@ PatchSeamMeasure measure_patch_seams(const scene::Scene& scene, const scene::Ima
     const WindowSample &a = samples[2 * k], &b = samples[2 * k + 1];
     if (!a.valid || !b.valid) continue;
     const SeamPoint& p = points[k];
-    const Eigen::Vector3f adjusted_a = a.mean + adjustment_at(patches.patches[p.patch_a], p.v0, p.v1, p.t);
-    const Eigen::Vector3f adjusted_b = b.mean + adjustment_at(patches.patches[p.patch_b], p.v0, p.v1, p.t);
+    const Eigen::Vector3f adjusted_a =
+        apply_adjustment(a.mean, adjustment_at(patches.patches[p.patch_a], p.v0, p.v1, p.t), patches.model);
+    const Eigen::Vector3f adjusted_b =
+        apply_adjustment(b.mean, adjustment_at(patches.patches[p.patch_b], p.v0, p.v1, p.t), patches.model);
     adjusted += (adjusted_a - adjusted_b).cast<double>().norm();
     unadjusted += (a.mean - b.mean).cast<double>().norm();
     ++measure.samples;

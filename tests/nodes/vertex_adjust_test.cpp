@@ -188,6 +188,36 @@ TEST(GlobalReference, SurfaceWindowsAverageTheSameGroundInNearAndFarPhotos) {
   EXPECT_LT(surface, 0.5f * pixels) << "pixels " << pixels;  // measured: 0.045 against 0.12
 }
 
+// Photo 1 is exposed 1.5x brighter than photo 0; the patch uses photo 1. An adjustment measured
+// on bright ground must also fit darker ground of the same photo (what MVCInterpolate spreads it
+// over): as a gain it does, as an offset it overshoots.
+TEST(GlobalReference, GainMeasuredOnBrightGroundAlsoFitsDarkGround) {
+  const scene::Camera camera = camera_at(2, 2);
+  auto bright = [](double, double) { return Eigen::Vector3f(0.4f, 0.5f, 0.6f); };
+  auto brighter = [&](double x, double y) { return Eigen::Vector3f(1.5f * bright(x, y)); };
+  testing::TempDir dir("utx_colour");
+  auto scene = testing::make_scene(dir.path(), {camera, camera},
+                                   {photo_of_plane(camera, bright), photo_of_plane(camera, brighter)});
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  const TileInput tile = testing::tile_input("t", mesh, *scene);
+  const Eigen::Vector3f dark_truth(0.05f, 0.08f, 0.1f);                  // as photo 0 shows it
+  const Eigen::Vector3f dark_in_photo1 = 1.5f * dark_truth;               // what the patch's photo shows
+  const Eigen::Vector3f dark_target = 0.5f * (dark_truth + dark_in_photo1);  // the mean of the two photos
+  for (const std::string model : {"gain", "offset"}) {
+    auto registry = colour_registry();
+    graph::NodeHarness harness(registry, "VertexAdjust");
+    harness.param("model", model);
+    const TexturePatches& patches = run_adjust(harness, context, tile, all_see(mesh, {0, 1}), uniform_labeling(mesh, 1));
+    EXPECT_EQ(patches.model, model == "gain" ? AdjustmentModel::LogGain : AdjustmentModel::Offset);
+    const TexturePatch& patch = patches.patches.at(0);
+    const Eigen::Vector3f corrected = apply_adjustment(dark_in_photo1, adjustment_of(patch, 0), patches.model);
+    const float error = (corrected - dark_target).cwiseAbs().maxCoeff();
+    if (model == "gain") EXPECT_LT(error, 0.01f) << corrected.transpose();
+    else EXPECT_GT(error, 0.1f) << corrected.transpose();  // the offset of bright ground: -0.25 * bright
+  }
+}
+
 TEST(GlobalReference, TwoTilesSharingABorderVertexGetTheSameTarget) {
   testing::TempDir dir("utx_colour");
   const std::vector<scene::Camera> cameras = {camera_at(2, 1), camera_at(2.4, 1.2), camera_at(1.6, 0.8)};
