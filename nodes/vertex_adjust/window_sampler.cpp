@@ -26,12 +26,6 @@ struct WindowPlan {
   int band = 0;
 };
 
-// Point (i, j) of the n x n grid of cell centres over the surface square.
-Eigen::Vector3d surface_point(const WindowRequest& request, int window, int i, int j) {
-  const double a = (2.0 * i + 1.0) / window - 1.0, b = (2.0 * j + 1.0) / window - 1.0;
-  return request.position + a * request.half_u + b * request.half_v;
-}
-
 // The photo pixels a surface window's points can fall on: the bounding box of its projected
 // corners plus a pixel for bilinear neighbours and for lens curvature between the corners.
 WindowPlan plan_surface_window(const scene::Camera& camera, const WindowRequest& request, WindowPlan plan) {
@@ -86,13 +80,20 @@ WindowSample window_mean(const scene::ImageRegion& region, const scene::PixelRec
 
 WindowSample surface_window_mean(const scene::Camera& camera, const WindowRequest& request, int window,
                                  const scene::ImageRegion& region) {
+  // The square spans a few pixels, over which the projection is affine to far below a pixel:
+  // three projections give every point's position.
+  Eigen::Vector2d centre, along_u, along_v;
+  if (!camera.project(request.position, centre) || !camera.project(request.position + request.half_u, along_u) ||
+      !camera.project(request.position + request.half_v, along_v))
+    return {};
+  const Eigen::Vector2d du = along_u - centre, dv = along_v - centre;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int count = 0;
   const scene::PixelRect& r = region.rect();
   for (int j = 0; j < window; ++j)
     for (int i = 0; i < window; ++i) {
-      Eigen::Vector2d pixel;
-      if (!camera.project(surface_point(request, window, i, j), pixel)) continue;
+      const double a = (2.0 * i + 1.0) / window - 1.0, b = (2.0 * j + 1.0) / window - 1.0;
+      const Eigen::Vector2d pixel = centre + a * du + b * dv;
       if (!(pixel.x() >= r.x0 && pixel.y() >= r.y0 && pixel.x() <= r.x1 && pixel.y() <= r.y1)) continue;
       sum += region.bilinear(pixel.x(), pixel.y()).cast<double>();
       ++count;
