@@ -53,6 +53,11 @@ class MeanValueNode final : public graph::Node {
     ctx.stat("patch_seam", m.mean_difference);
     ctx.stat("patch_seam_unadjusted", m.mean_unadjusted);
     ctx.stat("patch_seam_samples", static_cast<double>(m.samples));
+    // The same with n x n pixel windows, the measure before surface windows, for comparison.
+    const PatchSeamMeasure by_pixels =
+        measure_patch_seams(*scene.scene, *scene.images, *tile.mesh, patches, 5, WindowFootprint::Pixels);
+    ctx.stat("patch_seam_pixel_windows", by_pixels.mean_difference);
+    ctx.stat("patch_seam_pixel_windows_unadjusted", by_pixels.mean_unadjusted);
   }
 
   bool measure_patch_seams_;

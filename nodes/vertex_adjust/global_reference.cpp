@@ -65,30 +65,6 @@ std::vector<Eigen::Vector3d> vertex_normals(const scene::TriangleMesh& mesh) {
   return normals;
 }
 
-struct SurfaceSquare {
-  Eigen::Vector3d half_u = Eigen::Vector3d::Zero(), half_v = Eigen::Vector3d::Zero();
-};
-
-SurfaceSquare surface_square(const scene::Scene& scene, const Eigen::Vector3d& position, const Eigen::Vector3d& normal,
-                             std::span<const std::uint32_t> views, int window) {
-  double finest = std::numeric_limits<double>::infinity();  // metres per pixel
-  for (const std::uint32_t view : views) {
-    const scene::Camera& camera = scene.views[view].camera;
-    const double depth = camera.depth(position);
-    if (depth > 0) finest = std::min(finest, depth / std::max(camera.intrinsics().fx, camera.intrinsics().fy));
-  }
-  const double length = normal.norm();
-  if (!std::isfinite(finest) || !(length > 0)) return {};  // pixel window instead
-  const Eigen::Vector3d n = normal / length;
-  // A fixed rule for the square's rotation about the normal: its first side is perpendicular to
-  // the world axis least aligned with the normal.
-  Eigen::Index axis = 0;
-  n.cwiseAbs().minCoeff(&axis);
-  const Eigen::Vector3d u = n.cross(Eigen::Vector3d::Unit(axis)).normalized();
-  const double half = 0.5 * window * finest;
-  return {half * u, half * n.cross(u)};
-}
-
 Eigen::Vector3f log_gain(const Eigen::Vector3f& target, const Eigen::Vector3f& own) {
   const float limit = std::log(4.0f);
   const Eigen::Array3f ratio = (target.array() + kGainDarkFloor) / (own.array().max(0.0f) + kGainDarkFloor);

@@ -9,6 +9,7 @@
 
 #include "nodes/common/candidates.h"
 #include "nodes/common/texture_patches.h"
+#include "nodes/vertex_adjust/window_sampler.h"
 #include "scene/image_store.h"
 #include "scene/scene.h"
 
@@ -24,14 +25,6 @@ struct GlobalReferenceStats {
 // per-channel median gives the same target in every tile too, and ignores a minority of candidates
 // that see something else (a car, an occluder missing from the mesh, a misregistered photo).
 enum class TargetStatistic { Mean, Median };
-
-// What "the n x n window" is. Pixels: n x n pixels of each photo, which cover more ground in a far
-// or oblique photo than in a near nadir one, so next to an edge (a kerb, a roof line) the photos
-// average different mixes of its two sides and the target leans towards the coarser photos.
-// Surface: one square on the surface per vertex, n x n points spaced by the pixel footprint of the
-// vertex's finest candidate photo, sampled in every photo; the same piece of surface everywhere.
-// Its size and orientation depend only on the vertex's position, normal and candidate set.
-enum class WindowFootprint { Pixels, Surface };
 
 // Added to both colours of a gain: in near-black windows the ratio of two small, noisy values says
 // nothing about the exposure (the synthetic photos' pixel noise is 0.01).

@@ -14,6 +14,7 @@ struct SeamPoint {
   std::uint32_t patch_a, patch_b;
   std::uint32_t v0, v1;
   double t;  // position along v0 -> v1
+  Eigen::Vector3d normal;  // of the two faces together
 };
 
 Eigen::Vector3f adjustment_at(const TexturePatch& patch, std::uint32_t v0, std::uint32_t v1, double t) {
@@ -27,7 +28,7 @@ Eigen::Vector3f adjustment_at(const TexturePatch& patch, std::uint32_t v0, std::
 
 PatchSeamMeasure measure_patch_seams(const scene::Scene& scene, const scene::ImageStore& images,
                                      const scene::TriangleMesh& mesh, const TexturePatches& patches,
-                                     int window) {
+                                     int window, WindowFootprint footprint) {
   PatchSeamMeasure measure;
   const std::vector<EdgeUse> edges = sorted_edge_uses(mesh);
   std::vector<SeamPoint> points;
@@ -39,7 +40,8 @@ PatchSeamMeasure measure_patch_seams(const scene::Scene& scene, const scene::Ima
     const std::uint32_t pa = patches.face_patch[edges[i].face], pb = patches.face_patch[edges[i + 1].face];
     if (pa == pb || pa == UINT32_MAX || pb == UINT32_MAX) continue;
     ++measure.seam_edges;
-    for (double t : {0.0, 0.5, 1.0}) points.push_back({pa, pb, edges[i].a, edges[i].b, t});
+    const Eigen::Vector3d normal = mesh.face_normal(edges[i].face) + mesh.face_normal(edges[i + 1].face);
+    for (double t : {0.0, 0.5, 1.0}) points.push_back({pa, pb, edges[i].a, edges[i].b, t, normal});
   }
 
   std::vector<WindowRequest> requests;
@@ -47,8 +49,11 @@ PatchSeamMeasure measure_patch_seams(const scene::Scene& scene, const scene::Ima
   for (const SeamPoint& p : points) {
     const Eigen::Vector3d position =
         (1.0 - p.t) * mesh.vertices[p.v0].cast<double>() + p.t * mesh.vertices[p.v1].cast<double>();
-    requests.push_back({static_cast<std::uint32_t>(patches.patches[p.patch_a].view), position});
-    requests.push_back({static_cast<std::uint32_t>(patches.patches[p.patch_b].view), position});
+    const std::uint32_t views[2] = {static_cast<std::uint32_t>(patches.patches[p.patch_a].view),
+                                    static_cast<std::uint32_t>(patches.patches[p.patch_b].view)};
+    const SurfaceSquare square =
+        footprint == WindowFootprint::Surface ? surface_square(scene, position, p.normal, views, window) : SurfaceSquare{};
+    for (const std::uint32_t view : views) requests.push_back({view, position, square.half_u, square.half_v});
   }
   const std::vector<WindowSample> samples = sample_windows(scene, images, requests, window);
 

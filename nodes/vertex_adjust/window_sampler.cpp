@@ -9,6 +9,7 @@
 #include <tuple>
 #include <utility>
 
+#include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
 
 namespace utx::nodes {
@@ -103,6 +104,26 @@ WindowSample surface_window_mean(const scene::Camera& camera, const WindowReques
 }
 
 }  // namespace
+
+SurfaceSquare surface_square(const scene::Scene& scene, const Eigen::Vector3d& position, const Eigen::Vector3d& normal,
+                             std::span<const std::uint32_t> views, int window) {
+  double finest = std::numeric_limits<double>::infinity();  // metres per pixel
+  for (const std::uint32_t view : views) {
+    const scene::Camera& camera = scene.views[view].camera;
+    const double depth = camera.depth(position);
+    if (depth > 0) finest = std::min(finest, depth / std::max(camera.intrinsics().fx, camera.intrinsics().fy));
+  }
+  const double length = normal.norm();
+  if (!std::isfinite(finest) || !(length > 0)) return {};  // pixel window instead
+  const Eigen::Vector3d n = normal / length;
+  // A fixed rule for the square's rotation about the normal: its first side is perpendicular to
+  // the world axis least aligned with the normal.
+  Eigen::Index axis = 0;
+  n.cwiseAbs().minCoeff(&axis);
+  const Eigen::Vector3d u = n.cross(Eigen::Vector3d::Unit(axis)).normalized();
+  const double half = 0.5 * window * finest;
+  return {half * u, half * n.cross(u)};
+}
 
 std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene::ImageStore& images,
                                          std::span<const WindowRequest> requests, int window) {

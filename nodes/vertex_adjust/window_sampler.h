@@ -30,6 +30,24 @@ struct WindowSample {
   bool valid = false;  // false when the point is behind the camera or the window lies outside the photo
 };
 
+// What "the n x n window" is. Pixels: n x n pixels of each photo, which cover more ground in a far
+// or oblique photo than in a near nadir one, so next to an edge (a kerb, a roof line) the photos
+// average different mixes of its two sides and the target leans towards the coarser photos.
+// Surface: one square on the surface per vertex, n x n points spaced by the pixel footprint of the
+// vertex's finest candidate photo, sampled in every photo; the same piece of surface everywhere.
+// Its size and orientation depend only on the vertex's position, normal and candidate set.
+enum class WindowFootprint { Pixels, Surface };
+
+struct SurfaceSquare {
+  Eigen::Vector3d half_u = Eigen::Vector3d::Zero(), half_v = Eigen::Vector3d::Zero();  // zero: none
+};
+
+// The surface square of a window at `position`: perpendicular to `normal` (any length), n points
+// per side spaced by the pixel footprint (depth / focal) of the finest of `views` there. Zero when
+// no view has the point in front or the normal is degenerate (a pixel window is used instead).
+SurfaceSquare surface_square(const scene::Scene& scene, const Eigen::Vector3d& position, const Eigen::Vector3d& normal,
+                             std::span<const std::uint32_t> views, int window);
+
 // `window` is the side n of the square window: for a pixel window the n pixels per axis whose
 // centres are nearest to the projection (COLMAP convention: pixel i's centre is at i + 0.5); for a
 // surface window n points per axis, each looked up bilinearly. Pixels or points outside the photo
