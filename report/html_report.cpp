@@ -171,7 +171,8 @@ void write_html_report(const RunSummary& run, const std::filesystem::path& dir) 
       html << "</table></details>";
     }
     html << picture(t.patch_map, "patch map: faces coloured by chosen photo (magenta: untextured)")
-         << picture(t.adjustment_map, "colour adjustment per face (grey = none; brighter/darker = added/removed)")
+         << picture(t.adjustment_map, "colour adjustment per face (grey = none; brighter/darker = the photo raised/lowered there, "
+                                     "per channel: a tint is a white-balance correction; magenta: untextured)")
          << picture(t.textured, "textured tile from above");
   }
   html << "</body></html>\n";

@@ -1,5 +1,6 @@
 #include "report/run_folder_report.h"
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -178,6 +179,23 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
         rasterize_top_down(m.mesh, shade, canvas.view, canvas.image, canvas.zbuffer);
         t.patch_map = "tile_" + tile.id + "_patches.png";
         save_png(canvas.image, report_dir / t.patch_map);
+
+        const auto adjustment = faces.value("face_adjustment", std::vector<int>());
+        if (adjustment.size() == 3 * face_view.size() && !adjustment.empty()) {
+          Canvas adjust_canvas(region, options.picture_size);
+          // Grey is no change; each channel brighter or darker as the photo was raised or lowered
+          // there (offsets and log gains alike, saturating), so a tint is a white-balance change.
+          FaceShader shade_adjustment = [&](std::size_t f, float, float) -> Eigen::Vector3f {
+            const std::size_t obj_face = f < m.source_face.size() ? m.source_face[f] : f;
+            if (obj_face >= face_view.size() || face_view[obj_face] < 0) return {1.0f, 0.0f, 1.0f};
+            Eigen::Vector3f c;
+            for (int k = 0; k < 3; ++k) c[k] = 0.5f + 0.5f * std::tanh(4.0f * 0.001f * adjustment[3 * obj_face + k]);
+            return c;
+          };
+          rasterize_top_down(m.mesh, shade_adjustment, adjust_canvas.view, adjust_canvas.image, adjust_canvas.zbuffer);
+          t.adjustment_map = "tile_" + tile.id + "_adjustment.png";
+          save_png(adjust_canvas.image, report_dir / t.adjustment_map);
+        }
       }
     }
     summary.tiles.push_back(std::move(t));

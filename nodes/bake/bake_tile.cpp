@@ -87,6 +87,24 @@ void check_inputs(const SceneContext& scene, const TileInput& tile, const Labeli
   }
 }
 
+// Per tile face: the mean adjustment of its three vertices in its patch (zero if untextured or
+// missing), for the sidecar and the report's adjustment map.
+std::vector<Eigen::Vector3f> face_adjustments(const scene::TriangleMesh& mesh, const TexturePatches& patches) {
+  std::vector<Eigen::Vector3f> out(mesh.num_faces(), Eigen::Vector3f::Zero());
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    const std::uint32_t p = patches.face_patch[f];
+    if (p == UINT32_MAX) continue;
+    const TexturePatch& patch = patches.patches[p];
+    for (const std::uint32_t v : mesh.faces[f]) {
+      const auto local = static_cast<std::size_t>(patch.local_index(v));
+      if (local >= patch.adjustment.size()) continue;
+      if (!patches.adjustments_complete && local < patch.boundary.size() && !patch.boundary[local]) continue;
+      out[f] += patch.adjustment[local] / 3.0f;
+    }
+  }
+  return out;
+}
+
 // Per chart vertex: the patch's adjustment; missing entries (incomplete input) count as zero.
 std::vector<Eigen::Vector3f> chart_adjustments(const Chart& chart, const TexturePatch& patch, bool complete) {
   std::vector<Eigen::Vector3f> out(chart.vertices.size(), Eigen::Vector3f::Zero());
@@ -230,7 +248,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     write_glb(layout, staging.dir(), staging.dir() / files.back());
   }
   const std::string marker = tile.id + ".faces.json";
-  write_faces_sidecar(layout, views, result, staging.dir() / marker);
+  write_faces_sidecar(layout, views, result, {patches.model, face_adjustments(mesh, patches)}, staging.dir() / marker);
   staging.commit(files, marker, &is_bake_output, tile.id);
   result.write_seconds += seconds_since(write_start);
 

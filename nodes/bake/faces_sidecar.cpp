@@ -1,5 +1,6 @@
 #include "nodes/bake/faces_sidecar.h"
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <stdexcept>
@@ -9,7 +10,7 @@
 namespace utx::nodes::bake {
 
 void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View>& views, const BakedTile& stats,
-                         const std::filesystem::path& path) {
+                         const FaceAdjustments& adjustments, const std::filesystem::path& path) {
   // Only the views that texture something, in scene order.
   std::map<std::int32_t, int> view_slot;
   for (const Chart& chart : layout.charts) view_slot.emplace(chart.view, 0);
@@ -20,6 +21,7 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
   }
   std::vector<int> face_view;
   std::vector<std::uint32_t> tile_face;
+  std::vector<int> face_adjustment;  // thousandths keep the file small: 80k faces are ~1 MB
   face_view.reserve(layout.mesh->num_faces());
   tile_face.reserve(layout.mesh->num_faces());
   for (const MaterialGroup& group : layout.groups)
@@ -27,6 +29,9 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
       const std::uint32_t c = layout.face_chart[f];
       face_view.push_back(c == kNoChart ? -1 : view_slot.at(layout.charts[c].view));
       tile_face.push_back(f);
+      const Eigen::Vector3f a = f < adjustments.per_tile_face.size() ? adjustments.per_tile_face[f] : Eigen::Vector3f::Zero();
+      for (int channel = 0; channel < 3; ++channel)
+        face_adjustment.push_back(static_cast<int>(std::lround(1000.0f * a[channel])));
     }
   nlohmann::json pages = nlohmann::json::array();
   for (const RectSize& page : layout.pages) pages.push_back({page.width, page.height});
@@ -35,6 +40,8 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
       {"views", names},
       {"face_view", face_view},
       {"tile_face", tile_face},
+      {"adjustment_model", adjustments.model == AdjustmentModel::LogGain ? "gain" : "offset"},
+      {"face_adjustment", face_adjustment},
       {"stats",
        {{"faces", stats.faces},
         {"textured_faces", stats.textured_faces},

@@ -103,7 +103,8 @@ struct RenderComparison {
 // view, looks the colour up in the page PNG through the OBJ's texture coordinates and compares
 // it with the photo plus the expected adjustment.
 RenderComparison rerender_and_compare(const Fixture& fx, std::size_t view_index, const ObjFile& obj,
-                                      const bake_test::Sidecar& sidecar, Eigen::Vector3f (*adjust)(const Eigen::Vector3f&)) {
+                                      const bake_test::Sidecar& sidecar, Eigen::Vector3f (*adjust)(const Eigen::Vector3f&),
+                                      nodes::AdjustmentModel model = nodes::AdjustmentModel::Offset) {
   const scene::View& view = fx.scene->views[view_index];
   scene::TriangleMesh render_mesh;
   render_mesh.vertices = obj.positions;
@@ -133,7 +134,11 @@ RenderComparison rerender_and_compare(const Fixture& fx, std::size_t view_index,
       const Eigen::Vector3f baked =
           page.bilinear(uv.x() * page.rect().width(), (1.0 - uv.y()) * page.rect().height());
       const Eigen::Vector3f p = view.camera.center().cast<float>() + hit.t * dir_world;
-      const Eigen::Vector3f expected = (photo.rgb(i, j) + adjust(p)).cwiseMax(0.f).cwiseMin(1.f);
+      const Eigen::Vector3f expected =
+          (model == nodes::AdjustmentModel::Offset ? Eigen::Vector3f(photo.rgb(i, j) + adjust(p))
+                                                   : Eigen::Vector3f(photo.rgb(i, j).array() * adjust(p).array().exp()))
+              .cwiseMax(0.f)
+              .cwiseMin(1.f);
       const double error = (baked - expected).cwiseAbs().maxCoeff();
       out.max_error = std::max(out.max_error, error);
       out.sum_error += error;
@@ -158,6 +163,29 @@ TEST(Bake, RerenderFromEachChosenPhotoMatchesThePhotoPlusAdjustment) {
     // 8-bit sRGB quantisation of photo and page; half a texel of misregistration gives ~0.09.
     EXPECT_LT(cmp.max_error, 0.015);
     EXPECT_LT(cmp.sum_error / std::max<std::size_t>(cmp.compared, 1), 0.004);
+  }
+}
+
+TEST(Bake, GainAdjustmentsMultiplyThePhotoAndReachTheSidecar) {
+  Fixture fx = two_view_plane("gain");
+  auto patches = bake_test::patches_for(*fx.mesh, fx.labeling, &ramp_adjustment);
+  patches.model = nodes::AdjustmentModel::LogGain;  // the ramp read as log gains: factors 0.97-1.1
+  const nodes::BakedTile result = run_bake(fx, patches, fx.tile());
+  const ObjFile obj = bake_test::read_obj(result.obj_path);
+  const auto sidecar = bake_test::read_sidecar(result.faces_json_path);
+  for (std::size_t view = 0; view < 2; ++view) {
+    const RenderComparison cmp = rerender_and_compare(fx, view, obj, sidecar, &ramp_adjustment, patches.model);
+    SCOPED_TRACE("view " + std::to_string(view));
+    EXPECT_GT(cmp.compared, 1500u);
+    EXPECT_LT(cmp.max_error, 0.015);
+  }
+  EXPECT_EQ(sidecar.adjustment_model, "gain");
+  ASSERT_EQ(sidecar.face_adjustment.size(), 3 * sidecar.tile_face.size());
+  for (std::size_t k = 0; k < sidecar.tile_face.size(); ++k) {
+    if (sidecar.face_view[k] < 0) continue;
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+    for (const std::uint32_t v : fx.mesh->faces[sidecar.tile_face[k]]) mean += ramp_adjustment(fx.mesh->vertices[v]) / 3.0f;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sidecar.face_adjustment[3 * k + c], 1000.0f * mean[c], 0.51f) << "face " << k;
   }
 }
 

@@ -162,6 +162,8 @@ Sidecar read_sidecar(const std::filesystem::path& path) {
   s.views = j.at("views").get<std::vector<std::string>>();
   s.face_view = j.at("face_view").get<std::vector<int>>();
   s.tile_face = j.at("tile_face").get<std::vector<std::uint32_t>>();
+  s.adjustment_model = j.at("adjustment_model").get<std::string>();
+  s.face_adjustment = j.at("face_adjustment").get<std::vector<int>>();
   return s;
 }
 

@@ -58,6 +58,8 @@ struct Sidecar {
   std::vector<std::string> views;
   std::vector<int> face_view;
   std::vector<std::uint32_t> tile_face;
+  std::string adjustment_model;
+  std::vector<int> face_adjustment;  // 3 per face, thousandths
 };
 Sidecar read_sidecar(const std::filesystem::path& path);
 
