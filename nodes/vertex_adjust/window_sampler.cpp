@@ -88,12 +88,16 @@ WindowSample surface_window_mean(const scene::Camera& camera, const WindowReques
       !camera.project(request.position + request.half_v, along_v))
     return {};
   const Eigen::Vector2d du = along_u - centre, dv = along_v - centre;
+  // n points per side where the square spans n pixels (the finest photo); where it spans fewer
+  // (a coarser photo), about one per pixel: more would only resample the same bilinear surface.
+  const double side_px = 2.0 * std::max(du.norm(), dv.norm());
+  const int points = std::clamp(static_cast<int>(std::ceil(side_px - 1e-6)), 1, window);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int count = 0;
   const scene::PixelRect& r = region.rect();
-  for (int j = 0; j < window; ++j)
-    for (int i = 0; i < window; ++i) {
-      const double a = (2.0 * i + 1.0) / window - 1.0, b = (2.0 * j + 1.0) / window - 1.0;
+  for (int j = 0; j < points; ++j)
+    for (int i = 0; i < points; ++i) {
+      const double a = (2.0 * i + 1.0) / points - 1.0, b = (2.0 * j + 1.0) / points - 1.0;
       const Eigen::Vector2d pixel = centre + a * du + b * dv;
       if (!(pixel.x() >= r.x0 && pixel.y() >= r.y0 && pixel.x() <= r.x1 && pixel.y() <= r.y1)) continue;
       sum += region.bilinear(pixel.x(), pixel.y()).cast<double>();
