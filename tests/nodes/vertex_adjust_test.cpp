@@ -185,7 +185,7 @@ TEST(GlobalReference, SurfaceWindowsAverageTheSameGroundInNearAndFarPhotos) {
   const float pixels = largest_adjustment_beside_edge("pixels");
   const float surface = largest_adjustment_beside_edge("surface");
   EXPECT_GT(pixels, 0.1f);  // the far photo's five pixels reach across the edge
-  EXPECT_LT(surface, 0.5f * pixels) << "pixels " << pixels;  // measured: 0.045 against 0.12
+  EXPECT_LT(surface, 0.5f * pixels) << "pixels " << pixels << ", surface " << surface;  // measured: 0.047, 0.12
 }
 
 // Photo 1 is exposed 1.5x brighter than photo 0; the patch uses photo 1. An adjustment measured
