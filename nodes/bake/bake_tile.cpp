@@ -87,33 +87,32 @@ void check_inputs(const SceneContext& scene, const TileInput& tile, const Labeli
   }
 }
 
-// Per tile face: the mean adjustment of its three vertices in its patch (zero if untextured or
-// missing), for the sidecar and the report's adjustment map.
+// The adjustment a patch gives `vertex`; zero where it has none, and for vertices MVCInterpolate
+// has not filled yet when the input is incomplete.
+Eigen::Vector3f given_adjustment(const TexturePatch& patch, std::uint32_t vertex, bool complete) {
+  const auto local = static_cast<std::size_t>(patch.local_index(vertex));
+  if (local >= patch.adjustment.size()) return Eigen::Vector3f::Zero();
+  if (!complete && local < patch.boundary.size() && !patch.boundary[local]) return Eigen::Vector3f::Zero();
+  return patch.adjustment[local];
+}
+
+// Per tile face: the mean adjustment of its three vertices in its patch (zero if untextured), for
+// the sidecar and the report's adjustment map.
 std::vector<Eigen::Vector3f> face_adjustments(const scene::TriangleMesh& mesh, const TexturePatches& patches) {
   std::vector<Eigen::Vector3f> out(mesh.num_faces(), Eigen::Vector3f::Zero());
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     const std::uint32_t p = patches.face_patch[f];
     if (p == UINT32_MAX) continue;
-    const TexturePatch& patch = patches.patches[p];
-    for (const std::uint32_t v : mesh.faces[f]) {
-      const auto local = static_cast<std::size_t>(patch.local_index(v));
-      if (local >= patch.adjustment.size()) continue;
-      if (!patches.adjustments_complete && local < patch.boundary.size() && !patch.boundary[local]) continue;
-      out[f] += patch.adjustment[local] / 3.0f;
-    }
+    for (const std::uint32_t v : mesh.faces[f])
+      out[f] += given_adjustment(patches.patches[p], v, patches.adjustments_complete) / 3.0f;
   }
   return out;
 }
 
-// Per chart vertex: the patch's adjustment; missing entries (incomplete input) count as zero.
+// Per chart vertex: the patch's adjustment.
 std::vector<Eigen::Vector3f> chart_adjustments(const Chart& chart, const TexturePatch& patch, bool complete) {
-  std::vector<Eigen::Vector3f> out(chart.vertices.size(), Eigen::Vector3f::Zero());
-  for (std::size_t k = 0; k < chart.vertices.size(); ++k) {
-    const auto local = static_cast<std::size_t>(patch.local_index(chart.vertices[k]));
-    if (local >= patch.adjustment.size()) continue;
-    if (!complete && local < patch.boundary.size() && !patch.boundary[local]) continue;
-    out[k] = patch.adjustment[local];
-  }
+  std::vector<Eigen::Vector3f> out(chart.vertices.size());
+  for (std::size_t k = 0; k < chart.vertices.size(); ++k) out[k] = given_adjustment(patch, chart.vertices[k], complete);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +12,9 @@ namespace utx::nodes::bake {
 
 void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View>& views, const BakedTile& stats,
                          const FaceAdjustments& adjustments, const std::filesystem::path& path) {
+  if (adjustments.per_tile_face.size() != layout.mesh->num_faces())
+    throw std::invalid_argument(path.string() + ": " + std::to_string(adjustments.per_tile_face.size()) +
+                                " face adjustments for " + std::to_string(layout.mesh->num_faces()) + " faces");
   // Only the views that texture something, in scene order.
   std::map<std::int32_t, int> view_slot;
   for (const Chart& chart : layout.charts) view_slot.emplace(chart.view, 0);
@@ -21,7 +25,7 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
   }
   std::vector<int> face_view;
   std::vector<std::uint32_t> tile_face;
-  std::vector<int> face_adjustment;  // thousandths keep the file small: 80k faces are ~1 MB
+  std::vector<int> face_adjustment;  // in thousandths: 1.1 MB of JSON for a medium tile's 80k faces
   face_view.reserve(layout.mesh->num_faces());
   tile_face.reserve(layout.mesh->num_faces());
   for (const MaterialGroup& group : layout.groups)
@@ -29,7 +33,7 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
       const std::uint32_t c = layout.face_chart[f];
       face_view.push_back(c == kNoChart ? -1 : view_slot.at(layout.charts[c].view));
       tile_face.push_back(f);
-      const Eigen::Vector3f a = f < adjustments.per_tile_face.size() ? adjustments.per_tile_face[f] : Eigen::Vector3f::Zero();
+      const Eigen::Vector3f& a = adjustments.per_tile_face[f];
       for (int channel = 0; channel < 3; ++channel)
         face_adjustment.push_back(static_cast<int>(std::lround(1000.0f * a[channel])));
     }

@@ -20,7 +20,7 @@ namespace utx::nodes::bake {
 
 struct FaceAdjustments {
   AdjustmentModel model = AdjustmentModel::Offset;
-  std::vector<Eigen::Vector3f> per_tile_face;  // indexed by tile face
+  std::vector<Eigen::Vector3f> per_tile_face;  // one per tile face, indexed by tile face
 };
 
 void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View>& views, const BakedTile& stats,

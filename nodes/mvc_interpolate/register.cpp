@@ -84,8 +84,9 @@ void register_mvc_interpolate(graph::Registry& registry) {
   d.outputs = {graph::PortSpec::of<TexturePatches>("patches", "patches with every vertex adjusted")};
   d.params = {graph::ParamSpec::boolean(
       "measure_patch_seams", false,
-      "also report stats patch_seam / patch_seam_unadjusted: mean colour difference across patch seams in linear RGB "
-      "(reads photo windows again; for comparing colour methods)")};
+      "also report stats patch_seam / patch_seam_unadjusted (surface windows) and patch_seam_pixel_windows / "
+      "patch_seam_pixel_windows_unadjusted: mean colour difference across patch seams in linear RGB (reads photo "
+      "windows twice more; for comparing colour methods)")};
   d.create = [](const graph::Params& p) { return std::make_unique<MeanValueNode>(p.get_bool("measure_patch_seams")); };
   registry.add(std::move(d));
 }

@@ -112,10 +112,7 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
   std::vector<WindowRequest> requests(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {
     requests[i] = {keys[i].view, mesh.vertices[keys[i].vertex].cast<double>()};
-    if (!squares.empty()) {
-      requests[i].half_u = squares[keys[i].vertex].half_u;
-      requests[i].half_v = squares[keys[i].vertex].half_v;
-    }
+    if (!squares.empty()) requests[i].square = squares[keys[i].vertex];
   }
   const std::vector<WindowSample> samples = sample_windows(scene, images, requests, window);
   stats.samples = samples.size();

@@ -32,8 +32,9 @@ inline constexpr float kGainDarkFloor = 0.02f;
 
 // Fills the adjustments of the boundary vertices of every patch, in `model` (an offset
 // target - own, or the log of the gain (target + d) / (own + d) with d = kGainDarkFloor, within
-// +-log 4); inner vertices are left as they are. A boundary vertex without a target gets its flag cleared, so MVCInterpolate fills it.
-// Throws std::invalid_argument when the candidates do not fit the mesh or the scene.
+// +-log 4); inner vertices are left as they are. A boundary vertex without a target gets its flag
+// cleared, so MVCInterpolate fills it. Throws std::invalid_argument when the candidates do not fit
+// the mesh or the scene.
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,

@@ -53,7 +53,7 @@ PatchSeamMeasure measure_patch_seams(const scene::Scene& scene, const scene::Ima
                                     static_cast<std::uint32_t>(patches.patches[p.patch_b].view)};
     const SurfaceSquare square =
         footprint == WindowFootprint::Surface ? surface_square(scene, position, p.normal, views, window) : SurfaceSquare{};
-    for (const std::uint32_t view : views) requests.push_back({view, position, square.half_u, square.half_v});
+    for (const std::uint32_t view : views) requests.push_back({view, position, square});
   }
   const std::vector<WindowSample> samples = sample_windows(scene, images, requests, window);
 

@@ -34,8 +34,8 @@ WindowPlan plan_surface_window(const scene::Camera& camera, const WindowRequest&
   for (const double a : {-1.0, 1.0})
     for (const double b : {-1.0, 1.0}) {
       Eigen::Vector2d pixel;
-      if (!camera.project(request.position + a * request.half_u + b * request.half_v, pixel) || !pixel.allFinite())
-        return plan;
+      const Eigen::Vector3d corner = request.position + a * request.square.half_u + b * request.square.half_v;
+      if (!camera.project(corner, pixel) || !pixel.allFinite()) return plan;
       x_lo = std::min(x_lo, pixel.x()), x_hi = std::max(x_hi, pixel.x());
       y_lo = std::min(y_lo, pixel.y()), y_hi = std::max(y_hi, pixel.y());
     }
@@ -84,8 +84,8 @@ WindowSample surface_window_mean(const scene::Camera& camera, const WindowReques
   // The square spans a few pixels, over which the projection is affine to far below a pixel:
   // three projections give every point's position.
   Eigen::Vector2d centre, along_u, along_v;
-  if (!camera.project(request.position, centre) || !camera.project(request.position + request.half_u, along_u) ||
-      !camera.project(request.position + request.half_v, along_v))
+  if (!camera.project(request.position, centre) || !camera.project(request.position + request.square.half_u, along_u) ||
+      !camera.project(request.position + request.square.half_v, along_v))
     return {};
   const Eigen::Vector2d du = along_u - centre, dv = along_v - centre;
   // n points per side where the square spans n pixels (the finest photo); where it spans fewer

@@ -1,9 +1,10 @@
 #pragma once
 // Mean linear colour of a window around the projection of a 3D point into a photo (paper,
-// equation 1): either n x n pixels of that photo, or n x n points of a small square on the surface
-// projected into it, which covers the same piece of surface in every photo. Requests are grouped by photo and band of rows so that each region of a
-// photo is read once per call through the shared image cache; photos run in parallel and every
-// result depends only on its own request, so the output does not depend on the thread count.
+// equation 1): either n x n pixels of that photo, or a small square on the surface projected into
+// it, which covers the same piece of surface in every photo. Requests are grouped by photo and
+// band of rows so that each region of a photo is read once per call through the shared image
+// cache; photos run in parallel and every result depends only on its own request, so the output
+// does not depend on the thread count.
 
 #include <cstdint>
 #include <span>
@@ -16,20 +17,6 @@
 
 namespace utx::nodes {
 
-struct WindowRequest {
-  std::uint32_t view = 0;  // index into Scene::views
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  // Half sides of a square on the surface centred on `position`, sampled at n x n points (cell
-  // centres). Zero: the n x n pixel window around the projection instead.
-  Eigen::Vector3d half_u = Eigen::Vector3d::Zero(), half_v = Eigen::Vector3d::Zero();
-  bool on_surface() const { return !half_u.isZero() || !half_v.isZero(); }
-};
-
-struct WindowSample {
-  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-  bool valid = false;  // false when the point is behind the camera or the window lies outside the photo
-};
-
 // What "the n x n window" is. Pixels: n x n pixels of each photo, which cover more ground in a far
 // or oblique photo than in a near nadir one, so next to an edge (a kerb, a roof line) the photos
 // average different mixes of its two sides and the target leans towards the coarser photos.
@@ -38,8 +25,27 @@ struct WindowSample {
 // Its size and orientation depend only on the vertex's position, normal and candidate set.
 enum class WindowFootprint { Pixels, Surface };
 
+// Half sides of a square on the surface, sampled at cell centres; zero: no square.
 struct SurfaceSquare {
-  Eigen::Vector3d half_u = Eigen::Vector3d::Zero(), half_v = Eigen::Vector3d::Zero();  // zero: none
+  Eigen::Vector3d half_u = Eigen::Vector3d::Zero(), half_v = Eigen::Vector3d::Zero();
+};
+
+struct WindowRequest {
+  WindowRequest() = default;
+  WindowRequest(std::uint32_t view_index, const Eigen::Vector3d& point, const SurfaceSquare& surface = {})
+      : view(view_index), position(point), square(surface) {}
+
+  std::uint32_t view = 0;  // index into Scene::views
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  // The surface square centred on `position` to sample; none: the n x n pixel window around the
+  // projection instead.
+  SurfaceSquare square;
+  bool on_surface() const { return !square.half_u.isZero() || !square.half_v.isZero(); }
+};
+
+struct WindowSample {
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  bool valid = false;  // false when the point is behind the camera or the window lies outside the photo
 };
 
 // The surface square of a window at `position`: perpendicular to `normal` (any length), n points
@@ -50,8 +56,8 @@ SurfaceSquare surface_square(const scene::Scene& scene, const Eigen::Vector3d& p
 
 // `window` is the side n of the square window: for a pixel window the n pixels per axis whose
 // centres are nearest to the projection (COLMAP convention: pixel i's centre is at i + 0.5); for a
-// surface window n points per axis, each looked up bilinearly. Pixels or points outside the photo
-// are left out of the mean.
+// surface window n points per axis, or about one per pixel where the square spans fewer than n,
+// each looked up bilinearly. Pixels or points outside the photo are left out of the mean.
 std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene::ImageStore& images,
                                          std::span<const WindowRequest> requests, int window);
 

@@ -119,8 +119,9 @@ TEST_F(TinySurvey, BadPipelineIsRejectedBeforeAnyWork) {
 }
 
 // The real drone scene, cut into 2x2 tiles; every 3rd photo (6 of 18) held out and used as the
-// yardstick. Measured over all three folds: the default is 0.24-0.87 dB above tile_local (the
-// earlier every-6th protocol scored only 3 photos, too few: one fold of six was 0.1 dB below).
+// yardstick. Measured over all three folds: the default (gain model) is 0.05-0.91 dB above
+// tile_local (the earlier every-6th protocol scored only 3 photos, too few: one fold of six was
+// 0.1 dB below).
 TEST(BrightonBeach, DefaultScoresAboveTileLocalOnHeldOutPhotos) {
   const fs::path root = fs::temp_directory_path() / ("utexgen_brighton_" + std::to_string(::getpid()));
   fs::remove_all(root);
