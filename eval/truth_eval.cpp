@@ -31,21 +31,65 @@ struct GridInfo {
   }
 };
 
-// Tile cell of the truth surface seen through each pixel centre (-1: nothing).
-std::vector<int> pixel_cells(const scene::Camera& camera, const scene::RayCaster& truth, const GridInfo& grid) {
+// What the truth surface is at each pixel centre of an evaluation camera: its tile cell (-1:
+// nothing), and whether the pixel's surface point joins its right (+x) and lower (+y) neighbour's on
+// one continuous surface. Pixels on either side of an occlusion edge (a facade in front of the
+// ground behind it) are not joined: a colour step there is the scene, not a tile seam, even where
+// the two points happen to lie in different cells.
+struct TruthPixels {
+  int width = 0;
+  std::vector<int> cells;
+  std::vector<std::uint8_t> joined_x, joined_y;
+
+  // (dx, dy) is (1, 0) or (0, 1).
+  bool joined(int x, int y, int dx) const {
+    const std::size_t p = static_cast<std::size_t>(y) * width + x;
+    return dx != 0 ? joined_x[p] : joined_y[p];
+  }
+  // Every step of `steps` pixels from (x, y) along (dx, dy) stays on one surface.
+  bool connected(int x, int y, int steps, int dx, int dy) const {
+    for (int k = 0; k < steps; ++k)
+      if (!joined(x + k * dx, y + k * dy, dx)) return false;
+    return true;
+  }
+};
+
+// Neighbouring points this many pixel footprints apart still lie on one surface: that covers
+// ground seen up to about 80 degrees off its normal, while an occlusion edge in these scenes puts
+// metres (tens of footprints) between them.
+constexpr double kJoinFootprints = 8.0;
+
+TruthPixels truth_pixels(const scene::Camera& camera, const scene::RayCaster& truth, const GridInfo& grid) {
   const int w = camera.width(), h = camera.height();
   std::vector<Eigen::Vector3f> origins(static_cast<std::size_t>(w) * h, camera.center().cast<float>()), dirs(origins.size());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) dirs[static_cast<std::size_t>(y) * w + x] = camera.unproject_direction({x + 0.5, y + 0.5}).cast<float>();
   std::vector<scene::RayHit> hits;
   truth.intersect_many(origins, dirs, 0.0f, std::numeric_limits<float>::infinity(), hits);
-  std::vector<int> cells(hits.size(), -1);
+  TruthPixels out;
+  out.width = w;
+  out.cells.assign(hits.size(), -1);
+  out.joined_x.assign(hits.size(), 0);
+  out.joined_y.assign(hits.size(), 0);
+  std::vector<Eigen::Vector3f> points(hits.size(), Eigen::Vector3f::Zero());
   for (std::size_t p = 0; p < hits.size(); ++p) {
     if (!hits[p].hit()) continue;
-    const Eigen::Vector3f point = origins[p] + dirs[p] * hits[p].t;
-    cells[p] = grid.cell(point.x(), point.y());
+    points[p] = origins[p] + dirs[p] * hits[p].t;
+    out.cells[p] = grid.cell(points[p].x(), points[p].y());
   }
-  return cells;
+  const double per_pixel = 1.0 / std::max(camera.intrinsics().fx, camera.intrinsics().fy);
+  auto joined = [&](std::size_t p, std::size_t q) -> std::uint8_t {
+    if (!hits[p].hit() || !hits[q].hit()) return 0;
+    const double footprint = std::max(hits[p].t, hits[q].t) * per_pixel;
+    return (points[p] - points[q]).norm() <= kJoinFootprints * footprint;
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * w + x;
+      if (x + 1 < w) out.joined_x[p] = joined(p, p + 1);
+      if (y + 1 < h) out.joined_y[p] = joined(p, p + w);
+    }
+  return out;
 }
 
 struct SeamSums {
@@ -63,9 +107,10 @@ struct SeamSums {
   std::map<std::pair<int, int>, Border> borders;
 };
 
-void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::array<double, 3>& gain, int band, int offset,
+void add_seams(const ImagePair& pair, const TruthPixels& surface, const std::array<double, 3>& gain, int band, int offset,
                int span, SeamSums& sums) {
   const int w = pair.width, h = pair.height;
+  const std::vector<int>& cells = surface.cells;
   const std::vector<float> errors = pixel_errors(pair, gain);
   auto at = [&](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
   for (int y = 0; y < h; ++y) {
@@ -99,6 +144,8 @@ void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::
         for (int o = offset; o < offset + span; ++o) {
           const int xa = x - o * dx, ya = y - o * dy, xb = x1 + o * dx, yb = y1 + o * dy;
           if (xa < 0 || ya < 0 || xb >= w || yb >= h) break;
+          // The surface must run on from a across the border to b.
+          if (!surface.connected(xa, ya, 2 * o + 1, dx, dy)) break;
           const std::size_t a = at(xa, ya), b = at(xb, yb);
           if (cells[a] != ca || cells[b] != cb || !pair.valid[a] || !pair.valid[b]) continue;
           for (int c = 0; c < 3; ++c) {
@@ -113,6 +160,7 @@ void add_seams(const ImagePair& pair, const std::vector<int>& cells, const std::
           for (int o = offset; o < offset + span; ++o) {
             const int xa = x + (s - o) * dx, ya = y + (s - o) * dy, xb = x1 + (s + o) * dx, yb = y1 + (s + o) * dy;
             if (xa < 0 || ya < 0 || xb >= w || yb >= h || xb < 0 || yb < 0 || xa >= w || ya >= h) break;
+            if (!surface.connected(xa, ya, 2 * o + 1, dx, dy)) break;
             const std::size_t a = at(xa, ya), b = at(xb, yb);
             if (cells[a] != cell || cells[b] != cell || !pair.valid[a] || !pair.valid[b]) continue;
             for (int c = 0; c < 3; ++c)
@@ -165,7 +213,7 @@ json evaluate_truth(const EvalOptions& options) {
   const fs::path eval_dir = truth_dir / "eval_cameras";
   const std::vector<scene::View> cameras = scene::read_colmap_model(eval_dir, eval_dir);
   std::vector<CameraImages> renders;
-  std::vector<std::vector<int>> cells;
+  std::vector<TruthPixels> surfaces;
   GainFit fit;
   for (const scene::View& view : cameras) {
     CameraImages ci;
@@ -187,7 +235,7 @@ json evaluate_truth(const EvalOptions& options) {
       pair.valid[p] = pair.reference_mask[p] && r.coverage[p] >= 0.999f;
     }
     fit.add(pair);
-    cells.push_back(pixel_cells(view.camera, truth_caster, grid));
+    surfaces.push_back(truth_pixels(view.camera, truth_caster, grid));
     renders.push_back(std::move(ci));
   }
   const std::array<double, 3> gain = fit.gain();
@@ -199,7 +247,7 @@ json evaluate_truth(const EvalOptions& options) {
     renders[i].gain = gain;
     const ErrorStats s = error_stats(renders[i].pair, gain, options.gross_threshold);
     total.add(s);
-    add_seams(renders[i].pair, cells[i], gain, options.border_px, options.jump_offset_px, options.jump_span_px, seams);
+    add_seams(renders[i].pair, surfaces[i], gain, options.border_px, options.jump_offset_px, options.jump_span_px, seams);
     json entry = stats_json(s);
     entry["name"] = renders[i].name;
     per_camera.push_back(entry);

@@ -65,17 +65,22 @@ class EvalTiny : public ::testing::Test {
   // Bakes every tile with its true colour times a per-tile tint.
   template <class TintOf>
   static fs::path bake_tiles(const std::string& name, TintOf tint_of) {
+    return bake_tiles_tinted_at(name, [&](const std::string& id, const Eigen::Vector3d&) { return tint_of(id); });
+  }
+  // ... times a tint that depends on the tile and the surface point.
+  template <class TintAt>
+  static fs::path bake_tiles_tinted_at(const std::string& name, TintAt tint_at) {
     const fs::path out = dir_ / name;
     for (const synth::TileMesh& tile : truth_tiles()) {
       const std::string& id = tile.id;
       const scene::TriangleMesh& mesh = tile.mesh;
-      const Tint tint = tint_of(id);
       eval::ReferenceBakeOptions options;
       options.texels_per_face = 32;
       eval::bake_reference(
           mesh,
           [&](std::size_t f, const Eigen::Vector3d& p) {
             const Eigen::Vector3f c = (*truth_colour_)(p, mesh.face_normal(f));
+            const Tint tint = tint_at(id, p);
             return Eigen::Vector3f(c.x() * tint[0], c.y() * tint[1], c.z() * tint[2]);
           },
           id, out / "tiles" / id, options);
@@ -130,6 +135,19 @@ TEST_F(EvalTiny, TilesTintedDifferentlyShowASeamJump) {
   // A tint per tile is a step at the borders only: lines inside the tiles stay at the perfect level.
   EXPECT_LT(r["seams"]["control_excess"].get<double>(), jump / 4) << r["seams"].dump();
   EXPECT_LT(r["psnr"].get<double>(), (*perfect_)["psnr"].get<double>() - 5);
+}
+
+TEST_F(EvalTiny, BuildingsColouredWronglyEverywhereAreNoTileSeam) {
+  // The same error on every building in every tile: where a building in one tile stands in front
+  // of another tile's ground, the evaluation image changes cell along the building's outline, but
+  // that colour step is the scene's (an occlusion edge), not a step across the tile border.
+  const nlohmann::json r = evaluate(bake_tiles_tinted_at("buildings", [](const std::string&, const Eigen::Vector3d& p) {
+    return p.z() > 1.5 ? Tint{1.3f, 1.25f, 1.2f} : Tint{1, 1, 1};
+  }));
+  const double jump = r["seams"]["jump_excess"].get<double>();
+  EXPECT_LT(r["psnr"].get<double>(), (*perfect_)["psnr"].get<double>() - 3) << "the buildings' error is visible";
+  // Counting the outlines as border pairs read 0.0059 here.
+  EXPECT_LT(jump, 0.004) << r["seams"].dump();
 }
 
 TEST_F(EvalTiny, ATileTexturedFromTheWrongPhotoShowsGrossErrors) {
