@@ -7,7 +7,7 @@ function(utexgen_add_bench name)
 endfunction()
 
 # --- benchmarks (one block each) ---
-utexgen_add_bench(visibility_eval SOURCES visibility_eval.cpp
+utexgen_add_bench(visibility_eval SOURCES visibility_eval.cpp ${PROJECT_SOURCE_DIR}/apps/utexgen/allocator_tuning.cpp
   LIBS utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine
        utexgen_scene_index utexgen_synth utexgen_scene TBB::tbb)
 utexgen_add_bench(utexgen_colour_bench SOURCES colour_bench.cpp

@@ -19,6 +19,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "apps/utexgen/allocator_tuning.h"
 #include "graph/harness.h"
 #include "nodes/coarse_visibility/face_view_test.h"
 #include "nodes/coarse_visibility/register.h"
@@ -62,6 +63,7 @@ struct Tally {
 }  // namespace
 
 int main(int argc, char** argv) {
+  utx::app::tune_allocator_for_large_buffers();  // timed as `utexgen run` runs the nodes
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s SCENE_DIR [PRESET]\n", argv[0]);
     return 2;
