@@ -142,11 +142,12 @@ TEST_F(EvalTiny, BuildingsColouredWronglyEverywhereAreNoTileSeam) {
   // of another tile's ground, the evaluation image changes cell along the building's outline, but
   // that colour step is the scene's (an occlusion edge), not a step across the tile border.
   const nlohmann::json r = evaluate(bake_tiles_tinted_at("buildings", [](const std::string&, const Eigen::Vector3d& p) {
-    return p.z() > 1.5 ? Tint{1.3f, 1.25f, 1.2f} : Tint{1, 1, 1};
+    const bool building = p.z() > world_->terrain_height(p.x(), p.y()) + 0.3;
+    return building ? Tint{1.3f, 1.25f, 1.2f} : Tint{1, 1, 1};
   }));
   const double jump = r["seams"]["jump_excess"].get<double>();
   EXPECT_LT(r["psnr"].get<double>(), (*perfect_)["psnr"].get<double>() - 3) << "the buildings' error is visible";
-  // Counting the outlines as border pairs read 0.0059 here.
+  // 0.0015 here (a perfect result 0.0008); counting the outlines as border pairs read 0.0149.
   EXPECT_LT(jump, 0.004) << r["seams"].dump();
 }
 
