@@ -25,3 +25,8 @@ add_dependencies(utexgen_graph_tests wrong_abi_plugin no_entry_plugin test_nodes
 add_test(NAME utexgen_cli_validate_five_mistakes
   COMMAND ${CMAKE_COMMAND} -DUTEXGEN=$<TARGET_FILE:utexgen> -DPLUGIN_DIR=${UTEXGEN_GRAPH_FIXTURE_NODES_DIR}
           -DPIPELINE=${CMAKE_CURRENT_SOURCE_DIR}/data/five_mistakes.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_validate_test.cmake)
+
+# docs/nodes is generated from the node descriptors: it must match what the binary prints.
+add_test(NAME utexgen_node_docs_current
+  COMMAND ${CMAKE_COMMAND} -DUTEXGEN=$<TARGET_FILE:utexgen> -DDOCS=${PROJECT_SOURCE_DIR}/docs/nodes
+          -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/node_docs_generated -P ${CMAKE_CURRENT_SOURCE_DIR}/node_docs_current_test.cmake)

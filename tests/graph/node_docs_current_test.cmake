@@ -1,0 +1,20 @@
+# Regenerates the node reference (`utexgen nodes --markdown`) into a scratch folder and fails when
+# any page differs from the committed docs/nodes, so a changed descriptor cannot leave them stale.
+file(REMOVE_RECURSE ${SCRATCH})
+execute_process(COMMAND ${UTEXGEN} nodes --markdown --output-dir ${SCRATCH} RESULT_VARIABLE status ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "utexgen nodes --markdown failed (${status}): ${err}")
+endif()
+file(GLOB generated RELATIVE ${SCRATCH} ${SCRATCH}/*.md)
+file(GLOB committed RELATIVE ${DOCS} ${DOCS}/*.md)
+if(NOT "${generated}" STREQUAL "${committed}")
+  message(FATAL_ERROR "pages differ: generated [${generated}], docs/nodes has [${committed}]; "
+                      "run `utexgen nodes --markdown --output-dir docs/nodes`")
+endif()
+foreach(page ${generated})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${SCRATCH}/${page} ${DOCS}/${page} RESULT_VARIABLE differs)
+  if(differs)
+    message(FATAL_ERROR "docs/nodes/${page} is out of date; run `utexgen nodes --markdown --output-dir docs/nodes`")
+  endif()
+endforeach()
+file(REMOVE_RECURSE ${SCRATCH})
