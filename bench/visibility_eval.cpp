@@ -169,7 +169,8 @@ int main(int argc, char** argv) {
     const double coarse_s = since(t);
     t = Clock::now();
     graph::NodeHarness refine(registry, "RayRefine");
-    refine.input("scene", ctx).input("tile", tile).input("candidates", coarse.output_packet("candidates"))
+    // Handed over as the executor does: nothing else reads the coarse table.
+    refine.input("scene", ctx).input("tile", tile).hand_over("candidates", coarse.release_output("candidates"))
         .input("index", index).tile(tile.id).run();
     const double rs = since(t);
     refine_s += rs;

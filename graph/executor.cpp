@@ -54,6 +54,9 @@ struct TileNodePlan {
   std::vector<std::size_t> producers;      // per-tile node indices it reads from (distinct, sorted)
   std::set<std::string> consumed_outputs;  // "node.port" of its outputs that a per-tile node reads
   int consumers = 0;                       // per-tile nodes reading from it
+  // "node.port" inputs that no other input in the pipeline reads: moved from the tile's packets to
+  // this node, so that its ctx.take() gets the value itself instead of a copy.
+  std::set<std::string> handed_over;
 };
 
 // Shared by all bodies (TBB copies bodies, so they hold a pointer to this).
@@ -179,7 +182,12 @@ struct TileNodeBody {
         const std::string key = c.from_source ? c.node : output_key(c.node, c.port);
         auto it = tile.packets.find(key);
         if (it != tile.packets.end()) {
-          inputs[port] = it->second;
+          if (plan.handed_over.contains(key)) {
+            inputs[port] = std::move(it->second);
+            tile.packets.erase(it);
+          } else {
+            inputs[port] = it->second;
+          }
           continue;
         }
         auto global = state->global_packets->find(key);
@@ -326,9 +334,16 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
   for (const auto& node : pipeline_.nodes)
     if (node.scope() == Scope::PerTile) {
       tile_node_index[node.name] = state.plan.size();
-      state.plan.push_back({&node, instances[node.name].get(), {}, {}, 0});
+      state.plan.push_back({&node, instances[node.name].get(), {}, {}, 0, {}});
     }
+  std::map<std::string, int> readers;  // per-tile output -> input ports reading it
+  for (const auto& plan : state.plan)
+    for (const auto& [port, c] : plan.node->inputs)
+      if (!c.from_source && tile_node_index.contains(c.node)) ++readers[output_key(c.node, c.port)];
   for (auto& plan : state.plan) {
+    for (const auto& [port, c] : plan.node->inputs)
+      if (!c.from_source && tile_node_index.contains(c.node) && readers.at(output_key(c.node, c.port)) == 1)
+        plan.handed_over.insert(output_key(c.node, c.port));
     std::set<std::size_t> producers;
     for (const auto& [port, c] : plan.node->inputs) {
       if (c.from_source || !tile_node_index.contains(c.node)) continue;

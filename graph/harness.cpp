@@ -21,7 +21,14 @@ NodeHarness& NodeHarness::param(const std::string& name, nlohmann::json value) {
 }
 
 NodeHarness& NodeHarness::input(const std::string& port, Packet packet) {
+  handed_over_.erase(port);
   inputs_[port] = std::move(packet);
+  return *this;
+}
+
+NodeHarness& NodeHarness::hand_over(const std::string& port, Packet packet) {
+  inputs_.erase(port);
+  handed_over_[port] = std::move(packet);
   return *this;
 }
 
@@ -32,6 +39,9 @@ NodeHarness& NodeHarness::tile(std::string tile_id) {
 
 NodeHarness& NodeHarness::run() {
   const NodeDescriptor& d = *descriptor_;
+  std::map<std::string, Packet> inputs = inputs_;
+  for (auto& [port, packet] : handed_over_) inputs[port] = std::move(packet);
+  handed_over_.clear();
   Diagnostics problems;
   nlohmann::json values = nlohmann::json::object();
   std::vector<std::string> declared;
@@ -51,7 +61,7 @@ NodeHarness& NodeHarness::run() {
     if (!bad.empty()) problems.error("param " + name, bad);
     else values[name] = value;
   }
-  for (const auto& [port, packet] : inputs_) {
+  for (const auto& [port, packet] : inputs) {
     const PortSpec* spec = nullptr;
     for (const auto& p : d.inputs)
       if (p.name == port) spec = &p;
@@ -61,12 +71,12 @@ NodeHarness& NodeHarness::run() {
       problems.error("input " + port, "expects " + spec->type + ", got " + packet.type_name());
   }
   for (const auto& p : d.inputs)
-    if (!p.optional && !inputs_.contains(p.name)) problems.error("input " + p.name, "required input not given");
+    if (!p.optional && !inputs.contains(p.name)) problems.error("input " + p.name, "required input not given");
   if (!problems.empty()) throw ValidationError("NodeHarness " + d.type + "/" + d.impl, problems);
 
   const Params params(std::move(values));
   const std::unique_ptr<Node> node = d.create(params);
-  NodeContext ctx(d.type, d.scope == Scope::Global ? std::string{} : tile_id_, &params, inputs_);
+  NodeContext ctx(d.type, d.scope == Scope::Global ? std::string{} : tile_id_, &params, std::move(inputs));
   node->process(ctx);
 
   Diagnostics missing;
@@ -88,6 +98,13 @@ const Packet& NodeHarness::output_packet(const std::string& port) const {
   if (it == outputs_.end())
     throw std::out_of_range("NodeHarness " + descriptor_->type + ": no output '" + port + "' (did run() succeed?)");
   return it->second;
+}
+
+Packet NodeHarness::release_output(const std::string& port) {
+  output_packet(port);  // throws naming the port when there is none
+  Packet packet = std::move(outputs_.at(port));
+  outputs_.erase(port);
+  return packet;
 }
 
 }  // namespace utx::graph

@@ -25,6 +25,9 @@ class NodeHarness {
   NodeHarness& input(const std::string& port, T value) {
     return input(port, Packet::make<T>(std::move(value)));
   }
+  // Like input(), but the harness keeps no reference: the node may take the value itself, as it
+  // does from a producer no other node reads in a pipeline. For one run().
+  NodeHarness& hand_over(const std::string& port, Packet packet);
   NodeHarness& tile(std::string tile_id);
 
   // Validates parameters and inputs against the descriptor (throws std::invalid_argument listing
@@ -32,6 +35,8 @@ class NodeHarness {
   NodeHarness& run();
 
   const Packet& output_packet(const std::string& port) const;
+  // Moves an output out of the harness (e.g. to hand it over to the next node's harness).
+  Packet release_output(const std::string& port);
   template <class T>
   const T& output(const std::string& port) const {
     return output_packet(port).get<T>();
@@ -44,6 +49,7 @@ class NodeHarness {
   const NodeDescriptor* descriptor_;
   nlohmann::json params_ = nlohmann::json::object();
   std::map<std::string, Packet> inputs_;
+  std::map<std::string, Packet> handed_over_;
   std::map<std::string, Packet> outputs_;
   std::map<std::string, double> stats_;
   std::vector<std::string> warnings_;

@@ -14,6 +14,13 @@ const Packet& NodeContext::input(std::string_view port) const {
   return it->second;
 }
 
+Packet& NodeContext::input_to_take(std::string_view port) {
+  auto it = inputs_.find(std::string(port));
+  if (it == inputs_.end())
+    throw std::out_of_range("node '" + node_name_ + "': input port '" + std::string(port) + "' is not connected");
+  return it->second;
+}
+
 void NodeContext::progress(double fraction, std::string message) const {
   if (!progress_) return;
   progress_(ProgressEvent{node_name_, tile_id_, fraction, std::move(message)});

@@ -96,6 +96,12 @@ class NodeContext {
   std::shared_ptr<const T> in_ptr(std::string_view port) const {
     return input(port).ptr<T>();
   }
+  // The input's value to keep and modify: moved when no other node reads the same output (the
+  // executor then hands the packet over), copied otherwise. The port reads as empty afterwards.
+  template <class T>
+  T take(std::string_view port) {
+    return input_to_take(port).take<T>();
+  }
 
   void set_output(std::string port, Packet packet) { outputs_[std::move(port)] = std::move(packet); }
   template <class T>
@@ -118,6 +124,8 @@ class NodeContext {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
+  Packet& input_to_take(std::string_view port);
+
   std::string node_name_;
   std::string tile_id_;
   const Params* params_;

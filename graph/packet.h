@@ -1,5 +1,7 @@
 #pragma once
-// A Packet is one immutable value travelling along a port: shared, read-only, type-checked.
+// A Packet is one immutable value travelling along a port: shared, read-only, type-checked. The
+// one exception is take(): a consumer holding the only reference may move the value out instead of
+// copying it (a 30 MB candidate table, say).
 
 #include <memory>
 #include <stdexcept>
@@ -33,7 +35,10 @@ class Packet {
 
   template <class T>
   static Packet make(T value) {
-    return share<T>(std::make_shared<const T>(std::move(value)));
+    // Made non-const, so that take() may move from it; every holder sees it as const.
+    Packet p = share<T>(std::make_shared<T>(std::move(value)));
+    p.movable_ = true;
+    return p;
   }
   template <class T>
   static Packet share(std::shared_ptr<const T> value) {
@@ -57,6 +62,15 @@ class Packet {
     check<T>();
     return *static_cast<const T*>(value_.get());
   }
+  // The value; moved out when this packet holds the only reference to a value made by make(),
+  // copied otherwise (another holder may still read it). Leaves this packet empty.
+  template <class T>
+  T take() {
+    check<T>();
+    std::shared_ptr<const void> value = std::move(value_);
+    if (movable_ && value.use_count() == 1) return std::move(*const_cast<T*>(static_cast<const T*>(value.get())));
+    return *static_cast<const T*>(value.get());
+  }
 
  private:
   template <class T>
@@ -69,6 +83,7 @@ class Packet {
   std::type_index type_ = std::type_index(typeid(void));
   std::string type_name_;
   std::shared_ptr<const void> value_;
+  bool movable_ = false;  // made by make(): not an object someone else created const
 };
 
 }  // namespace utx::graph

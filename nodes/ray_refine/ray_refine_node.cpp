@@ -26,16 +26,19 @@ class RayRefineNode : public graph::Node {
     const auto start = std::chrono::steady_clock::now();
     const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
     const TileInput& tile = ctx.in<TileInput>("tile");
-    const Candidates& in = ctx.in<Candidates>("candidates");
+    // Taken: where no other node reads CoarseVisibility's table (the shipped pipelines), it is moved
+    // here instead of copied. Copying a medium tile's 1.2-2.1 M entries (25-43 MB) into fresh pages
+    // took up to 0.14 s per tile on the development VM.
+    Candidates cands = ctx.take<Candidates>("candidates");
     const scene::TriangleMesh& mesh = *tile.mesh;
-    if (in.num_faces() != mesh.num_faces())
-      throw std::invalid_argument("RayRefine: tile " + tile.id + ": candidates for " + std::to_string(in.num_faces()) +
+    if (cands.num_faces() != mesh.num_faces())
+      throw std::invalid_argument("RayRefine: tile " + tile.id + ": candidates for " + std::to_string(cands.num_faces()) +
                                   " faces, mesh has " + std::to_string(mesh.num_faces()));
 
-    std::vector<std::uint8_t> keep(in.entries.size(), 1);
+    const std::size_t pairs_in = cands.entries.size();
+    std::vector<std::uint8_t> keep(pairs_in, 1);
     std::size_t undecided = 0;
-    for (const Candidate& c : in.entries) undecided += c.status == PairStatus::Undecided;
-    std::size_t refined_visible = 0;
+    for (const Candidate& c : cands.entries) undecided += c.status == PairStatus::Undecided;
     if (undecided > 0) {
       scene::RayCaster tile_rays;  // built only when some pair needs it
       tile_rays.add_mesh(mesh);
@@ -48,43 +51,42 @@ class RayRefineNode : public graph::Node {
                           ctx.check_cancelled();
                           for (std::size_t f = range.begin(); f != range.end(); ++f) {
                             const Eigen::Vector3d centroid = mesh.face_centroid(f);
-                            for (std::uint32_t e = in.face_offsets[f]; e < in.face_offsets[f + 1]; ++e) {
-                              const Candidate& c = in.entries[e];
+                            for (std::uint32_t e = cands.face_offsets[f]; e < cands.face_offsets[f + 1]; ++e) {
+                              const Candidate& c = cands.entries[e];
                               if (c.status != PairStatus::Undecided) continue;
                               const Eigen::Vector3d& eye = scene.views.at(c.view).camera.center();
                               keep[e] = occlusion.occluded(centroid, eye, c.cos_angle) ? 0 : 1;
                             }
                           }
                         });
-      for (std::size_t e = 0; e < keep.size(); ++e)
-        refined_visible += in.entries[e].status == PairStatus::Undecided && keep[e];
     }
 
-    Candidates out;
-    out.face_offsets.resize(in.face_offsets.size());
-    out.entries.reserve(in.entries.size() - (undecided - refined_visible));
-    out.face_offsets[0] = 0;
-    for (std::size_t f = 0; f < in.num_faces(); ++f) {
-      for (std::uint32_t e = in.face_offsets[f]; e < in.face_offsets[f + 1]; ++e) {
+    // Occluded entries dropped and every status Visible, in place: entries only move down.
+    std::size_t kept = 0;
+    std::uint32_t begin = 0;
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      const std::uint32_t end = cands.face_offsets[f + 1];
+      for (std::uint32_t e = begin; e < end; ++e) {
         if (!keep[e]) continue;
-        Candidate c = in.entries[e];
+        Candidate& c = cands.entries[kept++];
+        c = cands.entries[e];
         c.status = PairStatus::Visible;
-        out.entries.push_back(c);
       }
-      out.face_offsets[f + 1] = static_cast<std::uint32_t>(out.entries.size());
+      begin = end;
+      cands.face_offsets[f + 1] = static_cast<std::uint32_t>(kept);
     }
-    out.vertex_offsets = in.vertex_offsets;
-    out.vertex_views = in.vertex_views;
+    cands.entries.resize(kept);
+    const std::size_t refined_visible = kept - (pairs_in - undecided);
 
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    ctx.stat("pairs_in", static_cast<double>(in.entries.size()));
+    ctx.stat("pairs_in", static_cast<double>(pairs_in));
     ctx.stat("undecided_pairs", static_cast<double>(undecided));
     ctx.stat("refined_visible", static_cast<double>(refined_visible));
     ctx.stat("refined_occluded", static_cast<double>(undecided - refined_visible));
-    ctx.stat("pairs_out", static_cast<double>(out.entries.size()));
+    ctx.stat("pairs_out", static_cast<double>(cands.entries.size()));
     ctx.stat("seconds", seconds);
     ctx.stat("rays_per_second", seconds > 0 ? undecided / seconds : 0.0);
-    ctx.out<Candidates>("candidates", std::move(out));
+    ctx.out<Candidates>("candidates", std::move(cands));
   }
 
  private:

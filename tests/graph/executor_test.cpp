@@ -76,6 +76,37 @@ TEST(Executor, ComputesEveryTileThroughJoinsAndGlobals) {
   EXPECT_EQ(report.tiles[2].nodes[0].stats.at("value"), 103);
 }
 
+TEST(Executor, HandsAnOutputOverOnlyWhereNoOtherInputReadsIt) {
+  // How many references a consumer's input has while it runs: 1 (its own) means the executor handed
+  // the packet over, so take() moves; more means another consumer may still read it.
+  Registry registry;
+  std::mutex mutex;
+  std::map<std::string, long> holders;
+  std::map<std::string, std::int64_t> values;
+  add_hook_node(registry, "Source", "plain", kUnlimited, {"tile"}, {"value"},
+                [](NodeContext& ctx) { ctx.out("value", IntValue{41}); });
+  for (const std::string name : {"Sole", "Left", "Right"})
+    add_hook_node(registry, name, "probe", kUnlimited, {"value"}, {"value"}, [&, name](NodeContext& ctx) {
+      const long count = ctx.in_ptr<IntValue>("value").use_count() - 1;  // less the one made here
+      const std::int64_t value = ctx.take<IntValue>("value").value;
+      std::lock_guard lock(mutex);
+      holders[name] = count;
+      values[name] = value;
+    });
+  const Pipeline p = load_test_pipeline(registry, R"({"nodes": {
+    "one": {"type": "Source", "inputs": {"tile": "tile"}},
+    "two": {"type": "Source", "inputs": {"tile": "tile"}},
+    "sole": {"type": "Sole", "inputs": {"value": "one.value"}},
+    "left": {"type": "Left", "inputs": {"value": "two.value"}},
+    "right": {"type": "Right", "inputs": {"value": "two.value"}}}})");
+  const RunReport report = run_test_pipeline(p, 1, {});
+  ASSERT_TRUE(report.ok()) << report.summary();
+  EXPECT_EQ(holders.at("Sole"), 1);
+  EXPECT_GE(holders.at("Left"), 2);
+  EXPECT_GE(holders.at("Right"), 2);
+  for (const auto& [name, value] : values) EXPECT_EQ(value, 41) << name << " read a value taken by another node";
+}
+
 TEST(Executor, TileOutputsHoldOnlyUnconsumedPorts) {
   Registry registry;
   register_test_nodes(registry);

@@ -12,6 +12,13 @@
 #include "tests/graph/test_nodes.h"
 
 namespace utx::graph::test {
+struct Buffer {
+  std::vector<int> values;
+};
+}  // namespace utx::graph::test
+UTX_PORT_TYPE(utx::graph::test::Buffer, "Buffer");
+
+namespace utx::graph::test {
 namespace {
 
 using ::testing::HasSubstr;
@@ -78,6 +85,59 @@ TEST(Params, CheckValue) {
   EXPECT_THAT(check_param_value(ParamSpec::boolean("b", true, "d"), 1), HasSubstr("expected a boolean"));
   EXPECT_THAT(check_param_value(ParamSpec::int_array("v", {}, "d"), {1, 2.5}), HasSubstr("element 1: expected an integer"));
   EXPECT_EQ(check_param_value(ParamSpec::string_array("v", {}, "d"), {"a", "b"}), "");
+}
+
+TEST(Packet, TakeMovesOnlyFromTheSoleHolderOfAValueItMade) {
+  Packet sole = Packet::make(Buffer{std::vector<int>(1000, 7)});
+  const int* storage = sole.get<Buffer>().values.data();
+  const Buffer moved = sole.take<Buffer>();
+  EXPECT_EQ(moved.values.data(), storage) << "the only holder gets the value itself";
+  EXPECT_EQ(moved.values.size(), 1000u);
+  EXPECT_TRUE(sole.empty());
+
+  Packet first = Packet::make(Buffer{std::vector<int>(1000, 7)});
+  const Packet second = first;  // another consumer of the same output
+  const Buffer copied = first.take<Buffer>();
+  EXPECT_NE(copied.values.data(), second.get<Buffer>().values.data());
+  EXPECT_EQ(second.get<Buffer>().values, std::vector<int>(1000, 7)) << "the other holder still reads it whole";
+
+  // A value someone else created const is never moved from, even by its only packet.
+  auto outside = std::make_shared<const Buffer>(Buffer{std::vector<int>(10, 1)});
+  Packet shared = Packet::share(outside);
+  outside.reset();
+  const Buffer from_shared = shared.take<Buffer>();
+  EXPECT_EQ(from_shared.values, std::vector<int>(10, 1));
+  EXPECT_THROW(Packet::make(IntValue{1}).take<Buffer>(), PacketTypeError);
+}
+
+TEST(NodeHarness, HandedOverInputsCanBeTakenWithoutACopy) {
+  Registry r;
+  NodeDescriptor d = minimal("Consume", "take");
+  d.inputs = {PortSpec::of<Buffer>("in", "a buffer")};
+  d.outputs = {PortSpec::of<Buffer>("out", "the same buffer")};
+  d.create = [](const Params&) -> std::unique_ptr<Node> {
+    struct Take final : Node {
+      void process(NodeContext& ctx) const override { ctx.out("out", ctx.take<Buffer>("in")); }
+    };
+    return std::make_unique<Take>();
+  };
+  r.add(std::move(d));
+
+  Packet handed = Packet::make(Buffer{std::vector<int>(100, 3)});
+  const int* storage = handed.get<Buffer>().values.data();
+  NodeHarness taker(r, "Consume");
+  taker.hand_over("in", std::move(handed)).run();
+  EXPECT_EQ(taker.output<Buffer>("out").values.data(), storage);
+  const Packet released = taker.release_output("out");
+  EXPECT_EQ(released.get<Buffer>().values.size(), 100u);
+  EXPECT_THROW(taker.output_packet("out"), std::out_of_range);
+
+  // input() keeps the harness's own reference, so the node gets a copy and the input stays whole.
+  const Packet kept = Packet::make(Buffer{std::vector<int>(100, 3)});
+  NodeHarness copier(r, "Consume");
+  copier.input("in", kept).run();
+  EXPECT_NE(copier.output<Buffer>("out").values.data(), kept.get<Buffer>().values.data());
+  EXPECT_EQ(kept.get<Buffer>().values.size(), 100u);
 }
 
 TEST(NodeHarness, RunsOneNodeAndChecksItsInputs) {
