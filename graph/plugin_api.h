@@ -11,7 +11,7 @@ namespace utx::graph {
 
 // Bump whenever a type crossing the plugin boundary changes layout (NodeDescriptor, Registry,
 // Packet, NodeContext, Params, ...): plugins built against another version must not be called.
-inline constexpr int kPluginAbiVersion = 1;
+inline constexpr int kPluginAbiVersion = 2;  // 2: Packet carries whether take() may move its value
 
 // Layout frozen forever: abi_version stays the first member so any version can be read.
 struct PluginInfo {
