@@ -1,5 +1,7 @@
 #include "graph/node.h"
 
+#include <utility>
+
 namespace utx::graph {
 
 bool NodeContext::has_input(std::string_view port) const {
@@ -15,10 +17,7 @@ const Packet& NodeContext::input(std::string_view port) const {
 }
 
 Packet& NodeContext::input_to_take(std::string_view port) {
-  auto it = inputs_.find(std::string(port));
-  if (it == inputs_.end())
-    throw std::out_of_range("node '" + node_name_ + "': input port '" + std::string(port) + "' is not connected");
-  return it->second;
+  return const_cast<Packet&>(std::as_const(*this).input(port));  // inputs_ itself is not const
 }
 
 void NodeContext::progress(double fraction, std::string message) const {

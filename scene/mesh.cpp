@@ -34,6 +34,17 @@ Eigen::Vector3d TriangleMesh::face_centroid(std::size_t f) const {
   return (vertices[face[0]].cast<double>() + vertices[face[1]].cast<double>() + vertices[face[2]].cast<double>()) / 3.0;
 }
 
+std::vector<Eigen::Vector3d> TriangleMesh::vertex_normal_sums() const {
+  std::vector<Eigen::Vector3d> sums(vertices.size(), Eigen::Vector3d::Zero());
+  for (const Face& face : faces) {
+    const Eigen::Vector3d a = vertices[face[0]].cast<double>();
+    const Eigen::Vector3d twice_area_normal =
+        (vertices[face[1]].cast<double>() - a).cross(vertices[face[2]].cast<double>() - a);
+    for (const std::uint32_t v : face) sums[v] += twice_area_normal;
+  }
+  return sums;
+}
+
 std::vector<std::string> MeshReport::warnings() const {
   std::vector<std::string> out;
   if (degenerate_faces_removed) out.push_back(std::to_string(degenerate_faces_removed) + " degenerate faces removed");

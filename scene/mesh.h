@@ -45,6 +45,9 @@ struct TriangleMesh {
   Eigen::Vector3d face_normal(std::size_t f) const;  // unit; zero for a degenerate face
   double face_area(std::size_t f) const;
   Eigen::Vector3d face_centroid(std::size_t f) const;
+  // Per vertex, the sum of its faces' unnormalised normals: the area-weighted normal direction,
+  // zero where the faces cancel out or are degenerate.
+  std::vector<Eigen::Vector3d> vertex_normal_sums() const;
 };
 
 // What loading found wrong but could repair or tolerate; errors throw MeshError instead.

@@ -40,15 +40,12 @@ class BinaryChunk {
 };
 
 std::vector<Eigen::Vector3f> vertex_normals(const scene::TriangleMesh& mesh) {
-  std::vector<Eigen::Vector3f> normals(mesh.num_vertices(), Eigen::Vector3f::Zero());
-  for (const auto& f : mesh.faces) {
-    // Unnormalised cross product: area-weighted.
-    const Eigen::Vector3f n = (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
-    for (auto v : f) normals[v] += n;
-  }
-  for (auto& n : normals) {
-    const float length = n.norm();
-    n = length > 0 && std::isfinite(length) ? Eigen::Vector3f(n / length) : Eigen::Vector3f(0, 0, 1);
+  std::vector<Eigen::Vector3f> normals;
+  normals.reserve(mesh.num_vertices());
+  for (const Eigen::Vector3d& sum : mesh.vertex_normal_sums()) {
+    const double length = sum.norm();
+    normals.push_back(length > 0 && std::isfinite(length) ? Eigen::Vector3f((sum / length).cast<float>())
+                                                          : Eigen::Vector3f(0, 0, 1));
   }
   return normals;
 }

@@ -9,7 +9,6 @@
 #include <tuple>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
 
 #include "nodes/vertex_adjust/window_sampler.h"
@@ -53,18 +52,6 @@ Eigen::Vector3f channel_median(const std::vector<Eigen::Vector3f>& colours) {
   return out;
 }
 
-// Area-weighted: the normal of the surface around the vertex, from the tile's faces at it.
-std::vector<Eigen::Vector3d> vertex_normals(const scene::TriangleMesh& mesh) {
-  std::vector<Eigen::Vector3d> normals(mesh.num_vertices(), Eigen::Vector3d::Zero());
-  for (const scene::Face& face : mesh.faces) {
-    const Eigen::Vector3d a = mesh.vertices[face[0]].cast<double>(), b = mesh.vertices[face[1]].cast<double>(),
-                          c = mesh.vertices[face[2]].cast<double>();
-    const Eigen::Vector3d twice_area_normal = (b - a).cross(c - a);
-    for (const std::uint32_t v : face) normals[v] += twice_area_normal;
-  }
-  return normals;
-}
-
 Eigen::Vector3f log_gain(const Eigen::Vector3f& target, const Eigen::Vector3f& own) {
   const float limit = std::log(4.0f);
   const Eigen::Array3f ratio = (target.array() + kGainDarkFloor) / (own.array().max(0.0f) + kGainDarkFloor);
@@ -104,7 +91,7 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
   std::vector<SurfaceSquare> squares;
   if (footprint == WindowFootprint::Surface) {
     squares.resize(mesh.num_vertices());
-    const std::vector<Eigen::Vector3d> normals = vertex_normals(mesh);
+    const std::vector<Eigen::Vector3d> normals = mesh.vertex_normal_sums();  // from the tile's faces at each vertex
     for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v)
       if (on_boundary[v])
         squares[v] = surface_square(scene, mesh.vertices[v].cast<double>(), normals[v], candidates.of_vertex(v), window);

@@ -37,6 +37,18 @@ std::string binary_ply(const std::vector<Eigen::Vector3f>& vertices, const std::
 
 const std::vector<Eigen::Vector3f> kSquare = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
 
+TEST(Mesh, VertexNormalSumsWeightFacesByArea) {
+  TriangleMesh mesh;
+  // A flat face of twice-area 1 and an upright one of twice-area 4 meeting at vertex 0.
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 2}, {2, 0, 0}};
+  mesh.faces = {{0, 1, 2}, {0, 3, 4}};
+  const std::vector<Eigen::Vector3d> sums = mesh.vertex_normal_sums();
+  ASSERT_EQ(sums.size(), 5u);
+  EXPECT_TRUE(sums[0].isApprox(Eigen::Vector3d(0, 4, 1))) << sums[0].transpose();
+  EXPECT_TRUE(sums[1].isApprox(Eigen::Vector3d(0, 0, 1))) << sums[1].transpose();
+  EXPECT_TRUE(sums[3].isApprox(Eigen::Vector3d(0, 4, 0))) << sums[3].transpose();
+}
+
 TEST(MeshLoad, AsciiPlyFansPolygonsAndLinearisesColours) {
   TempDir dir;
   MeshReport report;
