@@ -50,32 +50,37 @@ class DepthMapVisibility : public graph::Node {
       const scene::Camera& camera = scene.views.at(out.view).camera;
       const DepthMapInfo& info = depth.views[out.view];
       std::vector<ProjectedVertex> projected;
-      const std::vector<const FaceBlock*> seen = project_seen_blocks(mesh, blocks, camera, info.scale, projected);
+      const std::vector<std::uint8_t> seen = project_seen_blocks(mesh, blocks, camera, info.scale, projected);
       const scene::PixelRect rect = depth_window(projected, info.width, info.height);
       if (rect.empty()) return;
       const scene::ImageRegion region = depth.read(out.view, rect);
       const DepthMapWindow map{&region, info.width, info.height, zone, static_cast<float>(same_surface_ * zone)};
       std::size_t passed = 0;
-      for (const FaceBlock* block : seen)
-        for (const std::uint32_t f : block->faces) {
-          std::optional<Candidate> cand = test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
-          if (!cand) continue;
-          ++passed;
-          const scene::Face& face = mesh.faces[f];
-          const DepthVerdict verdict =
-              face_depth_verdict(projected[face[0]], projected[face[1]], projected[face[2]], cand->depth, map);
-          if (verdict == DepthVerdict::Occluded) continue;
-          if (verdict == DepthVerdict::Undecided) cand->status = PairStatus::Undecided;
-          out.faces.push_back(f);
-          out.entries.push_back(*cand);
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        if (seen[b]) {
+          for (const std::uint32_t f : blocks[b].faces) {
+            std::optional<Candidate> cand =
+                test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
+            if (!cand) continue;
+            ++passed;
+            const scene::Face& face = mesh.faces[f];
+            const DepthVerdict verdict =
+                face_depth_verdict(projected[face[0]], projected[face[1]], projected[face[2]], cand->depth, map);
+            if (verdict == DepthVerdict::Occluded) continue;
+            if (verdict == DepthVerdict::Undecided) cand->status = PairStatus::Undecided;
+            out.faces.push_back(f);
+            out.entries.push_back(*cand);
+          }
+          for (const std::uint32_t v : blocks[b].own_vertices)
+            if (vertex_in_image(projected[v], camera) && vertex_depth_visible(projected[v], map))
+              out.vertices.push_back(v);
         }
-      for (const FaceBlock* block : seen)
-        for (const std::uint32_t v : block->own_vertices)
-          if (vertex_in_image(projected[v], camera) && vertex_depth_visible(projected[v], map)) out.vertices.push_back(v);
+        out.end_block();
+      }
       geometric += passed;
     });
 
-    Candidates cands = assemble_candidates(mesh.num_faces(), mesh.num_vertices(), results);
+    Candidates cands = assemble_candidates(mesh, blocks, results);
     report_visibility_stats(ctx, geometric.load(), cands, start);
     ctx.stat("zone_of_uncertainty", zone);
     ctx.out<Candidates>("candidates", std::move(cands));

@@ -21,22 +21,18 @@ std::vector<ProjectedVertex> project_vertices(const scene::TriangleMesh& mesh, c
   return out;
 }
 
-std::vector<const FaceBlock*> project_seen_blocks(const scene::TriangleMesh& mesh, const std::vector<FaceBlock>& blocks,
-                                                  const scene::Camera& camera, const Eigen::Vector2d& depth_scale,
-                                                  std::vector<ProjectedVertex>& projected) {
+std::vector<std::uint8_t> project_seen_blocks(const scene::TriangleMesh& mesh, const std::vector<FaceBlock>& blocks,
+                                              const scene::Camera& camera, const Eigen::Vector2d& depth_scale,
+                                              std::vector<ProjectedVertex>& projected) {
   projected.assign(mesh.num_vertices(), ProjectedVertex{});
   const ViewCone cone(camera);
-  std::vector<const FaceBlock*> seen;
-  for (const FaceBlock& block : blocks) {
-    if (!cone.may_see(block.lo, block.hi)) continue;
-    seen.push_back(&block);
-    for (const std::uint32_t v : block.vertices) projected[v] = project_vertex(camera, mesh.vertices[v], depth_scale);
+  std::vector<std::uint8_t> seen(blocks.size(), 0);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (!cone.may_see(blocks[b].lo, blocks[b].hi)) continue;
+    seen[b] = 1;
+    for (const std::uint32_t v : blocks[b].vertices) projected[v] = project_vertex(camera, mesh.vertices[v], depth_scale);
   }
   return seen;
-}
-
-bool vertex_in_image(const ProjectedVertex& v, const scene::Camera& camera) {
-  return v.valid && camera.in_image(v.pixel);
 }
 
 std::optional<Candidate> test_face_geometry(std::size_t f, const scene::TriangleMesh& mesh, const TileFaceFrames& frames,

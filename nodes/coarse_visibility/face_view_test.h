@@ -28,13 +28,15 @@ struct TileFaceFrames {
 std::vector<ProjectedVertex> project_vertices(const scene::TriangleMesh& mesh, const scene::Camera& camera,
                                               const Eigen::Vector2d& depth_scale);
 
-// The blocks the view may see, with their vertices projected into `projected` (sized to the mesh;
-// the vertices of the other blocks stay invalid: they cannot be in the photo).
-std::vector<const FaceBlock*> project_seen_blocks(const scene::TriangleMesh& mesh, const std::vector<FaceBlock>& blocks,
-                                                  const scene::Camera& camera, const Eigen::Vector2d& depth_scale,
-                                                  std::vector<ProjectedVertex>& projected);
+// Per block, whether the view may see it; the vertices of those blocks projected into `projected`
+// (sized to the mesh; the vertices of the other blocks stay invalid: they cannot be in the photo).
+std::vector<std::uint8_t> project_seen_blocks(const scene::TriangleMesh& mesh, const std::vector<FaceBlock>& blocks,
+                                              const scene::Camera& camera, const Eigen::Vector2d& depth_scale,
+                                              std::vector<ProjectedVertex>& projected);
 
-bool vertex_in_image(const ProjectedVertex& v, const scene::Camera& camera);
+inline bool vertex_in_image(const ProjectedVertex& v, const scene::Camera& camera) {
+  return v.valid && camera.in_image(v.pixel);
+}
 
 // The candidate (status Visible) if face f passes the geometric tests, nullopt otherwise.
 std::optional<Candidate> test_face_geometry(std::size_t f, const scene::TriangleMesh& mesh, const TileFaceFrames& frames,

@@ -59,28 +59,31 @@ class RayVisibility : public graph::Node {
       out.view = views[i];
       const scene::Camera& camera = scene.views.at(out.view).camera;
       std::vector<ProjectedVertex> projected;
-      const std::vector<const FaceBlock*> seen =
+      const std::vector<std::uint8_t> seen =
           project_seen_blocks(mesh, blocks, camera, Eigen::Vector2d::Ones(), projected);
       std::size_t passed = 0;
-      for (const FaceBlock* block : seen)
-        for (const std::uint32_t f : block->faces) {
-          const std::optional<Candidate> cand =
-              test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
-          if (!cand) continue;
-          ++passed;
-          if (occlusion.occluded(frames.centroids[f], camera.center(), cand->cos_angle)) continue;
-          out.faces.push_back(f);
-          out.entries.push_back(*cand);
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        if (seen[b]) {
+          for (const std::uint32_t f : blocks[b].faces) {
+            const std::optional<Candidate> cand =
+                test_face_geometry(f, mesh, frames, projected, camera, out.view, cos_limit_);
+            if (!cand) continue;
+            ++passed;
+            if (occlusion.occluded(frames.centroids[f], camera.center(), cand->cos_angle)) continue;
+            out.faces.push_back(f);
+            out.entries.push_back(*cand);
+          }
+          for (const std::uint32_t v : blocks[b].own_vertices)
+            if (vertex_in_image(projected[v], camera) &&
+                !occlusion.occluded(mesh.vertices[v].cast<double>(), camera.center(), kVertexCosAngle))
+              out.vertices.push_back(v);
         }
-      for (const FaceBlock* block : seen)
-        for (const std::uint32_t v : block->own_vertices)
-          if (vertex_in_image(projected[v], camera) &&
-              !occlusion.occluded(mesh.vertices[v].cast<double>(), camera.center(), kVertexCosAngle))
-            out.vertices.push_back(v);
+        out.end_block();
+      }
       geometric += passed;
     });
 
-    Candidates cands = assemble_candidates(mesh.num_faces(), mesh.num_vertices(), results);
+    Candidates cands = assemble_candidates(mesh, blocks, results);
     report_visibility_stats(ctx, geometric.load(), cands, start);
     ctx.out<Candidates>("candidates", std::move(cands));
   }
