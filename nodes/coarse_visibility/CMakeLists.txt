@@ -4,8 +4,7 @@ add_library(utexgen_node_coarse_visibility STATIC
   depth_test.cpp
   face_view_test.cpp
   ray_visibility.cpp
-  register.cpp
-  view_culling.cpp)
+  register.cpp)
 target_link_libraries(utexgen_node_coarse_visibility
   PUBLIC utexgen_node_types utexgen_graph utexgen_scene utexgen_node_depth_render utexgen_scene_index
   PRIVATE TBB::tbb)

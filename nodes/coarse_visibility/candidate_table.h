@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "nodes/coarse_visibility/view_culling.h"
+#include "nodes/depth_render/view_culling.h"
 #include "nodes/common/candidates.h"
 
 namespace utx::nodes {

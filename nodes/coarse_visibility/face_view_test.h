@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "nodes/coarse_visibility/view_culling.h"
+#include "nodes/depth_render/view_culling.h"
 #include "nodes/common/candidates.h"
 #include "nodes/depth_render/screen_triangle.h"
 #include "scene/camera.h"

@@ -16,30 +16,33 @@ DepthBuffer make_depth_buffer(const scene::Camera& camera, double resolution) {
   return DepthBuffer(w, h, Eigen::Vector2d(double(w) / camera.width(), double(h) / camera.height()));
 }
 
-std::size_t rasterise_depth(const scene::TriangleMesh& mesh, const scene::Camera& camera, DepthBuffer& buffer) {
+std::size_t rasterise_depth(const scene::TriangleMesh& mesh, const std::vector<FaceBlock>& blocks,
+                            const scene::Camera& camera, DepthBuffer& buffer) {
   std::vector<ProjectedVertex> projected(mesh.vertices.size());
-  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
-    projected[v] = project_vertex(camera, mesh.vertices[v], buffer.scale);
-
+  const ViewCone cone(camera);
   std::size_t drawn = 0;
-  for (const scene::Face& face : mesh.faces) {
-    const ScreenTriangle tri(projected[face[0]], projected[face[1]], projected[face[2]]);
-    if (!tri.valid()) continue;
-    const Eigen::Vector2d lo = tri.min(), hi = tri.max();
-    // Pixel centres (x + 0.5) inside [lo, hi].
-    const int x0 = std::max(0, static_cast<int>(std::ceil(lo.x() - 0.5)));
-    const int x1 = std::min(buffer.width - 1, static_cast<int>(std::floor(hi.x() - 0.5)));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(lo.y() - 0.5)));
-    const int y1 = std::min(buffer.height - 1, static_cast<int>(std::floor(hi.y() - 0.5)));
-    if (x0 > x1 || y0 > y1) continue;
-    ++drawn;
-    for (int y = y0; y <= y1; ++y) {
-      float* row = buffer.depth.data() + static_cast<std::size_t>(y) * buffer.width;
-      for (int x = x0; x <= x1; ++x) {
-        const Eigen::Vector2d p(x + 0.5, y + 0.5);
-        const Eigen::Vector3d w = tri.weights(p);
-        if (w.minCoeff() < 0) continue;
-        row[x] = std::min(row[x], tri.depth_at(p));
+  for (const FaceBlock& block : blocks) {
+    if (!cone.may_see(block.lo, block.hi)) continue;
+    for (const std::uint32_t v : block.vertices) projected[v] = project_vertex(camera, mesh.vertices[v], buffer.scale);
+    for (const std::uint32_t f : block.faces) {
+      const scene::Face& face = mesh.faces[f];
+      const ScreenTriangle tri(projected[face[0]], projected[face[1]], projected[face[2]]);
+      if (!tri.valid()) continue;
+      const Eigen::Vector2d lo = tri.min(), hi = tri.max();
+      // Pixel centres (x + 0.5) inside [lo, hi].
+      const int x0 = std::max(0, static_cast<int>(std::ceil(lo.x() - 0.5)));
+      const int x1 = std::min(buffer.width - 1, static_cast<int>(std::floor(hi.x() - 0.5)));
+      const int y0 = std::max(0, static_cast<int>(std::ceil(lo.y() - 0.5)));
+      const int y1 = std::min(buffer.height - 1, static_cast<int>(std::floor(hi.y() - 0.5)));
+      if (x0 > x1 || y0 > y1) continue;
+      ++drawn;
+      for (int y = y0; y <= y1; ++y) {
+        float* row = buffer.depth.data() + static_cast<std::size_t>(y) * buffer.width;
+        for (int x = x0; x <= x1; ++x) {
+          const Eigen::Vector2d p(x + 0.5, y + 0.5);
+          if (tri.weights(p).minCoeff() < 0) continue;
+          row[x] = std::min(row[x], tri.depth_at(p));
+        }
       }
     }
   }

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "nodes/depth_render/screen_triangle.h"
+#include "nodes/depth_render/view_culling.h"
 #include "scene/camera.h"
 #include "scene/mesh.h"
 
@@ -25,8 +26,12 @@ struct DepthBuffer {
 // The depth-map size for a photo of width x height at `resolution` (at least one pixel).
 DepthBuffer make_depth_buffer(const scene::Camera& camera, double resolution);
 
-// Keeps the per-pixel minimum of `buffer` and `mesh`. Triangles with a vertex behind the camera
-// are skipped (cameras look at the scene from outside it). Returns the number of triangles drawn.
-std::size_t rasterise_depth(const scene::TriangleMesh& mesh, const scene::Camera& camera, DepthBuffer& buffer);
+// Keeps the per-pixel minimum of `buffer` and `mesh`, whose faces `blocks` groups
+// (make_face_blocks): blocks outside the camera's viewing cone are skipped unprojected, since no
+// point of them lies in the photo. Triangles with a vertex behind the camera are skipped (cameras
+// look at the scene from outside it). Returns the number of triangles whose screen box holds a
+// pixel centre of the map.
+std::size_t rasterise_depth(const scene::TriangleMesh& mesh, const std::vector<FaceBlock>& blocks,
+                            const scene::Camera& camera, DepthBuffer& buffer);
 
 }  // namespace utx::nodes

@@ -21,7 +21,7 @@
 namespace utx::nodes {
 namespace {
 
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: depth from the 1/z gradient (may differ in the last bit; none did on synth medium)
 
 class DepthRenderNode : public graph::Node {
  public:
@@ -95,8 +95,9 @@ class DepthRenderNode : public graph::Node {
             ray_cast_depth(rays, mesh, scene.views[first + i].camera, buffers[i]);
           });
         } else {
+          const std::vector<FaceBlock> blocks = make_face_blocks(mesh);
           tbb::parallel_for(std::size_t{0}, last - first, [&](std::size_t i) {
-            drawn[i] = rasterise_depth(mesh, scene.views[first + i].camera, buffers[i]);
+            drawn[i] = rasterise_depth(mesh, blocks, scene.views[first + i].camera, buffers[i]);
           });
         }
         for (std::size_t d : drawn) triangles_drawn += d;

@@ -40,7 +40,12 @@ class ScreenTriangle {
     valid_ = a.valid && b.valid && c.valid && std::abs(area2) > 1e-12;
     if (!valid_) return;
     inv_area2_ = 1.0 / area2;
-    inv_z_ = Eigen::Vector3d(1.0 / a.z, 1.0 / b.z, 1.0 / c.z);
+    // 1/z is affine on screen; its gradient, so that a depth costs two multiply-adds and one
+    // division. Taken relative to the first vertex to keep the sum well-conditioned.
+    inv_z0_ = 1.0 / a.z;
+    const double d1 = 1.0 / b.z - inv_z0_, d2 = 1.0 / c.z - inv_z0_;
+    const Eigen::Vector2d e1 = q1_ - q0_, e2 = q2_ - q0_;
+    inv_z_gradient_ = Eigen::Vector2d(d1 * e2.y() - d2 * e1.y(), d2 * e1.x() - d1 * e2.x()) * inv_area2_;
   }
   bool valid() const { return valid_; }
 
@@ -50,8 +55,10 @@ class ScreenTriangle {
     const double w1 = cross(q2_ - p, q0_ - p) * inv_area2_;
     return {w0, w1, 1.0 - w0 - w1};
   }
-  // Depth of the triangle's plane at p (extrapolated outside the triangle): 1/z is affine on screen.
-  float depth_at(const Eigen::Vector2d& p) const { return static_cast<float>(1.0 / weights(p).dot(inv_z_)); }
+  // Depth of the triangle's plane at p (extrapolated outside the triangle).
+  float depth_at(const Eigen::Vector2d& p) const {
+    return static_cast<float>(1.0 / (inv_z0_ + inv_z_gradient_.dot(p - q0_)));
+  }
 
   Eigen::Vector2d min() const { return q0_.cwiseMin(q1_).cwiseMin(q2_); }
   Eigen::Vector2d max() const { return q0_.cwiseMax(q1_).cwiseMax(q2_); }
@@ -60,7 +67,8 @@ class ScreenTriangle {
  private:
   static double cross(const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); }
   Eigen::Vector2d q0_, q1_, q2_;
-  Eigen::Vector3d inv_z_ = Eigen::Vector3d::Zero();
+  Eigen::Vector2d inv_z_gradient_ = Eigen::Vector2d::Zero();
+  double inv_z0_ = 0;
   double inv_area2_ = 0;
   bool valid_ = false;
 };

@@ -1,11 +1,12 @@
-// The block culling in front of CoarseVisibility's per-face tests: it may only drop what cannot be
-// in the photo, also through lens distortion.
+// The block culling in front of CoarseVisibility's per-face tests and DepthRender's rasteriser: it
+// may only drop what cannot be in the photo, also through lens distortion.
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
-#include "nodes/coarse_visibility/view_culling.h"
+#include "nodes/depth_render/depth_rasteriser.h"
+#include "nodes/depth_render/view_culling.h"
 
 namespace utx::nodes {
 namespace {
@@ -87,6 +88,37 @@ TEST(FaceBlocks, EveryFaceInOneBlockAndEveryVertexReportedOnce) {
   }
   for (int c : face_count) EXPECT_EQ(c, 1);
   for (int c : own_count) EXPECT_EQ(c, 1);
+}
+
+// One block holding the whole mesh: its box contains every face, so nothing can be culled.
+std::vector<FaceBlock> one_block(const scene::TriangleMesh& mesh) {
+  FaceBlock all;
+  for (std::uint32_t f = 0; f < mesh.num_faces(); ++f) all.faces.push_back(f);
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) all.vertices.push_back(v);
+  const scene::Box3 bounds = mesh.bounds();
+  all.lo = bounds.min;
+  all.hi = bounds.max;
+  return {all};
+}
+
+TEST(ViewCone, CulledRasterisationDrawsTheSameDepthMap) {
+  // A wide terrain with a wall, seen obliquely through a distorted lens: most blocks lie outside
+  // the photo, some straddle its border.
+  const scene::TriangleMesh mesh =
+      testing::merge({testing::horizontal_plane(-60, 60, -60, 60, 0, 120), testing::wall_x(3, -10, 10, 0, 4, 20)});
+  const scene::Camera camera =
+      with_distortion(testing::look_at({-6, -4, 9}, {4, 2, 0}), -0.12, 0.02, 0.002, -0.001);
+  const std::vector<FaceBlock> blocks = make_face_blocks(mesh, 200);
+  const ViewCone cone(camera);
+  const auto culled = std::count_if(blocks.begin(), blocks.end(),
+                                    [&](const FaceBlock& b) { return !cone.may_see(b.lo, b.hi); });
+  ASSERT_GT(culled, static_cast<long>(blocks.size() / 2));
+
+  DepthBuffer with_culling = make_depth_buffer(camera, 1.0), without = make_depth_buffer(camera, 1.0);
+  const std::size_t drawn = rasterise_depth(mesh, blocks, camera, with_culling);
+  EXPECT_EQ(drawn, rasterise_depth(mesh, one_block(mesh), camera, without));
+  EXPECT_GT(drawn, 1000u);
+  for (std::size_t i = 0; i < without.depth.size(); ++i) ASSERT_EQ(with_culling.depth[i], without.depth[i]) << i;
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "nodes/coarse_visibility/view_culling.h"
+#include "nodes/depth_render/view_culling.h"
 
 #include <algorithm>
 #include <cmath>
