@@ -9,13 +9,19 @@
 namespace utx::nodes {
 namespace {
 
-// The 2x2 depth-map pixels whose centres surround q (clamped at the map's border).
-std::array<std::array<int, 2>, 4> surrounding_pixels(const Eigen::Vector2d& q, int width, int height) {
-  const int x0 = static_cast<int>(std::clamp(std::floor(q.x() - 0.5), 0.0, double(width - 1)));
-  const int y0 = static_cast<int>(std::clamp(std::floor(q.y() - 0.5), 0.0, double(height - 1)));
-  const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
-  return {{{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}}};
-}
+// The 2x2 depth-map pixels whose centres surround q, clamped at the map's border: columns x0, x1
+// and rows y0, y1 (equal at the border).
+struct Surrounding {
+  int x0, y0, x1, y1;
+  Surrounding(const Eigen::Vector2d& q, int width, int height) {
+    // Clamped to [0, size - 1] first, so truncation is the floor.
+    x0 = static_cast<int>(std::clamp(q.x() - 0.5, 0.0, double(width - 1)));
+    y0 = static_cast<int>(std::clamp(q.y() - 0.5, 0.0, double(height - 1)));
+    x1 = std::min(x0 + 1, width - 1);
+    y1 = std::min(y0 + 1, height - 1);
+  }
+  std::array<std::array<int, 2>, 4> pixels() const { return {{{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}}}; }
+};
 
 // The relative term absorbs float rounding between the rasteriser's evaluation and ours.
 bool on_or_in_front(float face, float map, float same_surface) { return face <= map + same_surface + 1e-6f * map; }
@@ -25,26 +31,26 @@ bool on_or_in_front(float face, float map, float same_surface) { return face <= 
 DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex& b, const ProjectedVertex& c,
                                 float centroid_depth, const DepthMapWindow& map) {
   const ScreenTriangle tri(a, b, c);
-  const Eigen::Vector2d centroid = (a.q + b.q + c.q) / 3.0;
+  const Surrounding around((a.q + b.q + c.q) / 3.0, map.width, map.height);
   int in_front = 0, behind = 0;
-  for (const auto& [x, y] : surrounding_pixels(centroid, map.width, map.height)) {
+  for (const auto& [x, y] : around.pixels()) {
     const float stored = map.depth(x, y);
     if (!std::isfinite(stored)) {  // nothing rendered there: nothing in front either
       ++in_front;
-      continue;
+    } else {
+      const float face = tri.valid() ? tri.depth_at(Eigen::Vector2d(x + 0.5, y + 0.5)) : centroid_depth;
+      if (on_or_in_front(face, stored, map.same_surface)) ++in_front;
+      else if (face > stored + map.zone) ++behind;
+      else return DepthVerdict::Undecided;  // inside the zone: neither all in front nor all behind
     }
-    const float face = tri.valid() ? tri.depth_at(Eigen::Vector2d(x + 0.5, y + 0.5)) : centroid_depth;
-    if (on_or_in_front(face, stored, map.same_surface)) ++in_front;
-    else if (face > stored + map.zone) ++behind;
+    if (in_front > 0 && behind > 0) return DepthVerdict::Undecided;  // a silhouette
   }
-  if (in_front == 4) return DepthVerdict::Visible;
-  if (behind == 4) return DepthVerdict::Occluded;
-  return DepthVerdict::Undecided;
+  return in_front == 4 ? DepthVerdict::Visible : DepthVerdict::Occluded;
 }
 
 bool vertex_depth_visible(const ProjectedVertex& v, const DepthMapWindow& map) {
   float deepest = 0;
-  for (const auto& [x, y] : surrounding_pixels(v.q, map.width, map.height)) {
+  for (const auto& [x, y] : Surrounding(v.q, map.width, map.height).pixels()) {
     const float stored = map.depth(x, y);
     if (!std::isfinite(stored)) return true;
     deepest = std::max(deepest, stored);
