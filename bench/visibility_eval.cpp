@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
   truth.commit();
 
   std::map<std::string, Tally> totals;
-  double refine_s = 0, undecided = 0;
+  double refine_s = 0, undecided = 0, coarse_total_s = 0, geometric_pairs = 0;
   for (const scene::Tile& tile_desc : scene->tiles) {
     nodes::TileInput tile;
     tile.id = tile_desc.id;
@@ -167,6 +167,8 @@ int main(int argc, char** argv) {
     graph::NodeHarness coarse(registry, "CoarseVisibility", "depth_map");
     coarse.input("scene", ctx).input("tile", tile).input("depth", maps).tile(tile.id).run();
     const double coarse_s = since(t);
+    coarse_total_s += coarse_s;
+    geometric_pairs += coarse.stats().at("geometric_pairs");
     t = Clock::now();
     graph::NodeHarness refine(registry, "RayRefine");
     // Handed over as the executor does: nothing else reads the coarse table.
@@ -195,6 +197,12 @@ int main(int argc, char** argv) {
   std::printf("SceneIndex: %.2f s, voxel %.4f, %zu active voxels, %.1f MiB\n", index_s, index.index->voxel_size(),
               index.index->active_voxels(), index.index->memory_bytes() / 1048576.0);
   std::printf("RayRefine: %.0f undecided pairs in %.2f s\n", undecided, refine_s);
+  // Face-view pairs each node handles per second (all threads together).
+  const double triangles_drawn = depth.stats().at("triangles_drawn");
+  std::printf("throughput: DepthRender %.0f triangle-view pairs/s, SceneIndex %.0f faces/s, "
+              "CoarseVisibility depth_map %.0f geometric pairs/s (%.2f s), RayRefine %.0f undecided pairs/s\n",
+              triangles_drawn / std::max(1e-9, depth_s), total_faces / std::max(1e-9, index_s),
+              geometric_pairs / std::max(1e-9, coarse_total_s), coarse_total_s, undecided / std::max(1e-9, refine_s));
   std::printf("%-34s %12s %10s %10s %9s %12s\n", "impl", "pairs", "error%", "missed%", "seconds", "pairs/s");
   for (const auto& [name, tl] : totals)
     std::printf("%-34s %12.0f %10.4f %10.4f %9.2f %12.0f\n", name.c_str(), tl.pairs,
