@@ -6,6 +6,7 @@
 // depth_map + RayRefine (the default), tile_local and rays_only, and reports for each:
 //   error rate  = candidate pairs that are truly occluded / candidate pairs
 //   missed rate = truly visible pairs (passing the same geometric tests) that were rejected
+// for the face-view pairs, and the same two rates for the per-vertex candidate sets,
 // plus times, pair throughputs, SceneIndex memory, and peak RSS after the depth maps.
 
 #include <sys/resource.h>
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
   truth.add_mesh(scene::load_mesh(dir / "truth" / "mesh.ply"));
   truth.commit();
 
-  std::map<std::string, Tally> totals;
+  std::map<std::string, Tally> totals, vertex_totals;
   double refine_s = 0, undecided = 0, coarse_total_s = 0, geometric_pairs = 0;
   for (const scene::Tile& tile_desc : scene->tiles) {
     nodes::TileInput tile;
@@ -124,27 +125,34 @@ int main(int argc, char** argv) {
     const scene::TriangleMesh& mesh = *tile.mesh;
     total_faces += mesh.num_faces();
 
-    // Truth for every pair passing the geometric tests: visible[f] = sorted views.
+    // Truth for every face pair passing the geometric tests and every vertex pair inside the
+    // photo: truly_visible[f] / vertex_truly_visible[v] = sorted views.
     const nodes::TileFaceFrames frames(mesh);
-    std::vector<std::vector<std::uint32_t>> truly_visible(mesh.num_faces());
-    std::vector<std::vector<std::uint32_t>> per_view_visible(tile.views.size());
+    auto unobstructed = [&](const Eigen::Vector3d& from, const scene::Camera& cam) {
+      const Eigen::Vector3d to_cam = cam.center() - from;
+      const float len = static_cast<float>(to_cam.norm());
+      return !truth.occluded(from.cast<float>(), (to_cam / len).cast<float>(), kTruthSkip, len);
+    };
+    std::vector<std::vector<std::uint32_t>> per_view_visible(tile.views.size()), per_view_vertices(tile.views.size());
     tbb::parallel_for(std::size_t{0}, tile.views.size(), [&](std::size_t i) {
       const std::uint32_t view = tile.views[i];
       const scene::Camera& cam = scene->views[view].camera;
       const auto projected = nodes::project_vertices(mesh, cam, Eigen::Vector2d::Ones());
-      for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
-        const auto cand = nodes::test_face_geometry(f, mesh, frames, projected, cam, view, kCosLimit);
-        if (!cand) continue;
-        const Eigen::Vector3d to_cam = cam.center() - frames.centroids[f];
-        const float len = static_cast<float>(to_cam.norm());
-        if (!truth.occluded(frames.centroids[f].cast<float>(), (to_cam / len).cast<float>(), kTruthSkip, len))
+      for (std::size_t f = 0; f < mesh.num_faces(); ++f)
+        if (nodes::test_face_geometry(f, mesh, frames, projected, cam, view, kCosLimit) &&
+            unobstructed(frames.centroids[f], cam))
           per_view_visible[i].push_back(static_cast<std::uint32_t>(f));
-      }
+      for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
+        if (nodes::vertex_in_image(projected[v], cam) && unobstructed(mesh.vertices[v].cast<double>(), cam))
+          per_view_vertices[i].push_back(static_cast<std::uint32_t>(v));
     });
-    std::vector<std::uint32_t> sorted_views = tile.views;
-    for (std::size_t i = 0; i < tile.views.size(); ++i)
+    std::vector<std::vector<std::uint32_t>> truly_visible(mesh.num_faces()), vertex_truly_visible(mesh.num_vertices());
+    for (std::size_t i = 0; i < tile.views.size(); ++i) {
       for (std::uint32_t f : per_view_visible[i]) truly_visible[f].push_back(tile.views[i]);
+      for (std::uint32_t v : per_view_vertices[i]) vertex_truly_visible[v].push_back(tile.views[i]);
+    }
     for (auto& v : truly_visible) std::sort(v.begin(), v.end());
+    for (auto& v : vertex_truly_visible) std::sort(v.begin(), v.end());
 
     auto score = [&](const std::string& name, const nodes::Candidates& c, double seconds) {
       Tally tally;
@@ -161,6 +169,19 @@ int main(int argc, char** argv) {
         tally.missed += truth_views.size() - found;
       }
       totals[name].add(tally);
+      Tally vertex_tally;
+      for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
+        const auto& truth_views = vertex_truly_visible[v];
+        vertex_tally.visible_truth += truth_views.size();
+        std::size_t found = 0;
+        for (const std::uint32_t view : c.of_vertex(v)) {
+          ++vertex_tally.pairs;
+          if (std::binary_search(truth_views.begin(), truth_views.end(), view)) ++found;
+          else ++vertex_tally.occluded_pairs;
+        }
+        vertex_tally.missed += truth_views.size() - found;
+      }
+      vertex_totals[name].add(vertex_tally);
     };
 
     t = Clock::now();
@@ -208,6 +229,11 @@ int main(int argc, char** argv) {
     std::printf("%-34s %12.0f %10.4f %10.4f %9.2f %12.0f\n", name.c_str(), tl.pairs,
                 100.0 * tl.occluded_pairs / std::max(1.0, tl.pairs), 100.0 * tl.missed / std::max(1.0, tl.visible_truth),
                 tl.seconds, tl.pairs / std::max(1e-9, tl.seconds));
+  std::printf("vertex candidate sets (truth: inside the photo and unobstructed from the vertex)\n");
+  std::printf("%-34s %12s %10s %10s\n", "impl", "pairs", "error%", "missed%");
+  for (const auto& [name, tl] : vertex_totals)
+    std::printf("%-34s %12.0f %10.4f %10.4f\n", name.c_str(), tl.pairs,
+                100.0 * tl.occluded_pairs / std::max(1.0, tl.pairs), 100.0 * tl.missed / std::max(1.0, tl.visible_truth));
   std::printf("peak RSS %.0f MiB\n", peak_rss_mib());
   return 0;
 }

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "nodes/depth_render/view_culling.h"
 #include "nodes/common/candidates.h"
+#include "nodes/depth_render/view_culling.h"
 
 namespace utx::nodes {
 

@@ -99,6 +99,7 @@ void register_depth_map_visibility(graph::Registry& registry) {
   d.type = "CoarseVisibility";
   d.impl = "depth_map";
   d.default_impl = true;
+  d.version = 2;  // 2: vertex sets against the interpolated map surface instead of the deepest sample
   d.doc =
       "Per face and view: in front, inside the photo, facing the camera within the angle limit, then "
       "the global depth map: clearly in front -> Visible, clearly behind -> rejected, inside the zone "

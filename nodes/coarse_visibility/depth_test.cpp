@@ -49,13 +49,19 @@ DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex&
 }
 
 bool vertex_depth_visible(const ProjectedVertex& v, const DepthMapWindow& map) {
-  float deepest = 0;
-  for (const auto& [x, y] : Surrounding(v.q, map.width, map.height).pixels()) {
+  const Surrounding around(v.q, map.width, map.height);
+  const double fx = std::clamp(v.q.x() - 0.5 - around.x0, 0.0, 1.0);
+  const double fy = std::clamp(v.q.y() - 0.5 - around.y0, 0.0, 1.0);
+  auto inverse_depth = [&](int x, int y) {
     const float stored = map.depth(x, y);
-    if (!std::isfinite(stored)) return true;
-    deepest = std::max(deepest, stored);
-  }
-  return static_cast<float>(v.z) <= deepest + map.zone + 1e-6f * deepest;
+    return std::isfinite(stored) ? 1.0 / stored : 0.0;  // nothing rendered: infinitely far
+  };
+  const double interpolated =
+      (1 - fy) * ((1 - fx) * inverse_depth(around.x0, around.y0) + fx * inverse_depth(around.x1, around.y0)) +
+      fy * ((1 - fx) * inverse_depth(around.x0, around.y1) + fx * inverse_depth(around.x1, around.y1));
+  if (!(interpolated > 0)) return true;
+  const double surface = 1.0 / interpolated;
+  return v.z <= surface + map.zone + 1e-6 * surface;
 }
 
 scene::PixelRect depth_window(const std::vector<ProjectedVertex>& projected, int width, int height) {

@@ -27,8 +27,11 @@ DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex&
                                 float centroid_depth, const DepthMapWindow& map);
 
 // Tile-independent: uses only the vertex's position and the global depth map. Visible unless the
-// vertex lies behind all four surrounding depth samples by more than the zone (on a plane, a
-// point's depth never exceeds the largest of the four, since 1/z is affine on screen).
+// vertex lies behind the map's surface at its position by more than the zone, that surface being
+// the bilinear interpolation of 1/depth between the four surrounding samples: exact on a plane
+// (1/z is affine on screen), and nearer than the far side at a silhouette, so a vertex just behind
+// an edge counts as hidden. (Comparing with the deepest of the four samples instead let 1.2 % of
+// the medium scene's vertex pairs through although truly occluded; see docs/visibility.md.)
 bool vertex_depth_visible(const ProjectedVertex& v, const DepthMapWindow& map);
 
 // The window of depth-map pixels covering these projections, plus a one-pixel border.

@@ -87,6 +87,52 @@ TEST(CoarseVisibility, WallInNeighbourTileHidesTheFacesBehindIt) {
   }
 }
 
+// Ground far behind a 4 m wall (tile a, x in [-14, -7]) seen over the wall's top edge from
+// (10, 0, 5): the line of sight over the edge reaches the ground at x = -10, so ground vertices at
+// x > -10 are hidden and the ones beyond are visible, with the wall's silhouette between them in
+// the depth map. A vertex near that silhouette has wall samples and far-ground samples around it.
+TEST(CoarseVisibility, VertexSetsFollowTheSilhouetteOfAWallInAnotherTile) {
+  testing::TestScene s;
+  const scene::Camera camera = look_at({10, 0, 5}, {-6, 0, 0}, Eigen::Vector3d::UnitZ());
+  s.add_view("over_the_wall", camera);
+  s.add_tile("a", horizontal_plane(-14, -7, -2, 2, 0, 28), box(-14, -2, -1, -7, 2, 1));
+  s.add_tile("b", wall_x(6, -3, 3, 0, 4, 8), box(5, -3, -1, 7, 3, 5));
+  const SceneContext ctx = s.context();
+  const TileInput tile = s.tile("a");
+  const DepthMaps depth = render(ctx);
+  graph::NodeHarness h(registry(), "CoarseVisibility");
+  h.input("scene", ctx).input("tile", tile).input("depth", depth).run();
+  const Candidates& c = h.output<Candidates>("candidates");
+  const double scale = depth.views[0].scale.x();
+
+  // Depth-map pixels between a vertex and the silhouette (the ground point at x = -10 on the
+  // vertex's line y = const).
+  auto pixels_from_silhouette = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector2d at_vertex, at_edge;
+    EXPECT_TRUE(camera.project(p, at_vertex) && camera.project({-10, p.y(), 0}, at_edge));
+    return (at_vertex - at_edge).norm() * scale;
+  };
+  int hidden = 0, hidden_near_edge = 0, visible = 0;
+  for (std::size_t v = 0; v < tile.mesh->num_vertices(); ++v) {
+    const Eigen::Vector3d p = tile.mesh->vertices[v].cast<double>();
+    Eigen::Vector2d pixel;
+    if (!camera.project(p, pixel) || !camera.in_image(pixel)) continue;
+    const bool has_view = !c.of_vertex(v).empty();
+    const double distance = pixels_from_silhouette(p);
+    if (p.x() > -10 + 1e-6) {
+      ++hidden;
+      hidden_near_edge += distance < 1.0;
+      EXPECT_FALSE(has_view) << "hidden vertex at " << p.transpose() << ", " << distance << " px from the edge";
+    } else if (distance > 1.5) {
+      ++visible;
+      EXPECT_TRUE(has_view) << "visible vertex at " << p.transpose() << ", " << distance << " px from the edge";
+    }
+  }
+  EXPECT_GT(hidden_near_edge, 10);  // the case the test is about occurs
+  EXPECT_GT(hidden, 100);
+  EXPECT_GT(visible, 100);
+}
+
 TEST(CoarseVisibility, TileLocalIsBlindToTheNeighboursWallButRaysOnlyIsNot) {
   WallScene w;
   const SceneContext ctx = w.scene.context();
