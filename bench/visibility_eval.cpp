@@ -7,11 +7,14 @@
 //   error rate  = candidate pairs that are truly occluded / candidate pairs
 //   missed rate = truly visible pairs (passing the same geometric tests) that were rejected
 // for the face-view pairs, and the same two rates for the per-vertex candidate sets,
-// plus times, pair throughputs, SceneIndex memory, and peak RSS after the depth maps.
+// plus times, pair throughputs, SceneIndex memory and accuracy against exact rays, and peak RSS
+// after the depth maps.
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -60,6 +63,63 @@ struct Tally {
         seconds += o.seconds;
   }
 };
+
+// The SceneIndex against exact ray casting (Embree) on the same geometry, all tile meshes at once:
+// segments from every 16th face centroid of every tile to each of its views that sees the face
+// within the angle limit, from the skip SegmentOcclusion uses (2 voxels over the cosine) to the
+// camera. The index is conservative, so it should never miss; what it costs is false alarms.
+struct IndexAccuracy {
+  std::size_t segments = 0, both = 0, missed = 0, false_alarms = 0;
+  std::vector<float> early_voxels;  // (exact - index) first-hit distance over the voxel size, where both hit
+};
+
+IndexAccuracy measure_index_accuracy(const scene::Scene& scene, const scene::SceneIndex& index) {
+  scene::RayCaster exact;
+  std::vector<scene::TriangleMesh> meshes;
+  for (const scene::Tile& tile : scene.tiles) meshes.push_back(scene::load_mesh(tile.mesh_path));
+  for (const scene::TriangleMesh& mesh : meshes) exact.add_mesh(mesh);
+  exact.commit();
+  const float voxel = static_cast<float>(index.voxel_size());
+  std::vector<IndexAccuracy> per_tile(scene.tiles.size());
+  tbb::parallel_for(std::size_t{0}, scene.tiles.size(), [&](std::size_t t) {
+    const scene::TriangleMesh& mesh = meshes[t];
+    IndexAccuracy& acc = per_tile[t];
+    for (std::size_t f = 0; f < mesh.num_faces(); f += 16) {
+      const Eigen::Vector3d centroid = mesh.face_centroid(f), normal = mesh.face_normal(f);
+      for (const std::size_t v : scene.tile_views(scene.tiles[t])) {
+        const scene::Camera& camera = scene.views[v].camera;
+        const Eigen::Vector3d to_camera = camera.center() - centroid;
+        const double length = to_camera.norm(), cos_angle = normal.dot(to_camera) / length;
+        Eigen::Vector2d pixel;
+        if (!(cos_angle > kCosLimit) || !camera.project(centroid, pixel) || !camera.in_image(pixel)) continue;
+        const Eigen::Vector3f origin = centroid.cast<float>(), direction = (to_camera / length).cast<float>();
+        const float near = static_cast<float>(2.0 * voxel / cos_angle), far = static_cast<float>(length);
+        if (!(near < far)) continue;
+        const float exact_t = exact.intersect(origin, direction, near, far).t;
+        const float index_t = index.first_hit(origin, direction, near, far);
+        const bool exact_hit = std::isfinite(exact_t), index_hit = std::isfinite(index_t);
+        ++acc.segments;
+        if (exact_hit && index_hit) {
+          ++acc.both;
+          acc.early_voxels.push_back((exact_t - index_t) / voxel);
+        }
+        acc.missed += exact_hit && !index_hit;
+        acc.false_alarms += !exact_hit && index_hit;
+      }
+    }
+  });
+  IndexAccuracy total;
+  for (IndexAccuracy& a : per_tile) {
+    total.segments += a.segments, total.both += a.both, total.missed += a.missed, total.false_alarms += a.false_alarms;
+    total.early_voxels.insert(total.early_voxels.end(), a.early_voxels.begin(), a.early_voxels.end());
+  }
+  std::sort(total.early_voxels.begin(), total.early_voxels.end());
+  return total;
+}
+
+float quantile(const std::vector<float>& sorted, double q) {
+  return sorted.empty() ? 0.0f : sorted[static_cast<std::size_t>(q * (sorted.size() - 1))];
+}
 
 }  // namespace
 
@@ -218,6 +278,14 @@ int main(int argc, char** argv) {
   std::printf("SceneIndex: %.2f s, voxel %.4f, %zu active voxels, %.1f MiB\n", index_s, index.index->voxel_size(),
               index.index->active_voxels(), index.index->memory_bytes() / 1048576.0);
   std::printf("RayRefine: %.0f undecided pairs in %.2f s\n", undecided, refine_s);
+  const IndexAccuracy acc = measure_index_accuracy(*scene, *index.index);
+  const std::size_t exact_free = acc.segments - acc.both - acc.missed;
+  std::printf("SceneIndex vs exact rays on all tile meshes: %zu segments, %zu blocked by both, %zu missed by the "
+              "index, %zu false alarms (%.2f %% of the %zu exactly free); index first hit earlier by %.2f / %.2f / "
+              "%.2f voxels (median / 95th percentile / max)\n",
+              acc.segments, acc.both, acc.missed, acc.false_alarms, 100.0 * acc.false_alarms / std::max<std::size_t>(1, exact_free),
+              exact_free, quantile(acc.early_voxels, 0.5), quantile(acc.early_voxels, 0.95),
+              quantile(acc.early_voxels, 1.0));
   // Face-view pairs each node handles per second (all threads together).
   const double triangles_drawn = depth.stats().at("triangles_drawn");
   std::printf("throughput: DepthRender %.0f triangle-view pairs/s, SceneIndex %.0f faces/s, "
