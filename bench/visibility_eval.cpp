@@ -1,6 +1,6 @@
 // Visibility accuracy and speed on a synthetic scene, against exact ray casting on the full,
 // untiled truth mesh (truth/mesh.ply):
-//   visibility_eval SCENE_DIR [PRESET]
+//   visibility_eval SCENE_DIR [PRESET] [--depth-impl raster|embree] [--depth-resolution R]
 // generates SCENE_DIR with `utexgen synth`'s generator when it holds no scene.json and PRESET is
 // given. Runs DepthRender and SceneIndex (from scratch), then per tile CoarseVisibility
 // depth_map + RayRefine (the default), tile_local and rays_only, and reports for each:
@@ -16,10 +16,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <tbb/parallel_for.h>
 
@@ -125,24 +127,35 @@ float quantile(const std::vector<float>& sorted, double q) {
 
 int main(int argc, char** argv) {
   utx::app::tune_allocator_for_large_buffers();  // timed as `utexgen run` runs the nodes
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENE_DIR [PRESET]\n", argv[0]);
+  // Positional SCENE_DIR [PRESET]; DepthRender's impl and resolution may be changed for comparison.
+  std::vector<std::string> positional;
+  std::string depth_impl = "raster";
+  double depth_resolution = 0.5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--depth-impl" && i + 1 < argc) depth_impl = argv[++i];
+    else if (arg == "--depth-resolution" && i + 1 < argc) depth_resolution = std::atof(argv[++i]);
+    else positional.push_back(arg);
+  }
+  if (positional.empty() || positional.size() > 2 || !(depth_resolution > 0)) {
+    std::fprintf(stderr, "usage: %s SCENE_DIR [PRESET] [--depth-impl raster|embree] [--depth-resolution R]\n",
+                 argv[0]);
     return 2;
   }
-  const std::filesystem::path dir = argv[1];
+  const std::filesystem::path dir = positional[0];
   if (!std::filesystem::exists(dir / "scene.json")) {
-    if (argc < 3) {
+    if (positional.size() < 2) {
       std::fprintf(stderr, "%s: no scene.json; give a preset to generate one\n", dir.c_str());
       return 2;
     }
-    const auto preset = synth::preset_by_name(argv[2]);
+    const auto preset = synth::preset_by_name(positional[1]);
     if (!preset) {
-      std::fprintf(stderr, "unknown preset %s\n", argv[2]);
+      std::fprintf(stderr, "unknown preset %s\n", positional[1].c_str());
       return 2;
     }
     const auto t = Clock::now();
     synth::generate_scene(*preset, 1, {}, dir);
-    std::printf("generated %s in %.1f s\n", argv[2], since(t));
+    std::printf("generated %s in %.1f s\n", positional[1].c_str(), since(t));
   }
 
   graph::Registry registry;
@@ -158,8 +171,8 @@ int main(int argc, char** argv) {
   std::size_t total_faces = 0;
 
   auto t = Clock::now();
-  graph::NodeHarness depth(registry, "DepthRender");
-  depth.input("scene", ctx).run();
+  graph::NodeHarness depth(registry, "DepthRender", depth_impl);
+  depth.param("resolution", depth_resolution).input("scene", ctx).run();
   const double depth_s = since(t);
   const double depth_rss = peak_rss_mib();
   const nodes::DepthMaps& maps = depth.output<nodes::DepthMaps>("depth");
@@ -273,7 +286,7 @@ int main(int argc, char** argv) {
 
   std::printf("scene %s: %zu views, %zu tiles, %zu tile faces\n", dir.c_str(), scene->views.size(),
               scene->tiles.size(), total_faces);
-  std::printf("DepthRender: %.2f s at resolution %.2f, depth range %.2f..%.2f, peak RSS after it %.0f MiB\n", depth_s,
+  std::printf("DepthRender %s: %.2f s at resolution %.2f, depth range %.2f..%.2f, peak RSS after it %.0f MiB\n", depth_impl.c_str(), depth_s,
               maps.resolution, maps.min_depth, maps.max_depth, depth_rss);
   std::printf("SceneIndex: %.2f s, voxel %.4f, %zu active voxels, %.1f MiB\n", index_s, index.index->voxel_size(),
               index.index->active_voxels(), index.index->memory_bytes() / 1048576.0);
@@ -286,12 +299,17 @@ int main(int argc, char** argv) {
               acc.segments, acc.both, acc.missed, acc.false_alarms, 100.0 * acc.false_alarms / std::max<std::size_t>(1, exact_free),
               exact_free, quantile(acc.early_voxels, 0.5), quantile(acc.early_voxels, 0.95),
               quantile(acc.early_voxels, 1.0));
-  // Face-view pairs each node handles per second (all threads together).
-  const double triangles_drawn = depth.stats().at("triangles_drawn");
-  std::printf("throughput: DepthRender %.0f triangle-view pairs/s, SceneIndex %.0f faces/s, "
-              "CoarseVisibility depth_map %.0f geometric pairs/s (%.2f s), RayRefine %.0f undecided pairs/s\n",
-              triangles_drawn / std::max(1e-9, depth_s), total_faces / std::max(1e-9, index_s),
-              geometric_pairs / std::max(1e-9, coarse_total_s), coarse_total_s, undecided / std::max(1e-9, refine_s));
+  // Face-view pairs each node handles per second (all threads together); the ray-cast DepthRender
+  // counts no triangles.
+  const double triangles_drawn = depth.stats().count("triangles_drawn") ? depth.stats().at("triangles_drawn") : 0;
+  if (triangles_drawn > 0)
+    std::printf("throughput: DepthRender %.0f triangle-view pairs/s, ", triangles_drawn / std::max(1e-9, depth_s));
+  else
+    std::printf("throughput: ");
+  std::printf("SceneIndex %.0f faces/s, CoarseVisibility depth_map %.0f geometric pairs/s (%.2f s), RayRefine %.0f "
+              "undecided pairs/s\n",
+              total_faces / std::max(1e-9, index_s), geometric_pairs / std::max(1e-9, coarse_total_s), coarse_total_s,
+              undecided / std::max(1e-9, refine_s));
   std::printf("%-34s %12s %10s %10s %9s %12s\n", "impl", "pairs", "error%", "missed%", "seconds", "pairs/s");
   for (const auto& [name, tl] : totals)
     std::printf("%-34s %12.0f %10.4f %10.4f %9.2f %12.0f\n", name.c_str(), tl.pairs,
