@@ -4,7 +4,7 @@
 //     the ImageStore with a memory cap: seconds per window and peak RSS against the cap.
 //
 //   scene_bench [--faces 2000000] [--photos 100] [--width 4000] [--height 3000] [--windows 200]
-//               [--cache-mib 256] [--autotile 256] [--only ply|images]
+//               [--cache-mib 256] [--strip-rows 64] [--only ply|images]
 
 #include <chrono>
 #include <cmath>
@@ -102,7 +102,7 @@ fs::path make_photos(int count, int width, int height) {
   return dir;
 }
 
-void bench_images(int photos, int width, int height, int windows, std::size_t cache_mib, int autotile) {
+void bench_images(int photos, int width, int height, int windows, std::size_t cache_mib, int strip_rows) {
   const auto gen_start = Clock::now();
   const fs::path dir = make_photos(photos, width, height);
   std::cout << "JPEG windows: " << photos << " photos " << width << "x" << height << " in " << dir.string() << " (ready after "
@@ -113,7 +113,7 @@ void bench_images(int photos, int width, int height, int windows, std::size_t ca
   const std::size_t rss_before = proc_status_bytes("VmRSS");
   utx::scene::ImageStore::Options options;
   options.cache_mib = cache_mib;
-  options.autotile = autotile;
+  options.strip_rows = strip_rows;
   utx::scene::ImageStore store(options);
   double checksum = 0;
   const auto start = Clock::now();
@@ -124,7 +124,7 @@ void bench_images(int photos, int width, int height, int windows, std::size_t ca
   }
   const double secs = seconds_since(start);
   const std::size_t peak = proc_status_bytes("VmHWM");
-  std::cout << "  cap " << cache_mib << " MiB, autotile " << autotile << ", " << windows << " windows of 64x64\n";
+  std::cout << "  cap " << cache_mib << " MiB, strip rows " << strip_rows << ", " << windows << " windows of 64x64\n";
   std::cout << "  time              " << secs << " s  (" << 1e3 * secs / windows << " ms/window)\n";
   std::cout << "  cache peak        " << mib(store.peak_cache_bytes()) << " MiB\n";
   std::cout << "  process peak RSS  " << mib(peak) << " MiB  (growth during reads " << mib(peak - rss_before) << " MiB)\n";
@@ -135,7 +135,7 @@ void bench_images(int photos, int width, int height, int windows, std::size_t ca
 
 int main(int argc, char** argv) {
   std::size_t faces = 2000000, cache_mib = 256;
-  int photos = 100, width = 4000, height = 3000, windows = 200, autotile = 256;
+  int photos = 100, width = 4000, height = 3000, windows = 200, strip_rows = 64;
   std::string only;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
     else if (key == "--height") height = std::stoi(value);
     else if (key == "--windows") windows = std::stoi(value);
     else if (key == "--cache-mib") cache_mib = std::stoull(value);
-    else if (key == "--autotile") autotile = std::stoi(value);
+    else if (key == "--strip-rows") strip_rows = std::stoi(value);
     else if (key == "--only") only = value;
     else {
       std::cerr << "unknown option " << key << '\n';
@@ -153,6 +153,6 @@ int main(int argc, char** argv) {
     }
   }
   if (only.empty() || only == "ply") bench_ply(faces);
-  if (only.empty() || only == "images") bench_images(photos, width, height, windows, cache_mib, autotile);
+  if (only.empty() || only == "images") bench_images(photos, width, height, windows, cache_mib, strip_rows);
   return 0;
 }

@@ -5,6 +5,7 @@ add_library(utexgen_scene STATIC
   camera.cpp
   colmap.cpp
   image_store.cpp
+  strip_cache.cpp
   image_write.cpp
   mesh.cpp
   mesh_cleanup.cpp

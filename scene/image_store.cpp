@@ -11,6 +11,8 @@
 #include <OpenImageIO/typedesc.h>
 #include <OpenImageIO/ustring.h>
 
+#include "scene/strip_cache.h"
+
 namespace utx::scene {
 
 float srgb_to_linear(float v) {
@@ -71,7 +73,8 @@ Eigen::Vector3f ImageRegion::bilinear(double x, double y) const {
 }
 
 struct ImageStore::Impl {
-  OIIO::ImageCache* cache = nullptr;
+  OIIO::ImageCache* cache = nullptr;  // depth maps, float and tiled images
+  std::unique_ptr<StripCache> strips;  // untiled 8/16-bit photos
   std::size_t cache_mib = 0;
   mutable std::atomic<std::size_t> peak_bytes{0};
 
@@ -90,17 +93,16 @@ struct ImageStore::Impl {
 
   void record_peak() const {
     long long used = 0;
-    if (cache->getattribute("stat:cache_memory_used", OIIO::TypeDesc::INT64, &used)) {
-      std::size_t seen = peak_bytes.load();
-      const auto now = static_cast<std::size_t>(used);
-      while (now > seen && !peak_bytes.compare_exchange_weak(seen, now)) {
-      }
+    if (!cache->getattribute("stat:cache_memory_used", OIIO::TypeDesc::INT64, &used)) used = 0;
+    const std::size_t now = static_cast<std::size_t>(used) + strips->bytes_in_use();
+    std::size_t seen = peak_bytes.load();
+    while (now > seen && !peak_bytes.compare_exchange_weak(seen, now)) {
     }
   }
 
   OIIO::ImageSpec spec(const std::filesystem::path& path) const {
     OIIO::ImageSpec s;
-    if (!cache->get_imagespec(OIIO::ustring(path.string()), s)) {
+    if (!cache->get_imagespec(OIIO::ustring(path.string()), s, 0, 0, /*native=*/true)) {
       std::string why = cache->geterror();
       if (!std::filesystem::exists(path)) why = "file does not exist";
       throw ImageError("image '" + path.string() + "': cannot read (" + why + ")");
@@ -134,11 +136,14 @@ ImageStore::ImageStore(Options options) : impl_(std::make_unique<Impl>()) {
   OIIO::attribute("exr_threads", -1);
   impl_->cache = OIIO::ImageCache::create(/*shared=*/false);
   impl_->cache_mib = options.cache_mib;
-  impl_->cache->attribute("max_memory_MB", static_cast<float>(options.cache_mib));
-  // Photos are untiled JPEG/PNG: without autotile one cache entry is a whole decoded photo, so a
-  // handful of 12-Mpixel photos would fill the cap. Virtual tiles keep residency proportional to
-  // what is actually read. MIP levels are never used.
-  impl_->cache->attribute("autotile", options.autotile);
+  // A quarter of the cap for OIIO's cache (a tile's depth-map windows), the rest for photo strips.
+  const std::size_t oiio_mib = std::max<std::size_t>(1, options.cache_mib / 4);
+  const std::size_t strip_mib = std::max<std::size_t>(1, options.cache_mib - options.cache_mib / 4);
+  impl_->strips = std::make_unique<StripCache>(strip_mib << 20, options.strip_rows, /*max_open_files=*/64);
+  impl_->cache->attribute("max_memory_MB", static_cast<float>(oiio_mib));
+  // Untiled float images (rare as photos) still go through OIIO: virtual tiles keep residency
+  // proportional to what is read. MIP levels are never used.
+  impl_->cache->attribute("autotile", 256);
   impl_->cache->attribute("autoscanline", 0);
   impl_->cache->attribute("automip", 0);
   impl_->cache->attribute("max_open_files", 64);
@@ -169,7 +174,14 @@ ImageRegion ImageStore::read_rgb(const std::filesystem::path& path, PixelRect re
   if (count == 0) return ImageRegion(r, 3, std::move(rgb));
 
   const OIIO::ustring name(path.string());
+  const bool strip_cached = s.tile_width == 0 && s.channelformats.empty() &&
+                            (s.format == OIIO::TypeDesc::UINT8 || s.format == OIIO::TypeDesc::UINT16);
   auto fetch = [&](OIIO::TypeDesc type, void* out) {
+    if (strip_cached) {
+      const StripCache::Geometry geometry{s.width, s.height, s.nchannels, static_cast<int>(s.format.size())};
+      impl_->strips->read(path, geometry, r, channels, out);
+      return;
+    }
     if (!impl_->read_pixels(name, r, channels, type, out)) {
       throw ImageError("image '" + path.string() + "': cannot read pixels (" + impl_->cache->geterror() + ")");
     }
@@ -223,6 +235,7 @@ ImageRegion ImageStore::read_channel(const std::filesystem::path& path, PixelRec
 
 void ImageStore::invalidate(const std::filesystem::path& path) const {
   impl_->cache->invalidate(OIIO::ustring(path.string()), /*force=*/true);
+  impl_->strips->invalidate(path);
 }
 
 std::size_t ImageStore::cache_mib() const { return impl_->cache_mib; }

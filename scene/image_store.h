@@ -1,7 +1,8 @@
 #pragma once
-// All photo and depth-map access: OpenImageIO's ImageCache behind a memory cap, so thousands of
-// large photos can be referenced while only the tiles of them in use are resident. OIIO headers
-// stay in image_store.cpp.
+// All photo and depth-map access behind one memory cap, so thousands of large photos can be
+// referenced while only the parts of them in use are resident: untiled 8/16-bit photos as decoded
+// strips (scene/strip_cache.h), everything else (depth maps) through OpenImageIO's ImageCache.
+// OIIO headers stay in the .cpp files.
 
 #include <cstddef>
 #include <filesystem>
@@ -62,10 +63,11 @@ class ImageError : public std::runtime_error {
 class ImageStore {
  public:
   struct Options {
-    std::size_t cache_mib = 1024;  // ImageCache memory cap
-    // Untiled photos (JPEG, PNG) are cached in virtual tiles of this size; 0 caches each photo
-    // as one whole-image tile (see docs/scene-format.md for the measured trade-off).
-    int autotile = 256;
+    // Memory cap of both caches together: a quarter for OIIO's (depth maps), the rest for strips.
+    std::size_t cache_mib = 1024;
+    // Untiled photos (JPEG, PNG) are cached in full-width strips of this many rows; 0 caches each
+    // photo as one strip (see docs/scene-format.md for the measured trade-off).
+    int strip_rows = 64;
   };
   ImageStore();
   explicit ImageStore(Options options);

@@ -4,6 +4,7 @@ utexgen_add_test(utexgen_scene_tests
     camera_test.cpp
     colmap_test.cpp
     image_test.cpp
+    strip_cache_test.cpp
     mesh_test.cpp
     raycaster_test.cpp
     scene_test.cpp

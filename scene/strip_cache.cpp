@@ -1,0 +1,249 @@
+#include "scene/strip_cache.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <list>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <OpenImageIO/imageio.h>
+
+namespace utx::scene {
+
+struct StripCache::Impl {
+  struct File;
+  struct Strip {
+    std::unique_ptr<std::uint8_t[]> samples;
+    std::size_t bytes = 0;
+    File* file = nullptr;
+    int index = 0;
+    std::list<Strip*>::iterator recency;  // valid while the strip is cached
+  };
+  struct File {
+    std::filesystem::path path;
+    Geometry geometry;
+    std::mutex decode_mutex;                     // held while `input` is used
+    std::unique_ptr<OIIO::ImageInput> input;     // guarded by decode_mutex
+    std::vector<std::shared_ptr<Strip>> strips;  // guarded by Impl::mutex
+    bool open = false;                           // in open_files; guarded by Impl::mutex
+    std::list<File*>::iterator open_position;
+  };
+
+  std::size_t cap_bytes = 0;
+  int strip_rows = 0;
+  std::size_t max_open_files = 0;
+
+  mutable std::mutex mutex;
+  std::unordered_map<std::string, std::unique_ptr<File>> files;
+  std::list<Strip*> recency;    // front: most recently used
+  std::list<File*> open_files;  // front: most recently opened
+  std::size_t bytes = 0;
+
+  int rows_per_strip(const Geometry& g) const { return strip_rows > 0 ? strip_rows : std::max(1, g.height); }
+  std::size_t row_bytes(const Geometry& g) const {
+    return static_cast<std::size_t>(g.width) * g.channels * g.sample_bytes;
+  }
+
+  // Under `mutex`.
+  void drop_strips(File& f) {
+    for (auto& strip : f.strips)
+      if (strip) {
+        recency.erase(strip->recency);
+        bytes -= strip->bytes;
+        strip.reset();
+      }
+  }
+
+  File& file_for(const std::filesystem::path& path, const Geometry& g) {
+    std::lock_guard lock(mutex);
+    auto& slot = files[path.string()];
+    if (!slot) {
+      slot = std::make_unique<File>();
+      slot->path = path;
+    }
+    File& f = *slot;
+    const bool same = f.geometry.width == g.width && f.geometry.height == g.height &&
+                      f.geometry.channels == g.channels && f.geometry.sample_bytes == g.sample_bytes;
+    if (!same) {  // first use, or the file was rewritten with another shape
+      drop_strips(f);
+      f.geometry = g;
+      const int rows = rows_per_strip(g);
+      f.strips.assign(static_cast<std::size_t>((g.height + rows - 1) / rows), nullptr);
+    }
+    return f;
+  }
+
+  // Holds the cached strips among [s0, s1] in `held` (index s - s0); true when one is missing.
+  bool take_cached(File& f, int s0, int s1, std::vector<std::shared_ptr<const Strip>>& held) {
+    std::lock_guard lock(mutex);
+    bool missing = false;
+    for (int s = s0; s <= s1; ++s) {
+      auto& slot = held[static_cast<std::size_t>(s - s0)];
+      if (slot) continue;
+      const std::shared_ptr<Strip>& cached = f.strips[static_cast<std::size_t>(s)];
+      if (!cached) {
+        missing = true;
+        continue;
+      }
+      recency.splice(recency.begin(), recency, cached->recency);
+      slot = cached;
+    }
+    return missing;
+  }
+
+  void insert(File& f, const std::shared_ptr<Strip>& strip) {
+    std::lock_guard lock(mutex);
+    auto& slot = f.strips[static_cast<std::size_t>(strip->index)];
+    if (slot) return;  // invalidated and decoded again meanwhile
+    slot = strip;
+    recency.push_front(strip.get());
+    strip->recency = recency.begin();
+    bytes += strip->bytes;
+    while (bytes > cap_bytes && recency.size() > 1) {
+      Strip* victim = recency.back();
+      recency.pop_back();
+      bytes -= victim->bytes;
+      victim->file->strips[static_cast<std::size_t>(victim->index)].reset();  // readers keep theirs
+    }
+  }
+
+  // With f.decode_mutex held. Closes the decoders of the least recently opened other files beyond
+  // the limit (skipping any another thread is using).
+  void note_open(File& f) {
+    std::lock_guard lock(mutex);
+    if (f.open) open_files.erase(f.open_position);
+    open_files.push_front(&f);
+    f.open_position = open_files.begin();
+    f.open = true;
+    for (auto it = std::prev(open_files.end()); open_files.size() > max_open_files && it != open_files.begin();) {
+      File* other = *it;
+      auto before = std::prev(it);
+      std::unique_lock other_lock(other->decode_mutex, std::try_to_lock);
+      if (other_lock.owns_lock()) {
+        other->input.reset();
+        other->open = false;
+        open_files.erase(it);
+      }
+      it = before;
+    }
+  }
+
+  void note_closed(File& f) {
+    std::lock_guard lock(mutex);
+    if (f.open) open_files.erase(f.open_position);
+    f.open = false;
+  }
+
+  // With f.decode_mutex held.
+  std::shared_ptr<Strip> decode(File& f, int s) {
+    const Geometry& g = f.geometry;
+    const int rows = rows_per_strip(g);
+    const int y0 = s * rows, y1 = std::min(g.height, y0 + rows);
+    auto fail = [&](const std::string& why) -> ImageError {
+      f.input.reset();
+      note_closed(f);
+      return ImageError("image '" + f.path.string() + "': cannot read pixels (" + why + ")");
+    };
+    auto matches = [&](const OIIO::ImageSpec& spec) {
+      return spec.width == g.width && spec.height == g.height && spec.nchannels == g.channels &&
+             static_cast<int>(spec.format.size()) == g.sample_bytes;
+    };
+    if (f.input && !matches(f.input->spec())) f.input.reset();  // opened before the file was rewritten
+    if (!f.input) {
+      // PNG/TIFF alpha would otherwise be premultiplied into the colour.
+      OIIO::ImageSpec config;
+      config.attribute("oiio:UnassociatedAlpha", 1);
+      f.input = OIIO::ImageInput::open(f.path.string(), &config);
+      if (!f.input) throw fail(OIIO::geterror());
+      note_open(f);
+      if (!matches(f.input->spec())) throw fail("the file changed while it was being read");
+    }
+    const OIIO::ImageSpec& spec = f.input->spec();
+    auto strip = std::make_shared<Strip>();
+    strip->bytes = row_bytes(g) * static_cast<std::size_t>(y1 - y0);
+    strip->samples = std::make_unique_for_overwrite<std::uint8_t[]>(strip->bytes);
+    strip->file = &f;
+    strip->index = s;
+    // Native samples straight into the strip: no staging buffer, no conversion. A row above the
+    // decoder's position makes the reader reopen the file (baseline JPEG decodes from the top).
+    if (!f.input->read_native_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, strip->samples.get())) {
+      std::string why = f.input->geterror();
+      throw fail(why.empty() ? "decoding failed" : why);
+    }
+    if (y1 == g.height) {  // any later read starts again from the top
+      f.input.reset();
+      note_closed(f);
+    }
+    return strip;
+  }
+};
+
+StripCache::StripCache(std::size_t cap_bytes, int strip_rows, std::size_t max_open_files)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->cap_bytes = cap_bytes;
+  impl_->strip_rows = std::max(0, strip_rows);
+  impl_->max_open_files = std::max<std::size_t>(1, max_open_files);
+}
+
+StripCache::~StripCache() = default;
+
+void StripCache::read(const std::filesystem::path& path, const Geometry& geometry, const PixelRect& rect, int channels,
+                      void* out) const {
+  if (rect.empty()) return;
+  Impl::File& f = impl_->file_for(path, geometry);
+  const int rows = impl_->rows_per_strip(geometry);
+  const int s0 = rect.y0 / rows, s1 = (rect.y1 - 1) / rows;
+  std::vector<std::shared_ptr<const Impl::Strip>> held(static_cast<std::size_t>(s1 - s0 + 1));
+  if (impl_->take_cached(f, s0, s1, held)) {
+    std::lock_guard decoding(f.decode_mutex);
+    impl_->take_cached(f, s0, s1, held);  // another reader may have decoded some meanwhile
+    for (int s = s0; s <= s1; ++s) {      // ascending: the decoder runs forward
+      auto& slot = held[static_cast<std::size_t>(s - s0)];
+      if (slot) continue;
+      std::shared_ptr<Impl::Strip> strip = impl_->decode(f, s);
+      impl_->insert(f, strip);
+      slot = std::move(strip);
+    }
+  }
+
+  const std::size_t sample_bytes = static_cast<std::size_t>(geometry.sample_bytes);
+  const std::size_t pixel_in = static_cast<std::size_t>(geometry.channels) * sample_bytes;
+  const std::size_t pixel_out = static_cast<std::size_t>(channels) * sample_bytes;
+  const std::size_t row_in = impl_->row_bytes(geometry);
+  auto* dst = static_cast<std::uint8_t*>(out);
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const Impl::Strip& strip = *held[static_cast<std::size_t>(y / rows - s0)];
+    const std::uint8_t* src = strip.samples.get() + static_cast<std::size_t>(y % rows) * row_in +
+                              static_cast<std::size_t>(rect.x0) * pixel_in;
+    if (pixel_in == pixel_out) {
+      std::memcpy(dst, src, static_cast<std::size_t>(rect.width()) * pixel_out);
+      dst += static_cast<std::size_t>(rect.width()) * pixel_out;
+      continue;
+    }
+    for (int x = rect.x0; x < rect.x1; ++x, src += pixel_in, dst += pixel_out) std::memcpy(dst, src, pixel_out);
+  }
+}
+
+void StripCache::invalidate(const std::filesystem::path& path) const {
+  Impl::File* f = nullptr;
+  {
+    std::lock_guard lock(impl_->mutex);
+    const auto it = impl_->files.find(path.string());
+    if (it == impl_->files.end()) return;
+    f = it->second.get();
+    impl_->drop_strips(*f);
+  }
+  std::lock_guard decoding(f->decode_mutex);
+  f->input.reset();
+  impl_->note_closed(*f);
+}
+
+std::size_t StripCache::bytes_in_use() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->bytes;
+}
+
+}  // namespace utx::scene
