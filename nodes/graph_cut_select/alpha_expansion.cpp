@@ -37,9 +37,17 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
   result.face_view = std::move(initial);
   auto& face_view = result.face_view;
   result.energy = energy(problem, face_view);
+  // Slot of each face's current view in its label list: data costs without a search per lookup.
+  std::vector<std::uint32_t> current_slot(num_faces, 0);
+  for (std::size_t f = 0; f < num_faces; ++f) {
+    if (face_view[f] == kNoView) continue;
+    const auto face_labels = problem.labels_of(f);
+    const auto at = std::lower_bound(face_labels.begin(), face_labels.end(), face_view[f]);
+    current_slot[f] = problem.label_offsets[f] + static_cast<std::uint32_t>(at - face_labels.begin());
+  }
   const Cost w = problem.potts;
   std::vector<std::int32_t> active_index(num_faces, -1);
-  std::vector<std::uint32_t> active_faces;
+  std::vector<std::uint32_t> active_faces, alpha_slot;
   std::vector<Cost> unary0, unary1;
   std::vector<std::int32_t> proposed;
   MaxFlow flow;
@@ -61,6 +69,7 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
       if (check_cancelled) check_cancelled();
       const std::int32_t alpha = views[r];
       active_faces.clear();
+      alpha_slot.clear();
       unary0.clear();
       unary1.clear();
       for (std::size_t m = view_offsets[r]; m < view_offsets[r + 1]; ++m) {
@@ -68,7 +77,8 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
         if (face_view[f] == alpha) continue;
         active_index[f] = static_cast<std::int32_t>(active_faces.size());
         active_faces.push_back(f);
-        unary0.push_back(problem.cost_of(f, face_view[f]));
+        alpha_slot.push_back(member_slot[m]);
+        unary0.push_back(problem.data_cost[current_slot[f]]);
         unary1.push_back(problem.data_cost[member_slot[m]]);
       }
       dirty[r] = 0;
@@ -115,7 +125,7 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
       Cost after = 0;
       for (std::size_t i = 0; i < active_faces.size(); ++i) {
         const std::uint32_t f = active_faces[i];
-        after += problem.cost_of(f, proposed[i]);
+        after += problem.data_cost[proposed[i] == alpha ? alpha_slot[i] : current_slot[f]];
         for (const std::uint32_t g : problem.adjacency.of(f)) {
           if (face_view[g] == kNoView || (active_index[g] >= 0 && f > g)) continue;
           if (proposed[i] != label_after(g)) after += w;
@@ -127,6 +137,7 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
           const std::uint32_t f = active_faces[i];
           if (face_view[f] == proposed[i]) continue;
           face_view[f] = proposed[i];
+          current_slot[f] = alpha_slot[i];
           mark_dependents(f);
         }
         dirty[r] = 0;
