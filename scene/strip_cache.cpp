@@ -27,6 +27,7 @@ struct StripCache::Impl {
     Geometry geometry;
     std::mutex decode_mutex;                     // held while `input` is used
     std::unique_ptr<OIIO::ImageInput> input;     // guarded by decode_mutex
+    std::string broken;                          // why decoding failed; guarded by decode_mutex
     std::vector<std::shared_ptr<Strip>> strips;  // guarded by Impl::mutex
     bool open = false;                           // in open_files; guarded by Impl::mutex
     std::list<File*>::iterator open_position;
@@ -142,10 +143,17 @@ struct StripCache::Impl {
     const Geometry& g = f.geometry;
     const int rows = rows_per_strip(g);
     const int y0 = s * rows, y1 = std::min(g.height, y0 + rows);
+    // A photo that failed once fails every later read, wherever its strips were: rows the decoder
+    // could not produce are filled with grey, not known to be missing.
     auto fail = [&](const std::string& why) -> ImageError {
       f.input.reset();
       note_closed(f);
-      return ImageError("image '" + f.path.string() + "': cannot read pixels (" + why + ")");
+      {
+        std::lock_guard lock(mutex);
+        drop_strips(f);
+      }
+      f.broken = "image '" + f.path.string() + "': cannot read pixels (" + why + ")";
+      return ImageError(f.broken);
     };
     auto matches = [&](const OIIO::ImageSpec& spec) {
       return spec.width == g.width && spec.height == g.height && spec.nchannels == g.channels &&
@@ -169,8 +177,11 @@ struct StripCache::Impl {
     strip->index = s;
     // Native samples straight into the strip: no staging buffer, no conversion. A row above the
     // decoder's position makes the reader reopen the file (baseline JPEG decodes from the top).
-    if (!f.input->read_native_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, strip->samples.get())) {
-      std::string why = f.input->geterror();
+    // libjpeg reports a truncated or corrupt file as a warning and returns grey rows: OIIO then
+    // succeeds but keeps the message, which is taken as the failure it is.
+    const bool ok = f.input->read_native_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, strip->samples.get());
+    if (!ok || f.input->has_error()) {
+      const std::string why = f.input->geterror();
       throw fail(why.empty() ? "decoding failed" : why);
     }
     if (y1 == g.height) {  // any later read starts again from the top
@@ -199,6 +210,7 @@ void StripCache::read(const std::filesystem::path& path, const Geometry& geometr
   std::vector<std::shared_ptr<const Impl::Strip>> held(static_cast<std::size_t>(s1 - s0 + 1));
   if (impl_->take_cached(f, s0, s1, held)) {
     std::lock_guard decoding(f.decode_mutex);
+    if (!f.broken.empty()) throw ImageError(f.broken);
     impl_->take_cached(f, s0, s1, held);  // another reader may have decoded some meanwhile
     for (int s = s0; s <= s1; ++s) {      // ascending: the decoder runs forward
       auto& slot = held[static_cast<std::size_t>(s - s0)];
@@ -237,6 +249,7 @@ void StripCache::invalidate(const std::filesystem::path& path) const {
     impl_->drop_strips(*f);
   }
   std::lock_guard decoding(f->decode_mutex);
+  f->broken.clear();
   f->input.reset();
   impl_->note_closed(*f);
 }

@@ -134,18 +134,27 @@ TEST(PhotoStrips, ARewrittenPhotoIsReadAgainAfterInvalidate) {
   EXPECT_EQ(wrong_pixels(again, 2), 0);
 }
 
-TEST(PhotoStrips, ATruncatedPhotoIsAnErrorNamingTheFile) {
+TEST(PhotoStrips, ATruncatedPhotoIsAnErrorNamingTheFileWhereverItIsRead) {
   TempDir dir;
+  std::vector<float> linear;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x)
+      for (int c = 0; c < 3; ++c) linear.push_back(0.5f + 0.4f * std::sin(0.11f * x + 0.07f * y + c));
+  write_image(dir / "p.jpg", 200, 200, 3, linear, Encoding::Srgb8);
   write_coded_png(dir / "p.png", 200, 200, 1);
-  // Keep the header and a little of the image data: the size is known, the rows are not.
-  const auto size = std::filesystem::file_size(dir / "p.png");
-  std::filesystem::resize_file(dir / "p.png", size / 3);
-  ImageStore store;
-  try {
-    store.read_rgb(dir / "p.png", {0, 150, 200, 200});
-    FAIL() << "a truncated PNG was read without an error";
-  } catch (const ImageError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("p.png"));
+  for (const char* name : {"p.jpg", "p.png"}) {
+    // Keep the header and a third of the data: the size is known, the lower rows are not (libjpeg
+    // alone would fill them with grey and call it a warning).
+    std::filesystem::resize_file(dir / name, std::filesystem::file_size(dir / name) / 3);
+    ImageStore store;
+    for (const PixelRect& window : {PixelRect{0, 150, 200, 200}, PixelRect{0, 0, 20, 8}}) {
+      try {
+        store.read_rgb(dir / name, window);
+        FAIL() << name << ": a truncated photo was read without an error (rows " << window.y0 << "..)";
+      } catch (const ImageError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr(name));
+      }
+    }
   }
 }
 
