@@ -84,6 +84,10 @@ struct StripCache::Impl {
     for (int s = s0; s <= s1; ++s) {
       auto& slot = held[static_cast<std::size_t>(s - s0)];
       if (slot) continue;
+      if (static_cast<std::size_t>(s) >= f.strips.size()) {  // the file changed shape meanwhile
+        missing = true;
+        continue;
+      }
       const std::shared_ptr<Strip>& cached = f.strips[static_cast<std::size_t>(s)];
       if (!cached) {
         missing = true;
@@ -97,6 +101,7 @@ struct StripCache::Impl {
 
   void insert(File& f, const std::shared_ptr<Strip>& strip) {
     std::lock_guard lock(mutex);
+    if (static_cast<std::size_t>(strip->index) >= f.strips.size()) return;  // the file changed shape
     auto& slot = f.strips[static_cast<std::size_t>(strip->index)];
     if (slot) return;  // invalidated and decoded again meanwhile
     slot = strip;
@@ -155,6 +160,7 @@ struct StripCache::Impl {
       f.broken = "image '" + f.path.string() + "': cannot read pixels (" + why + ")";
       return ImageError(f.broken);
     };
+    if (y0 >= g.height) throw fail("the file changed while it was being read");
     auto matches = [&](const OIIO::ImageSpec& spec) {
       return spec.width == g.width && spec.height == g.height && spec.nchannels == g.channels &&
              static_cast<int>(spec.format.size()) == g.sample_bytes;
@@ -225,6 +231,11 @@ void StripCache::read(const std::filesystem::path& path, const Geometry& geometr
   const std::size_t pixel_in = static_cast<std::size_t>(geometry.channels) * sample_bytes;
   const std::size_t pixel_out = static_cast<std::size_t>(channels) * sample_bytes;
   const std::size_t row_in = impl_->row_bytes(geometry);
+  for (int s = s0; s <= s1; ++s) {
+    const std::size_t rows_in_strip = static_cast<std::size_t>(std::min(geometry.height, (s + 1) * rows) - s * rows);
+    if (held[static_cast<std::size_t>(s - s0)]->bytes != rows_in_strip * row_in)
+      throw ImageError("image '" + path.string() + "': cannot read pixels (the file changed while it was being read)");
+  }
   auto* dst = static_cast<std::uint8_t*>(out);
   for (int y = rect.y0; y < rect.y1; ++y) {
     const Impl::Strip& strip = *held[static_cast<std::size_t>(y / rows - s0)];
