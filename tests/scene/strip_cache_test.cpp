@@ -32,6 +32,16 @@ void write_coded_png(const std::filesystem::path& path, int w, int h, int seed) 
   write_image(path, w, h, 3, linear, Encoding::Srgb8);
 }
 
+// A JPEG of smooth waves (JPEG's own kind of content; its exact decoded values are not known).
+void write_wavy_jpeg(const std::filesystem::path& path, int w, int h) {
+  std::vector<float> linear;
+  linear.reserve(static_cast<std::size_t>(w) * h * 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) linear.push_back(0.5f + 0.4f * std::sin(0.05f * x + 0.03f * y + c));
+  write_image(path, w, h, 3, linear, Encoding::Srgb8);
+}
+
 // Number of pixels of `region` whose value is not the linearised code of the photo.
 int wrong_pixels(const ImageRegion& region, int seed) {
   int wrong = 0;
@@ -71,11 +81,7 @@ TEST(PhotoStrips, WindowsInAnyOrderUnderATinyCapGiveThePhotosPixels) {
 
 TEST(PhotoStrips, JpegWindowsEqualTheWholeDecodedPhoto) {
   TempDir dir;
-  std::vector<float> linear;
-  for (int y = 0; y < 600; ++y)
-    for (int x = 0; x < 800; ++x)
-      for (int c = 0; c < 3; ++c) linear.push_back(0.5f + 0.4f * std::sin(0.05f * x + 0.03f * y + c));
-  write_image(dir / "p.jpg", 800, 600, 3, linear, Encoding::Srgb8);
+  write_wavy_jpeg(dir / "p.jpg", 800, 600);
   const ImageRegion whole = ImageStore().read_rgb(dir / "p.jpg");
   ImageStore::Options options;
   options.cache_mib = 1;  // 1.37 MiB decoded: the windows below evict strips of earlier ones
@@ -136,11 +142,7 @@ TEST(PhotoStrips, ARewrittenPhotoIsReadAgainAfterInvalidate) {
 
 TEST(PhotoStrips, ATruncatedPhotoIsAnErrorNamingTheFileWhereverItIsRead) {
   TempDir dir;
-  std::vector<float> linear;
-  for (int y = 0; y < 200; ++y)
-    for (int x = 0; x < 200; ++x)
-      for (int c = 0; c < 3; ++c) linear.push_back(0.5f + 0.4f * std::sin(0.11f * x + 0.07f * y + c));
-  write_image(dir / "p.jpg", 200, 200, 3, linear, Encoding::Srgb8);
+  write_wavy_jpeg(dir / "p.jpg", 200, 200);
   write_coded_png(dir / "p.png", 200, 200, 1);
   for (const char* name : {"p.jpg", "p.png"}) {
     // Keep the header and a third of the data: the size is known, the lower rows are not (libjpeg
