@@ -9,6 +9,7 @@ add_library(utexgen_eval STATIC
   result_render.cpp
   textured_mesh.cpp
   truth_eval.cpp
+  unseen_faces.cpp
 )
 target_include_directories(utexgen_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_eval

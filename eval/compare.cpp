@@ -44,11 +44,12 @@ std::vector<float> pixel_errors(const ImagePair& pair, const std::array<double, 
   return errors;
 }
 
-ErrorStats error_stats(const ImagePair& pair, const std::array<double, 3>& gain, double gross_threshold) {
+ErrorStats error_stats(const ImagePair& pair, const std::array<double, 3>& gain, double gross_threshold,
+                       const std::vector<std::uint8_t>& only) {
   ErrorStats s;
   for (std::size_t p = 0; p < pair.valid.size(); ++p) {
     if (pair.reference_mask[p]) ++s.reference_pixels;
-    if (!pair.valid[p]) continue;
+    if (!pair.valid[p] || (!only.empty() && !only[p])) continue;
     ++s.pixels;
     double worst = 0;
     for (int c = 0; c < 3; ++c) {

@@ -37,7 +37,9 @@ struct ErrorStats {
 
 // Largest channel difference after the gain, per pixel (-1 where not valid).
 std::vector<float> pixel_errors(const ImagePair& pair, const std::array<double, 3>& gain);
-ErrorStats error_stats(const ImagePair& pair, const std::array<double, 3>& gain, double gross_threshold);
+// Over the valid pixels, or only those of them also set in `only` when it is not empty.
+ErrorStats error_stats(const ImagePair& pair, const std::array<double, 3>& gain, double gross_threshold,
+                       const std::vector<std::uint8_t>& only = {});
 
 // Black (no error) to red to yellow at `full_scale`; grey outside the reference, blue where the
 // reference has content the result does not cover. RGB floats for write_image.

@@ -5,6 +5,7 @@
 #include "eval/holdout.h"
 #include "eval/report_page.h"
 #include "eval/result_render.h"
+#include "eval/unseen_faces.h"
 #include "scene/image_store.h"
 #include "scene/scene.h"
 
@@ -26,7 +27,12 @@ json evaluate_holdout(const EvalOptions& options) {
 
   const scene::ImageStore images;
   std::vector<TexturedMesh> meshes;
-  for (const fs::path& obj : find_obj_files(options.result)) meshes.push_back(load_textured_obj(obj, images));
+  UnseenTally unseen;
+  for (const fs::path& obj : find_obj_files(options.result)) {
+    meshes.push_back(load_textured_obj(obj, images));
+    mark_filled_faces(meshes.back());
+    unseen.add_faces(meshes.back());
+  }
   if (meshes.empty()) throw ResultError(options.result.string() + ": no *.obj found");
   const std::size_t mesh_count = meshes.size();
   const ResultScene result(std::move(meshes));
@@ -54,6 +60,7 @@ json evaluate_holdout(const EvalOptions& options) {
     ci.gain = fit.gain();
     const ErrorStats s = error_stats(pair, ci.gain, options.gross_threshold);
     total.add(s);
+    unseen.add_pixels(pair, r, ci.gain, options.gross_threshold);
     psnr_sum += s.psnr();
     per_photo.push_back({{"name", name}, {"psnr", s.psnr()}, {"mae", s.mae()}, {"gross_error_rate", s.gross_rate()},
                          {"coverage", s.coverage()}, {"gain", ci.gain}});
@@ -63,7 +70,7 @@ json evaluate_holdout(const EvalOptions& options) {
               {"meshes", mesh_count}, {"holdout", options.holdout},
               {"holdout_fold", options.holdout_fold}, {"held_out", held},
               {"psnr", total.psnr()}, {"mean_photo_psnr", psnr_sum / held.size()}, {"mae", total.mae()},
-              {"gross_error_rate", total.gross_rate()}, {"coverage", total.coverage()}, {"cameras", per_photo}};
+              {"gross_error_rate", total.gross_rate()}, {"coverage", total.coverage()}, {"unseen", unseen.to_json()}, {"cameras", per_photo}};
   write_report(options.report, out, "held-out photo");
   return out;
 }

@@ -37,7 +37,7 @@ void write_report(const fs::path& dir, const nlohmann::json& numbers, const std:
     if (value.is_object() || value.is_array()) continue;
     html << "<tr><th>" << key << "</th><td>" << value.dump() << "</td></tr>\n";
   }
-  for (const char* group : {"seams", "faces"}) {
+  for (const char* group : {"seams", "faces", "unseen"}) {
     if (!numbers.contains(group)) continue;
     for (const auto& [key, value] : numbers[group].items())
       if (!value.is_array()) html << "<tr><th>" << group << '.' << key << "</th><td>" << value.dump() << "</td></tr>\n";

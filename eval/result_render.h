@@ -15,6 +15,8 @@ struct ResultRender {
   int width = 0, height = 0;
   std::vector<float> rgb;       // linear, mean over the samples that hit a textured face
   std::vector<float> coverage;  // fraction of samples that hit a textured face
+  std::vector<float> filled;      // ... a textured face that was filled without a photo (part of coverage)
+  std::vector<float> untextured;  // ... a face without texture
 };
 
 class ResultScene {

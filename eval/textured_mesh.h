@@ -33,6 +33,9 @@ struct TexturedMesh {
   scene::TriangleMesh mesh;
   std::vector<std::array<Eigen::Vector2f, 3>> face_uv;  // per triangle; zero when the face has none
   std::vector<int> face_texture;                        // index into textures, -1 = untextured
+  // Per triangle: 1 where the face has texels but no photo behind them (utexgen's sidecar lists
+  // such filled faces; other tools' results have none). Empty until mark_filled_faces.
+  std::vector<std::uint8_t> face_filled;
   std::vector<std::size_t> source_face;                 // OBJ face (line order) each triangle came from
   std::size_t obj_faces = 0;
   std::vector<Texture> textures;

@@ -9,6 +9,7 @@
 #include "eval/json_file.h"
 #include "eval/report_page.h"
 #include "eval/result_render.h"
+#include "eval/unseen_faces.h"
 #include "scene/colmap.h"
 #include "scene/image_store.h"
 #include "scene/raycaster.h"
@@ -205,7 +206,12 @@ json evaluate_truth(const EvalOptions& options) {
   truth_caster.commit();
 
   std::vector<TexturedMesh> meshes;
-  for (const fs::path& obj : find_obj_files(options.result)) meshes.push_back(load_textured_obj(obj, images));
+  UnseenTally unseen;
+  for (const fs::path& obj : find_obj_files(options.result)) {
+    meshes.push_back(load_textured_obj(obj, images));
+    mark_filled_faces(meshes.back());
+    unseen.add_faces(meshes.back());
+  }
   if (meshes.empty()) throw ResultError(options.result.string() + ": no *.obj found");
   const std::size_t mesh_count = meshes.size();
   const ResultScene result(std::move(meshes));
@@ -214,14 +220,15 @@ json evaluate_truth(const EvalOptions& options) {
   const std::vector<scene::View> cameras = scene::read_colmap_model(eval_dir, eval_dir);
   std::vector<CameraImages> renders;
   std::vector<TruthPixels> surfaces;
+  std::vector<ResultRender> coverages;  // the renders without their colours
   GainFit fit;
   for (const scene::View& view : cameras) {
     CameraImages ci;
     ci.name = view.name;
-    const ResultRender r = result.render(view.camera, supersample);
+    ResultRender r = result.render(view.camera, supersample);
     ImagePair& pair = ci.pair;
     pair.width = r.width, pair.height = r.height;
-    pair.result = r.rgb;
+    pair.result = std::move(r.rgb);
     pair.reference = images.read_rgb(view.image_path).data();
     const scene::ImageRegion mask = images.read_channel(eval_dir / (fs::path(view.name).stem().string() + "_mask.png"),
                                                         {0, 0, r.width, r.height});
@@ -237,6 +244,7 @@ json evaluate_truth(const EvalOptions& options) {
     fit.add(pair);
     surfaces.push_back(truth_pixels(view.camera, truth_caster, grid));
     renders.push_back(std::move(ci));
+    coverages.push_back(std::move(r));
   }
   const std::array<double, 3> gain = fit.gain();
 
@@ -247,6 +255,7 @@ json evaluate_truth(const EvalOptions& options) {
     renders[i].gain = gain;
     const ErrorStats s = error_stats(renders[i].pair, gain, options.gross_threshold);
     total.add(s);
+    unseen.add_pixels(renders[i].pair, coverages[i], gain, options.gross_threshold);
     add_seams(renders[i].pair, surfaces[i], gain, options.border_px, options.jump_offset_px, options.jump_span_px, seams);
     json entry = stats_json(s);
     entry["name"] = renders[i].name;
@@ -290,6 +299,7 @@ json evaluate_truth(const EvalOptions& options) {
                   {"jump", jump}, {"truth_jump", truth_jump}, {"jump_excess", excess}, {"jump_pairs", jump_pairs},
                   {"control_excess", control}, {"control_pairs", control_pairs}, {"borders", per_border}};
   out["faces"] = check_faces(result.meshes(), truth_caster, read_photo_truth(truth_dir));
+  out["unseen"] = unseen.to_json();
   out["cameras"] = per_camera;
   write_report(options.report, out, "truth (albedo x shading)");
   return out;

@@ -170,7 +170,7 @@ void write_html_report(const RunSummary& run, const std::filesystem::path& dir) 
       for (const auto& [k, v] : t.numbers) html << "<tr><th>" << escape(k) << "</th><td>" << number(v) << "</td></tr>";
       html << "</table></details>";
     }
-    html << picture(t.patch_map, "patch map: faces coloured by chosen photo (magenta: untextured)")
+    html << picture(t.patch_map, "patch map: faces coloured by chosen photo (white: filled from the faces around them, magenta: untextured)")
          << picture(t.adjustment_map, "colour adjustment per face (grey = none; brighter/darker = the photo raised/lowered there, "
                                      "per channel: a tint is a white-balance correction; magenta: untextured)")
          << picture(t.textured, "textured tile from above");

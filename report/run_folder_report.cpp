@@ -170,9 +170,13 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
           label_of_view.push_back(index ? static_cast<std::int64_t>(*index) : 100000 + label_of_view.size());
         }
         const auto face_view = faces.value("face_view", std::vector<std::int64_t>());
+        std::vector<std::uint8_t> filled(face_view.size(), 0);
+        for (const std::size_t k : faces.value("filled_faces", std::vector<std::size_t>()))
+          if (k < filled.size()) filled[k] = 1;
         Canvas canvas(region, options.picture_size);
         FaceShader shade = [&](std::size_t f, float, float) -> Eigen::Vector3f {
           const std::size_t obj_face = f < m.source_face.size() ? m.source_face[f] : f;
+          if (obj_face < filled.size() && filled[obj_face]) return {1.0f, 1.0f, 1.0f};
           const std::int64_t v = obj_face < face_view.size() ? face_view[obj_face] : -1;
           return label_colour(v >= 0 && v < static_cast<std::int64_t>(label_of_view.size()) ? label_of_view[v] : -1);
         };

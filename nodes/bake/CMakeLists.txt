@@ -5,13 +5,16 @@ add_library(utexgen_node_bake STATIC
   chart.cpp
   chart_sampler.cpp
   faces_sidecar.cpp
+  fill_chart.cpp
   glb_writer.cpp
   obj_writer.cpp
   register.cpp
+  surface_colour.cpp
   tile_layout.cpp
   tile_staging.cpp
+  unseen_fill.cpp
 )
 target_include_directories(utexgen_node_bake PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_node_bake
   PUBLIC utexgen_node_types utexgen_graph
-  PRIVATE utexgen_scene TBB::tbb nlohmann_json::nlohmann_json)
+  PRIVATE utexgen_scene TBB::tbb nlohmann_json::nlohmann_json Eigen3::Eigen)

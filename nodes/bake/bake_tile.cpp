@@ -1,5 +1,6 @@
 #include "nodes/bake/bake_tile.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -10,10 +11,13 @@
 #include "nodes/bake/chart.h"
 #include "nodes/bake/chart_sampler.h"
 #include "nodes/bake/faces_sidecar.h"
+#include "nodes/bake/fill_chart.h"
 #include "nodes/bake/glb_writer.h"
 #include "nodes/bake/obj_writer.h"
+#include "nodes/bake/surface_colour.h"
 #include "nodes/bake/tile_layout.h"
 #include "nodes/bake/tile_staging.h"
+#include "nodes/bake/unseen_fill.h"
 #include "scene/image_write.h"
 
 namespace utx::nodes::bake {
@@ -87,15 +91,6 @@ void check_inputs(const SceneContext& scene, const TileInput& tile, const Labeli
   }
 }
 
-// The adjustment a patch gives `vertex`; zero where it has none, and for vertices MVCInterpolate
-// has not filled yet when the input is incomplete.
-Eigen::Vector3f given_adjustment(const TexturePatch& patch, std::uint32_t vertex, bool complete) {
-  const auto local = static_cast<std::size_t>(patch.local_index(vertex));
-  if (local >= patch.adjustment.size()) return Eigen::Vector3f::Zero();
-  if (!complete && local < patch.boundary.size() && !patch.boundary[local]) return Eigen::Vector3f::Zero();
-  return patch.adjustment[local];
-}
-
 // Per tile face: the mean adjustment of its three vertices in its patch (zero if untextured), for
 // the sidecar and the report's adjustment map.
 std::vector<Eigen::Vector3f> face_adjustments(const scene::TriangleMesh& mesh, const TexturePatches& patches) {
@@ -104,7 +99,7 @@ std::vector<Eigen::Vector3f> face_adjustments(const scene::TriangleMesh& mesh, c
     const std::uint32_t p = patches.face_patch[f];
     if (p == UINT32_MAX) continue;
     for (const std::uint32_t v : mesh.faces[f])
-      out[f] += given_adjustment(patches.patches[p], v, patches.adjustments_complete) / 3.0f;
+      out[f] += patch_adjustment(patches.patches[p], v, patches.adjustments_complete) / 3.0f;
   }
   return out;
 }
@@ -112,8 +107,33 @@ std::vector<Eigen::Vector3f> face_adjustments(const scene::TriangleMesh& mesh, c
 // Per chart vertex: the patch's adjustment.
 std::vector<Eigen::Vector3f> chart_adjustments(const Chart& chart, const TexturePatch& patch, bool complete) {
   std::vector<Eigen::Vector3f> out(chart.vertices.size());
-  for (std::size_t k = 0; k < chart.vertices.size(); ++k) out[k] = given_adjustment(patch, chart.vertices[k], complete);
+  for (std::size_t k = 0; k < chart.vertices.size(); ++k) out[k] = patch_adjustment(patch, chart.vertices[k], complete);
   return out;
+}
+
+// Faces no photo chart holds get a colour from the textured faces around them and a chart each,
+// appended after the photo charts; returns the per-vertex colours those charts are baked from.
+template <class Warn>
+std::vector<Eigen::Vector3f> add_fill_charts(const SceneContext& scene, const TileInput& tile,
+                                             const TexturePatches& patches, const BakeOptions& options,
+                                             TileLayout& layout, BakedTile& result, const Warn& warn) {
+  const scene::TriangleMesh& mesh = *tile.mesh;
+  std::vector<std::uint32_t> face_chart(mesh.num_faces(), kNoChart);
+  for (std::uint32_t c = 0; c < layout.charts.size(); ++c)
+    for (const std::uint32_t f : layout.charts[c].faces) face_chart[f] = c;
+  std::vector<std::uint8_t> unseen(mesh.num_faces(), 0);
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) unseen[f] = face_chart[f] == kNoChart;
+  if (std::find(unseen.begin(), unseen.end(), 1) == unseen.end()) return {};
+  const std::vector<std::uint32_t> boundary = unseen_region_boundary(mesh, unseen);
+  const std::vector<Eigen::Vector3f> boundary_colour =
+      textured_vertex_colours(mesh, layout.charts, face_chart, patches, scene.scene->views, *scene.images, boundary);
+  UnseenFill fill = fill_unseen_faces(mesh, unseen, boundary, boundary_colour);
+  for (const std::uint32_t f : fill.filled_faces) layout.charts.push_back(make_fill_chart(mesh, f, options.padding));
+  result.filled_faces = fill.filled_faces.size();
+  if (!fill.isolated_faces.empty())
+    warn("Bake: tile " + tile.id + ": " + std::to_string(fill.isolated_faces.size()) +
+         " faces without a photo touch no textured face of the tile and are left untextured");
+  return std::move(fill.vertex_colour);
 }
 
 bool is_bake_output(const std::string& name, const std::string& id) {
@@ -178,8 +198,10 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   }
   per_patch.clear();
   if (unprojectable > 0)
-    warn("Bake: tile " + tile.id + ": " + std::to_string(unprojectable) +
-         " faces lie behind their photo's camera and are left untextured");
+    warn("Bake: tile " + tile.id + ": " + std::to_string(unprojectable) + " faces lie behind their photo's camera" +
+         (options.fill_unseen ? " and are filled like unseen faces" : " and are left untextured"));
+  std::vector<Eigen::Vector3f> fill_colour;
+  if (options.fill_unseen) fill_colour = add_fill_charts(scene, tile, patches, options, layout, result, warn);
   result.chart_seconds = seconds_since(start);
   progress(0.15, "charts");
   check_cancelled();
@@ -201,8 +223,9 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   result.pages = layout.pages.size();
   result.page_texels = atlas.page_texels;
   result.atlas_fill = atlas.fill();
-  for (const Chart& chart : layout.charts) result.textured_faces += chart.faces.size();
-  result.untextured_faces = result.faces - result.textured_faces;
+  for (const Chart& chart : layout.charts)
+    if (chart.view >= 0) result.textured_faces += chart.faces.size();
+  result.untextured_faces = result.faces - result.textured_faces - result.filled_faces;
   progress(0.2, "packed");
 
   TileStaging staging(tile.output_dir);
@@ -221,6 +244,10 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     tbb::parallel_for(std::size_t{0}, page_charts[p].size(), [&](std::size_t k) {
       const std::uint32_t c = page_charts[p][k];
       const Chart& chart = layout.charts[c];
+      if (chart.view < 0) {
+        covered[c] = bake_fill_chart(chart, fill_colour, page);
+        return;
+      }
       const scene::View& view = views[static_cast<std::size_t>(chart.view)];
       const scene::ImageRegion photo = scene.images->read_rgb(
           view.image_path, chart_photo_rect(chart, view.camera.width(), view.camera.height()));

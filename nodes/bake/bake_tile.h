@@ -17,6 +17,9 @@ struct BakeOptions {
   int padding = 2;             // texels of dilation around each chart
   int max_page_size = 8192;
   bool write_glb = true;
+  // Faces without a usable photo get colours filled in from the textured faces around them
+  // (nodes/bake/unseen_fill.h); off, they keep the grey untextured material.
+  bool fill_unseen = true;
   // Throws std::invalid_argument explaining the first bad value.
   void check() const;
 };

@@ -18,7 +18,8 @@ struct BakedTile {
 
   std::size_t faces = 0;
   std::size_t textured_faces = 0;
-  std::size_t untextured_faces = 0;  // kNoView, or not projectable into their patch's photo
+  std::size_t filled_faces = 0;      // no usable photo; coloured from the textured faces around them
+  std::size_t untextured_faces = 0;  // no usable photo and not filled: the grey material
   std::size_t charts = 0;
   std::size_t split_faces = 0;  // faces moved out of their patch's chart because they overlapped in projection
   std::size_t scaled_charts = 0;  // charts shrunk to fit a page

@@ -17,7 +17,8 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
                                 " face adjustments for " + std::to_string(layout.mesh->num_faces()) + " faces");
   // Only the views that texture something, in scene order.
   std::map<std::int32_t, int> view_slot;
-  for (const Chart& chart : layout.charts) view_slot.emplace(chart.view, 0);
+  for (const Chart& chart : layout.charts)
+    if (chart.view >= 0) view_slot.emplace(chart.view, 0);
   nlohmann::json names = nlohmann::json::array();
   for (auto& [view, slot] : view_slot) {
     slot = static_cast<int>(names.size());
@@ -25,13 +26,16 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
   }
   std::vector<int> face_view;
   std::vector<std::uint32_t> tile_face;
+  std::vector<std::uint32_t> filled_faces;  // output positions of the faces filled without a photo
   std::vector<int> face_adjustment;  // in thousandths: 1.1 MB of JSON for a medium tile's 80k faces
   face_view.reserve(layout.mesh->num_faces());
   tile_face.reserve(layout.mesh->num_faces());
   for (const MaterialGroup& group : layout.groups)
     for (auto f : group.faces) {
       const std::uint32_t c = layout.face_chart[f];
-      face_view.push_back(c == kNoChart ? -1 : view_slot.at(layout.charts[c].view));
+      const bool photo = c != kNoChart && layout.charts[c].view >= 0;
+      if (c != kNoChart && !photo) filled_faces.push_back(static_cast<std::uint32_t>(face_view.size()));
+      face_view.push_back(photo ? view_slot.at(layout.charts[c].view) : -1);
       tile_face.push_back(f);
       const Eigen::Vector3f& a = adjustments.per_tile_face[f];
       for (int channel = 0; channel < 3; ++channel)
@@ -44,11 +48,13 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
       {"views", names},
       {"face_view", face_view},
       {"tile_face", tile_face},
+      {"filled_faces", filled_faces},
       {"adjustment_model", adjustments.model == AdjustmentModel::LogGain ? "gain" : "offset"},
       {"face_adjustment", face_adjustment},
       {"stats",
        {{"faces", stats.faces},
         {"textured_faces", stats.textured_faces},
+        {"filled_faces", stats.filled_faces},
         {"untextured_faces", stats.untextured_faces},
         {"charts", stats.charts},
         {"split_faces", stats.split_faces},

@@ -18,6 +18,7 @@ class AtlasBake : public graph::Node {
     BakedTile baked = bake::bake_tile(ctx.in<SceneContext>("scene"), ctx.in<TileInput>("tile"),
                                       ctx.in<Labeling>("labeling"), ctx.in<TexturePatches>("patches"), options_, hooks);
     ctx.stat("bake_faces", static_cast<double>(baked.faces));
+    ctx.stat("bake_filled_faces", static_cast<double>(baked.filled_faces));
     ctx.stat("bake_untextured_faces", static_cast<double>(baked.untextured_faces));
     ctx.stat("bake_charts", static_cast<double>(baked.charts));
     ctx.stat("bake_split_faces", static_cast<double>(baked.split_faces));
@@ -53,8 +54,11 @@ void register_bake(graph::Registry& registry) {
       "projection folds or overlaps itself, scaled down where a chart would exceed a page), samples the photo "
       "bilinearly plus the interpolated colour adjustment, dilates around each chart, packs the charts into "
       "atlas pages (skyline, largest first) and writes <id>.obj/.mtl, <id>_page<N>.png, <id>.glb and the "
-      "per-face sidecar <id>.faces.json into the tile's output folder atomically. Faces without a view get a "
-      "separate grey material, never a photo.";
+      "per-face sidecar <id>.faces.json into the tile's output folder atomically. Faces without a usable photo "
+      "are filled: their vertex colours are the harmonic fill of the colours the textured faces around them "
+      "show at their shared vertices, baked into small charts of their own and listed as filled in the "
+      "sidecar; faces whose unseen region touches no textured face keep a separate grey material, never a "
+      "photo.";
   d.scope = graph::Scope::PerTile;
   d.inputs = {PortSpec::of<SceneContext>("scene", "cameras, photos and the image cache"),
               PortSpec::of<TileInput>("tile", "the tile's mesh and output folder"),
@@ -67,6 +71,8 @@ void register_bake(graph::Registry& registry) {
       ParamSpec::integer("padding", 2, 0, 64, "texels dilated around every chart so filtering never bleeds"),
       ParamSpec::integer("max_page_size", 8192, 64, 16384, "largest atlas page side, texels"),
       ParamSpec::boolean("write_glb", true, "also write a binary glTF 2.0 file with the pages embedded"),
+      ParamSpec::boolean("fill_unseen", true,
+                         "colour the faces no photo textures from the textured faces around them (false: grey)"),
   };
   d.create = [](const graph::Params& p) -> std::unique_ptr<graph::Node> {
     bake::BakeOptions options;
@@ -74,6 +80,7 @@ void register_bake(graph::Registry& registry) {
     options.padding = static_cast<int>(p.get_int("padding"));
     options.max_page_size = static_cast<int>(p.get_int("max_page_size"));
     options.write_glb = p.get_bool("write_glb");
+    options.fill_unseen = p.get_bool("fill_unseen");
     return std::make_unique<AtlasBake>(options);
   };
   registry.add(std::move(d));

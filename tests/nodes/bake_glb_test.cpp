@@ -60,6 +60,7 @@ TEST(BakeGlb, ParsesBackAndMatchesTheObj) {
   graph::Registry registry;
   nodes::register_bake(registry);
   graph::NodeHarness h(registry, "Bake");
+  h.param("fill_unseen", false);  // keep an untextured face, so the grey material is checked too
   h.input("scene", nodes::SceneContext{sc, std::make_shared<scene::ImageStore>(), root})
       .input("tile", tile)
       .input("labeling", labeling)

@@ -192,7 +192,7 @@ TEST(Bake, GainAdjustmentsMultiplyThePhotoAndReachTheSidecar) {
 TEST(Bake, SidecarAndObjAgreeWithTheLabelingFaceByFace) {
   Fixture fx = two_view_plane("sidecar");
   const auto patches = bake_test::patches_for(*fx.mesh, fx.labeling, &no_adjustment);
-  const nodes::BakedTile result = run_bake(fx, patches, fx.tile("a_1"));
+  const nodes::BakedTile result = run_bake(fx, patches, fx.tile("a_1"), {{"fill_unseen", false}});
   const ObjFile obj = bake_test::read_obj(result.obj_path);
   const auto sidecar = bake_test::read_sidecar(result.faces_json_path);
   EXPECT_EQ(sidecar.tile, "a_1");
