@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -63,33 +64,55 @@ std::map<std::string, PhotoTruth> read_photo_truth(const fs::path& truth_dir) {
   return photos;
 }
 
+namespace {
+
+// The photo each OBJ face was textured from, by the sidecar beside the OBJ.
+struct FaceViews {
+  std::vector<const PhotoTruth*> view_truth;  // per sidecar view
+  std::vector<int> face_view;                 // per OBJ face: index into view_truth, or -1
+};
+
+std::optional<FaceViews> read_face_views(const TexturedMesh& mesh, const std::map<std::string, PhotoTruth>& photos) {
+  fs::path sidecar = mesh.obj_path;
+  sidecar.replace_extension(".faces.json");
+  if (!fs::exists(sidecar)) return std::nullopt;
+  const json record = read_json_file(sidecar);
+  FaceViews out;
+  try {
+    for (const json& v : record.at("views")) {
+      auto it = photos.find(v.get<std::string>());
+      if (it == photos.end()) throw ResultError(sidecar.string() + ": view '" + v.get<std::string>() + "' is not a photo of the scene");
+      out.view_truth.push_back(&it->second);
+    }
+    out.face_view = record.at("face_view").get<std::vector<int>>();
+  } catch (const json::exception& e) {
+    throw ResultError(sidecar.string() + ": " + e.what());
+  }
+  if (out.face_view.size() != mesh.obj_faces)
+    throw ResultError(sidecar.string() + ": face_view has " + std::to_string(out.face_view.size()) + " entries, the OBJ has " +
+                      std::to_string(mesh.obj_faces) + " faces");
+  for (int v : out.face_view)
+    if (v < -1 || v >= static_cast<int>(out.view_truth.size()))
+      throw ResultError(sidecar.string() + ": face_view entry " + std::to_string(v) + " out of range");
+  return out;
+}
+
+// Tile meshes are not the truth: a ray to a face's centroid may end this far before it.
+double truth_tolerance(double distance) { return 0.25 + 0.002 * distance; }
+
+constexpr double kSeenTolerance = 0.05;
+
+}  // namespace
+
 json check_faces(const std::vector<TexturedMesh>& meshes, const scene::RayCaster& truth,
                  const std::map<std::string, PhotoTruth>& photos) {
   std::size_t with_view = 0, occluded = 0, covered = 0, sidecars = 0;
   for (const TexturedMesh& mesh : meshes) {
-    fs::path sidecar = mesh.obj_path;
-    sidecar.replace_extension(".faces.json");
-    if (!fs::exists(sidecar)) continue;
+    const std::optional<FaceViews> record = read_face_views(mesh, photos);
+    if (!record) continue;
     ++sidecars;
-    const json record = read_json_file(sidecar);
-    std::vector<const PhotoTruth*> view_truth;
-    std::vector<int> face_view;
-    try {
-      for (const json& v : record.at("views")) {
-        auto it = photos.find(v.get<std::string>());
-        if (it == photos.end()) throw ResultError(sidecar.string() + ": view '" + v.get<std::string>() + "' is not a photo of the scene");
-        view_truth.push_back(&it->second);
-      }
-      face_view = record.at("face_view").get<std::vector<int>>();
-    } catch (const json::exception& e) {
-      throw ResultError(sidecar.string() + ": " + e.what());
-    }
-    if (face_view.size() != mesh.obj_faces)
-      throw ResultError(sidecar.string() + ": face_view has " + std::to_string(face_view.size()) + " entries, the OBJ has " +
-                        std::to_string(mesh.obj_faces) + " faces");
-    for (int v : face_view)
-      if (v < -1 || v >= static_cast<int>(view_truth.size()))
-        throw ResultError(sidecar.string() + ": face_view entry " + std::to_string(v) + " out of range");
+    const std::vector<const PhotoTruth*>& view_truth = record->view_truth;
+    const std::vector<int>& face_view = record->face_view;
 
     std::vector<std::uint8_t> flags(mesh.mesh.num_faces(), 0);  // bit 0: has view, 1: occluded, 2: car
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.mesh.num_faces()), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -101,8 +124,7 @@ json check_faces(const std::vector<TexturedMesh>& meshes, const scene::RayCaster
         const Eigen::Vector3d to = target - photo.true_centre;
         const double distance = to.norm();
         const Eigen::Vector3d dir = to / distance;
-        // Tile meshes are not the truth: allow for their offset from it along the ray.
-        const double tolerance = 0.25 + 0.002 * distance;
+        const double tolerance = truth_tolerance(distance);
         std::uint8_t flag = 1;
         if (truth.occluded(photo.true_centre.cast<float>(), dir.cast<float>(), 0.0f, static_cast<float>(distance - tolerance))) flag |= 2;
         for (const CarBox& car : photo.cars)
@@ -123,6 +145,55 @@ json check_faces(const std::vector<TexturedMesh>& meshes, const scene::RayCaster
           {"visibility_error_rate", with_view ? static_cast<double>(occluded) / with_view : 0.0},
           {"occluder_faces", covered},
           {"occluder_rate", with_view ? static_cast<double>(covered) / with_view : 0.0}};
+}
+
+json check_unseen_faces(const std::vector<TexturedMesh>& meshes, const scene::RayCaster& truth,
+                        const std::map<std::string, PhotoTruth>& photos, const std::vector<scene::View>& views) {
+  std::vector<std::pair<const scene::View*, const PhotoTruth*>> cameras;
+  for (const scene::View& view : views) {
+    const auto it = photos.find(view.name);
+    if (it != photos.end()) cameras.emplace_back(&view, &it->second);
+  }
+  std::size_t unseen = 0, seen = 0, sidecars = 0;
+  for (const TexturedMesh& mesh : meshes) {
+    const std::optional<FaceViews> record = read_face_views(mesh, photos);
+    if (!record) continue;
+    ++sidecars;
+    std::vector<std::uint8_t> flags(mesh.mesh.num_faces(), 0);  // bit 0: unseen, bit 1: a photo sees it
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.mesh.num_faces()), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t f = r.begin(); f != r.end(); ++f) {
+        if (record->face_view[mesh.source_face[f]] >= 0) continue;
+        flags[f] = 1;
+        const Eigen::Vector3d target = mesh.mesh.face_centroid(f), normal = mesh.mesh.face_normal(f);
+        for (const auto& [view, photo] : cameras) {
+          Eigen::Vector2d pixel;
+          if (!view->camera.project(target, pixel) || !view->camera.in_image(pixel)) continue;
+          const Eigen::Vector3d to = target - photo->true_centre;
+          const double distance = to.norm();
+          const Eigen::Vector3d dir = to / distance;
+          if (normal.dot(dir) >= 0) continue;  // seen from behind
+          // Only a tight allowance for the tile mesh's jitter here: a generous one would count
+          // faces just behind an occluding edge as seen.
+          if (truth.occluded(photo->true_centre.cast<float>(), dir.cast<float>(), 0.0f,
+                             static_cast<float>(distance - kSeenTolerance)))
+            continue;
+          bool behind_car = false;
+          for (const CarBox& car : photo->cars) behind_car = behind_car || car.blocks(photo->true_centre, dir, distance - 0.05);
+          if (behind_car) continue;
+          flags[f] |= 2;
+          break;
+        }
+      }
+    });
+    for (const std::uint8_t flag : flags) {
+      unseen += flag & 1;
+      seen += (flag >> 1) & 1;
+    }
+  }
+  if (sidecars == 0) return json::object();
+  return {{"unseen_faces", unseen},
+          {"unseen_seen_by_a_photo", seen},
+          {"unseen_seen_rate", unseen ? static_cast<double>(seen) / unseen : 0.0}};
 }
 
 }  // namespace utx::eval

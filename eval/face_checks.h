@@ -13,6 +13,7 @@
 
 #include "eval/textured_mesh.h"
 #include "scene/raycaster.h"
+#include "scene/scene.h"
 
 namespace utx::eval {
 
@@ -35,5 +36,13 @@ std::map<std::string, PhotoTruth> read_photo_truth(const std::filesystem::path& 
 // "occluder_rate"} for every mesh with a faces.json sidecar; "faces_json": false when none has one.
 nlohmann::json check_faces(const std::vector<TexturedMesh>& meshes, const scene::RayCaster& truth,
                            const std::map<std::string, PhotoTruth>& photos);
+
+// For the faces a result textures from no photo (filled or untextured; face_view -1 in the
+// sidecar): how many some photo of the scene truly sees (in front of it and inside its frame,
+// facing it, neither the truth mesh nor a car of that photo in between): faces lost by
+// visibility or photo-consistency rather than hidden. {"unseen_faces", "unseen_seen_by_a_photo",
+// "unseen_seen_rate"}; empty when no mesh has a sidecar.
+nlohmann::json check_unseen_faces(const std::vector<TexturedMesh>& meshes, const scene::RayCaster& truth,
+                                  const std::map<std::string, PhotoTruth>& photos, const std::vector<scene::View>& views);
 
 }  // namespace utx::eval

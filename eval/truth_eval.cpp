@@ -13,6 +13,7 @@
 #include "scene/colmap.h"
 #include "scene/image_store.h"
 #include "scene/raycaster.h"
+#include "scene/scene.h"
 #include "synth/preset.h"
 
 namespace utx::eval {
@@ -298,8 +299,10 @@ json evaluate_truth(const EvalOptions& options) {
                   {"seam_error_ratio", other > 0 ? band / other : 0.0}, {"border_pixels", seams.band_pixels},
                   {"jump", jump}, {"truth_jump", truth_jump}, {"jump_excess", excess}, {"jump_pairs", jump_pairs},
                   {"control_excess", control}, {"control_pairs", control_pairs}, {"borders", per_border}};
-  out["faces"] = check_faces(result.meshes(), truth_caster, read_photo_truth(truth_dir));
+  const std::map<std::string, PhotoTruth> photos = read_photo_truth(truth_dir);
+  out["faces"] = check_faces(result.meshes(), truth_caster, photos);
   out["unseen"] = unseen.to_json();
+  out["unseen"].update(check_unseen_faces(result.meshes(), truth_caster, photos, scene::load_scene(options.scene).views));
   out["cameras"] = per_camera;
   write_report(options.report, out, "truth (albedo x shading)");
   return out;

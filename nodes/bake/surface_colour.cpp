@@ -8,26 +8,24 @@
 namespace utx::nodes::bake {
 namespace {
 
-constexpr int kWindowRadius = 2;
+constexpr float kMinAlignedWeight = 0.05f;  // a face at 77 degrees to the unseen surface
 
 struct VertexInChart {
   std::uint32_t slot;   // index into the requested vertices
   std::uint32_t chart;
   std::uint32_t chart_vertex;
+  float weight;  // squared cosine between the face's normal and the unseen surface's
 };
 
-Eigen::Vector3f window_mean(const scene::ImageStore& images, const scene::View& view, const Eigen::Vector2d& pixel) {
+// The photo's bilinear colour at `pixel`, as Bake samples it for the texel there.
+Eigen::Vector3f photo_colour(const scene::ImageStore& images, const scene::View& view, const Eigen::Vector2d& pixel) {
   const int w = view.camera.width(), h = view.camera.height();
   scene::PixelRect rect;
-  rect.x0 = std::clamp(static_cast<int>(std::floor(pixel.x())) - kWindowRadius - 1, 0, w - 1);
-  rect.y0 = std::clamp(static_cast<int>(std::floor(pixel.y())) - kWindowRadius - 1, 0, h - 1);
-  rect.x1 = std::clamp(static_cast<int>(std::ceil(pixel.x())) + kWindowRadius + 1, rect.x0 + 1, w);
-  rect.y1 = std::clamp(static_cast<int>(std::ceil(pixel.y())) + kWindowRadius + 1, rect.y0 + 1, h);
-  const scene::ImageRegion region = images.read_rgb(view.image_path, rect);
-  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-  for (int dy = -kWindowRadius; dy <= kWindowRadius; ++dy)
-    for (int dx = -kWindowRadius; dx <= kWindowRadius; ++dx) sum += region.bilinear(pixel.x() + dx, pixel.y() + dy);
-  return sum / static_cast<float>((2 * kWindowRadius + 1) * (2 * kWindowRadius + 1));
+  rect.x0 = std::clamp(static_cast<int>(std::floor(pixel.x())) - 1, 0, w - 1);
+  rect.y0 = std::clamp(static_cast<int>(std::floor(pixel.y())) - 1, 0, h - 1);
+  rect.x1 = std::clamp(static_cast<int>(std::ceil(pixel.x())) + 1, rect.x0 + 1, w);
+  rect.y1 = std::clamp(static_cast<int>(std::ceil(pixel.y())) + 1, rect.y0 + 1, h);
+  return images.read_rgb(view.image_path, rect).bilinear(pixel.x(), pixel.y());
 }
 
 }  // namespace
@@ -48,6 +46,15 @@ std::vector<Eigen::Vector3f> textured_vertex_colours(const scene::TriangleMesh& 
   std::vector<std::uint32_t> slot_of(mesh.num_vertices(), kNotRequested);
   for (std::uint32_t s = 0; s < vertices.size(); ++s) slot_of[vertices[s]] = s;
 
+  // Per requested vertex, the area-weighted normal of its faces without a chart: the surface the
+  // colour is wanted for.
+  std::vector<Eigen::Vector3d> unseen_normal(vertices.size(), Eigen::Vector3d::Zero());
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    if (face_chart[f] != UINT32_MAX) continue;
+    const Eigen::Vector3d area_normal = mesh.face_normal(f) * mesh.face_area(f);
+    for (const std::uint32_t v : mesh.faces[f])
+      if (slot_of[v] != kNotRequested) unseen_normal[slot_of[v]] += area_normal;
+  }
   // Face order, so the sums below do not depend on threads.
   std::vector<VertexInChart> uses;
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
@@ -57,7 +64,9 @@ std::vector<Eigen::Vector3f> textured_vertex_colours(const scene::TriangleMesh& 
     for (const std::uint32_t v : mesh.faces[f]) {
       if (slot_of[v] == kNotRequested) continue;
       const auto it = std::lower_bound(chart.vertices.begin(), chart.vertices.end(), v);
-      uses.push_back({slot_of[v], c, static_cast<std::uint32_t>(it - chart.vertices.begin())});
+      const double alignment = std::max(0.0, mesh.face_normal(f).dot(unseen_normal[slot_of[v]].normalized()));
+      uses.push_back({slot_of[v], c, static_cast<std::uint32_t>(it - chart.vertices.begin()),
+                      static_cast<float>(alignment * alignment)});
     }
   }
   std::vector<Eigen::Vector3f> colour_of_use(uses.size());
@@ -69,17 +78,28 @@ std::vector<Eigen::Vector3f> textured_vertex_colours(const scene::TriangleMesh& 
     const Eigen::Vector3f adjustment =
         patch_adjustment(patches.patches[chart.patch], vertices[use.slot], patches.adjustments_complete);
     colour_of_use[u] =
-        apply_adjustment(window_mean(images, view, pixel), adjustment, patches.model).cwiseMax(0.0f).cwiseMin(1.0f);
+        apply_adjustment(photo_colour(images, view, pixel), adjustment, patches.model).cwiseMax(0.0f).cwiseMin(1.0f);
   });
-  std::vector<Eigen::Vector3f> sum(vertices.size(), Eigen::Vector3f::Zero());
+  // Faces that continue the unseen surface count most: at a crease (the foot of a wall) the
+  // ground's colour is wanted for the ground, not the wall's. Where no face is aligned at all,
+  // every face counts alike.
+  std::vector<Eigen::Vector3f> weighted(vertices.size(), Eigen::Vector3f::Zero()), plain = weighted;
+  std::vector<float> weight(vertices.size(), 0.0f);
   std::vector<int> count(vertices.size(), 0);
   for (std::size_t u = 0; u < uses.size(); ++u) {
-    sum[uses[u].slot] += colour_of_use[u];
-    ++count[uses[u].slot];
+    const std::uint32_t s = uses[u].slot;
+    weighted[s] += uses[u].weight * colour_of_use[u];
+    weight[s] += uses[u].weight;
+    plain[s] += colour_of_use[u];
+    ++count[s];
   }
-  for (std::size_t s = 0; s < vertices.size(); ++s)
-    if (count[s] > 0) sum[s] /= static_cast<float>(count[s]);
-  return sum;
+  for (std::size_t s = 0; s < vertices.size(); ++s) {
+    if (weight[s] >= kMinAlignedWeight)
+      plain[s] = weighted[s] / weight[s];
+    else if (count[s] > 0)
+      plain[s] /= static_cast<float>(count[s]);
+  }
+  return plain;
 }
 
 }  // namespace utx::nodes::bake

@@ -20,9 +20,11 @@ namespace utx::nodes::bake {
 Eigen::Vector3f patch_adjustment(const TexturePatch& patch, std::uint32_t vertex, bool complete);
 
 // Per entry of `vertices`, linear RGB: over the textured faces that use the vertex (face_chart
-// names a photo chart), the mean of the chart photo's colour around the vertex's projection (a
-// window of 5 x 5 photo pixels, so one noisy pixel does not set the colour of a whole filled
-// region) with the face's patch adjustment applied. Black for a vertex no textured face uses.
+// names a photo chart), the chart photo's bilinear colour at the vertex's projection with the
+// face's patch adjustment applied (what the face's texels show there), averaged with weights that
+// favour the faces
+// whose normal agrees with that of the vertex's faces without a chart (the surface being filled).
+// Black for a vertex no textured face uses.
 std::vector<Eigen::Vector3f> textured_vertex_colours(const scene::TriangleMesh& mesh, const std::vector<Chart>& charts,
                                                      const std::vector<std::uint32_t>& face_chart,
                                                      const TexturePatches& patches, const std::vector<scene::View>& views,
