@@ -81,7 +81,10 @@ void bake_reference(const scene::TriangleMesh& mesh, const SurfaceColour& colour
     }
   });
   if (!options.face_view.empty()) {
-    const nlohmann::json sidecar = {{"tile", id}, {"views", options.view_names}, {"face_view", options.face_view},
+    const nlohmann::json sidecar = {{"tile", id},
+                                    {"views", options.view_names},
+                                    {"face_view", options.face_view},
+                                    {"filled_faces", options.filled_faces},
                                     {"stats", {{"baker", "reference"}}}};
     scene::write_file_atomically(dir / (id + ".faces.json"), [&](std::ostream& out) { out << sidecar.dump() << '\n'; });
   }

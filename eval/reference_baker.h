@@ -24,6 +24,7 @@ struct ReferenceBakeOptions {
   // Optional faces.json sidecar: the photo chosen per face (index into view_names, -1 = none).
   std::vector<std::string> view_names;
   std::vector<int> face_view;
+  std::vector<std::size_t> filled_faces;  // faces the sidecar lists as filled without a photo
 };
 
 // Writes `<dir>/<id>.obj`, `<id>.mtl`, `<id>_page<N>.png` (and `<id>.faces.json` when face_view is set).

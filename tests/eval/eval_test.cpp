@@ -234,6 +234,47 @@ TEST_F(EvalTiny, FacesTexturedFromPhotosThatCannotSeeThemAreCounted) {
   EXPECT_GT(rates[0]["occluder_faces"].get<std::size_t>(), 0u);
 }
 
+TEST_F(EvalTiny, FilledFacesAreScoredApartFromPhotoTexturedOnesAndSeenOnesAreCounted) {
+  // True colours everywhere, except a band of faces listed as filled and coloured black: their
+  // error must show in the filled numbers only, and, being open ground, some photo sees them.
+  const fs::path out = dir_ / "filled";
+  std::size_t listed = 0;
+  for (const synth::TileMesh& tile : truth_tiles()) {
+    const scene::TriangleMesh& mesh = tile.mesh;
+    std::vector<std::uint8_t> filled(mesh.num_faces(), 0);
+    eval::ReferenceBakeOptions options;
+    options.texels_per_face = 16;
+    options.view_names = {};
+    options.face_view.assign(mesh.num_faces(), -1);
+    for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+      const Eigen::Vector3d c = mesh.face_centroid(f);
+      if (mesh.face_normal(f).z() > 0.9 && c.z() < 2.0 && std::fmod(std::fabs(c.x()), 10.0) < 1.0) {
+        filled[f] = 1;
+        options.filled_faces.push_back(f);
+      }
+    }
+    listed += options.filled_faces.size();
+    eval::bake_reference(
+        mesh,
+        [&](std::size_t f, const Eigen::Vector3d& p) {
+          return filled[f] ? Eigen::Vector3f::Zero().eval() : (*truth_colour_)(p, mesh.face_normal(f));
+        },
+        tile.id, out / "tiles" / tile.id, options);
+  }
+  ASSERT_GT(listed, 100u);
+  const nlohmann::json u = evaluate(out)["unseen"];
+  EXPECT_EQ(u["filled_faces"].get<std::size_t>(), listed) << u.dump();
+  EXPECT_EQ(u["untextured_faces"].get<std::size_t>(), 0u);
+  EXPECT_GT(u["filled_pixel_share"].get<double>(), 0.01);
+  EXPECT_GT(u["filled_mae"].get<double>(), 0.1);
+  // One gain is fitted over all pixels, the black ones too, so the photo pixels lose a little.
+  EXPECT_GT(u["photo_psnr"].get<double>(), 30.0);
+  EXPECT_GT(u["filled_error_ratio"].get<double>(), 5.0);
+  // Every face of this result has face_view -1; the filled band is ground that photos see.
+  EXPECT_GT(u["unseen_seen_by_a_photo"].get<std::size_t>(), listed);
+  EXPECT_EQ((*perfect_)["unseen"]["filled_faces"].get<std::size_t>(), 0u);
+}
+
 TEST(Holdout, EveryKthViewByNameIsHeldOut) {
   const std::vector<std::string> names = {"c.png", "a.png", "e.png", "b.png", "d.png", "f.png", "g.png"};
   EXPECT_EQ(eval::held_out_views(names, 3), (std::vector<std::string>{"c.png", "f.png"}));
