@@ -16,6 +16,7 @@ add_library(utexgen_scene STATIC
   scene.cpp
   scene_json.cpp
   texrecon_cam.cpp
+  tile_id.cpp
   tiles_json.cpp
   tiling.cpp
 )

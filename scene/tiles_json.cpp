@@ -1,5 +1,6 @@
 #include "scene/tiles_json.h"
 
+#include <cctype>
 #include <fstream>
 #include <set>
 
@@ -7,6 +8,7 @@
 
 #include "scene/atomic_file.h"
 #include "scene/scene_json.h"
+#include "scene/tile_id.h"
 
 namespace utx::scene {
 namespace {
@@ -58,7 +60,13 @@ std::vector<Tile> read_tiles_json(const std::filesystem::path& file, std::vector
     } else {
       tile.id = t["id"].get<std::string>();
       where += " (tile '" + tile.id + "')";
-      if (!ids.insert(tile.id).second) {
+      std::string lower = tile.id;
+      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (const std::string bad = tile_id_problem(tile.id); !bad.empty()) {
+        problems.push_back(where + ": id " + bad);
+        ok = false;
+      } else if (!ids.insert(lower).second) {
+        // Compared ignoring case: on a case-insensitive file system both would share one folder.
         problems.push_back(where + ": id appears twice");
         ok = false;
       }

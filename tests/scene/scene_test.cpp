@@ -112,6 +112,35 @@ TEST(LoadSceneErrors, BadJsonFilesNameTheKey) {
   EXPECT_THROW(load_scene(dir / "nowhere"), SceneError);
 }
 
+// Tile ids become folder and file names under --out: anything that could leave the output folder,
+// hide a file or collide on a case-insensitive file system is refused at load.
+TEST(LoadSceneErrors, TileIdsOutsideTheSafeSetAreRefused) {
+  TempDir dir;
+  write_valid_scene(dir);
+  const std::string box = R"("mesh": "tiles/t.ply", "box": {"min": [0, 0, 0], "max": [1, 1, 0]})";
+  std::string list;
+  for (const std::string& id : std::vector<std::string>{"../../escaped", "a/b", ".hidden", "..", "a b", "back\\\\slash",
+                                                       std::string(65, 'x'), "Ok_1", "ok_1", "fine-2.v3"})
+    list += std::string(list.empty() ? "" : ",") + R"({"id": ")" + id + R"(", )" + box + "}";
+  dir.write("tiles.json", R"({"tiles": [)" + list + "]}");
+  try {
+    load_scene(dir.path());
+    FAIL() << "expected SceneError";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_THAT(m, HasSubstr("tile '../../escaped'): id starts with '.'"));
+    EXPECT_THAT(m, HasSubstr("tile 'a/b'): id contains '/'"));
+    EXPECT_THAT(m, HasSubstr("tile '.hidden'): id starts with '.'"));
+    EXPECT_THAT(m, HasSubstr("tile '..'): id starts with '.'"));
+    EXPECT_THAT(m, HasSubstr("tile 'a b'): id contains byte 0x20"));
+    EXPECT_THAT(m, HasSubstr("tile 'back\\slash'): id contains '\\'"));
+    EXPECT_THAT(m, HasSubstr("id is 65 characters long (at most 64)"));
+    EXPECT_THAT(m, HasSubstr("tile 'ok_1'): id appears twice"));
+    EXPECT_THAT(m, ::testing::Not(HasSubstr("fine-2.v3")));
+    EXPECT_THAT(m, HasSubstr("has 8 problem(s)"));
+  }
+}
+
 // The real drone scene: 18 photos, PINHOLE, ENU metres, cameras 33-45 m above the ground.
 TEST(BrightonBeach, CamerasFlyAboveTheMeshAndSeeItsCentre) {
   const std::filesystem::path root = std::filesystem::path(UTEXGEN_TEST_DATA_DIR) / "brighton_beach_1000";
