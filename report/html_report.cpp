@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "report/palette.h"
+#include "scene/atomic_file.h"
 
 namespace utx::report {
 namespace {
@@ -177,14 +178,7 @@ void write_html_report(const RunSummary& run, const std::filesystem::path& dir) 
   }
   html << "</body></html>\n";
 
-  const auto target = dir / "index.html";
-  const auto temp = dir / ".index.html.tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << html.str();
-    if (!out) throw std::runtime_error("cannot write " + temp.string());
-  }
-  std::filesystem::rename(temp, target);
+  scene::write_file_atomically(dir / "index.html", [&](std::ostream& out) { out << html.str(); });
 }
 
 }  // namespace utx::report

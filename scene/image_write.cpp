@@ -5,6 +5,7 @@
 #include <string>
 #include <system_error>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "scene/atomic_file.h"
@@ -27,7 +28,6 @@ namespace {
 
 void write_typed(const std::filesystem::path& path, int width, int height, int channels, OIIO::TypeDesc type,
                  const void* data, Encoding encoding) {
-  const std::filesystem::path temp = temporary_sibling(path);
   auto out = OIIO::ImageOutput::create(path.string());  // format from the target's extension
   if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
   OIIO::ImageSpec spec(width, height, channels, type);
@@ -49,6 +49,23 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
     // Our colour is never premultiplied; without this the PNG writer divides it by alpha.
     spec.attribute("oiio:UnassociatedAlpha", 1);
   }
+  // Encoded in memory, then written through the checked atomic writer: a failed write is then an
+  // error naming the cause, never a partial file, and never reaches the EXR library, whose tiled
+  // writer deadlocks when a write fails with zero worker threads (a full disk hung the process).
+  OIIO::Filesystem::IOVecOutput memory;
+  if (out->supports("ioproxy") && out->set_ioproxy(&memory)) {
+    const bool ok = out->open(path.string(), spec) && out->write_image(type, data) && out->close();
+    if (!ok) fail(path, out->geterror());
+    try {
+      write_file_atomically(path, [&](std::ostream& file) {
+        file.write(reinterpret_cast<const char*>(memory.buffer().data()), static_cast<std::streamsize>(memory.buffer().size()));
+      });
+    } catch (const FileWriteError& e) {
+      throw ImageError(e.what());
+    }
+    return;
+  }
+  const std::filesystem::path temp = temporary_sibling(path);
   const bool ok = out->open(temp.string(), spec) && out->write_image(type, data) && out->close();
   if (!ok) {
     const std::string why = out->geterror();

@@ -1,6 +1,7 @@
 # The scene layer's tests: one binary (a process linking OIIO costs ~0.4 s to start).
 utexgen_add_test(utexgen_scene_tests
   SOURCES
+    atomic_file_test.cpp
     camera_test.cpp
     colmap_test.cpp
     image_test.cpp
