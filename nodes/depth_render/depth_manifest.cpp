@@ -7,6 +7,15 @@
 #include "scene/atomic_file.h"
 
 namespace utx::nodes {
+namespace {
+
+std::uint64_t file_size_or_zero(const std::filesystem::path& file) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  return ec ? 0 : static_cast<std::uint64_t>(size);
+}
+
+}  // namespace
 
 void write_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint,
                           const DepthMaps& maps) {
@@ -20,6 +29,7 @@ void write_depth_manifest(const std::filesystem::path& manifest, const std::stri
   nlohmann::json views = nlohmann::json::array();
   for (const DepthMapInfo& v : maps.views)
     views.push_back({{"file", v.path.filename().string()},
+                     {"bytes", file_size_or_zero(v.path)},
                      {"width", v.width},
                      {"height", v.height},
                      {"scale", {v.scale.x(), v.scale.y()}}});
@@ -27,7 +37,8 @@ void write_depth_manifest(const std::filesystem::path& manifest, const std::stri
   scene::write_file_atomically(manifest, [&](std::ostream& out) { out << j.dump(1) << '\n'; });
 }
 
-std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint) {
+std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint,
+                                             std::string* problem) {
   std::ifstream in(manifest);
   if (!in) return std::nullopt;
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -46,11 +57,22 @@ std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manife
       info.width = v.at("width").get<int>();
       info.height = v.at("height").get<int>();
       info.scale = Eigen::Vector2d(v.at("scale").at(0).get<double>(), v.at("scale").at(1).get<double>());
-      if (!std::filesystem::exists(info.path)) return std::nullopt;
+      // Written after every map was complete and synced: a map of another size is damaged (or was
+      // replaced by hand), and the whole set is rendered again.
+      std::error_code ec;
+      const auto bytes = std::filesystem::file_size(info.path, ec);
+      if (ec || !v.contains("bytes") || v.at("bytes").get<std::uint64_t>() != bytes) {
+        if (problem)
+          *problem = info.path.string() + (ec ? " is missing" : " is " + std::to_string(bytes) + " bytes, not the " +
+                                                                  std::to_string(v.value("bytes", std::uint64_t{0})) +
+                                                                  " its manifest records");
+        return std::nullopt;
+      }
       maps.views.push_back(std::move(info));
     }
     return maps;
-  } catch (const nlohmann::json::exception&) {
+  } catch (const nlohmann::json::exception& e) {
+    if (problem) *problem = manifest.string() + " is damaged (" + e.what() + ")";
     return std::nullopt;
   }
 }

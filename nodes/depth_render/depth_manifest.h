@@ -15,8 +15,10 @@ void write_depth_manifest(const std::filesystem::path& manifest, const std::stri
                           const DepthMaps& maps);
 
 // The maps recorded in `manifest` if it exists, was written with `fingerprint` and every map file
-// is present; nullopt otherwise (stale or missing: render again). Paths are resolved against the
-// manifest's folder.
-std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint);
+// is present with the size recorded when it was written; nullopt otherwise (stale, missing or
+// damaged: render again). A manifest of the same fingerprint whose maps do not verify sets
+// `problem` (a stale one does not). Paths are resolved against the manifest's folder.
+std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint,
+                                             std::string* problem = nullptr);
 
 }  // namespace utx::nodes

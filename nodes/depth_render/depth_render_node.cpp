@@ -41,9 +41,14 @@ class DepthRenderNode : public graph::Node {
     scene::add_tile_meshes(fp, scene);
     const std::filesystem::path manifest = dir / "manifest.json";
 
-    std::optional<DepthMaps> maps = read_depth_manifest(manifest, fp.hex());
+    std::string damaged;
+    std::optional<DepthMaps> maps = read_depth_manifest(manifest, fp.hex(), &damaged);
+    if (!damaged.empty()) ctx.warn(damaged + "; rendering the depth maps again");
     ctx.stat("recomputed", maps ? 0.0 : 1.0);
     if (!maps) {
+      // The manifest is the completion record: removed before any map is replaced, written last.
+      std::error_code ignored;
+      std::filesystem::remove(manifest, ignored);
       maps = render(ctx, scene, dir);
       write_depth_manifest(manifest, fp.hex(), *maps);
       // The cache may still hold maps of an earlier run under the same names.

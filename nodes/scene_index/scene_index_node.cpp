@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -26,10 +27,24 @@ double choose_voxel_size(const scene::Scene& scene, double voxel_size, std::int6
   return extent > 0 ? extent / static_cast<double>(resolution) : 1.0;
 }
 
-std::string read_fingerprint(const std::filesystem::path& path) {
+// The completion record written after the index: what it was built from and the stamp of the
+// file as written, so a truncated or damaged index is never taken for a valid one.
+struct IndexRecord {
+  std::string fingerprint;
+  scene::FileStamp stamp;
+};
+
+std::optional<IndexRecord> read_record(const std::filesystem::path& path) {
   std::ifstream in(path);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  return j.is_object() ? j.value("fingerprint", std::string()) : std::string();
+  if (!j.is_object() || !j.contains("file") || !j["file"].is_object()) return std::nullopt;
+  const auto& f = j["file"];
+  if (!j.value("fingerprint", nlohmann::json()).is_string() || !f.value("size", nlohmann::json()).is_number_unsigned() ||
+      !f.value("checksum", nlohmann::json()).is_string())
+    return std::nullopt;
+  const auto checksum = scene::checksum_from_hex(f["checksum"].get<std::string>());
+  if (!checksum) return std::nullopt;
+  return IndexRecord{j["fingerprint"].get<std::string>(), {f["size"].get<std::uint64_t>(), *checksum}};
 }
 
 class SceneIndexNode : public graph::Node {
@@ -51,10 +66,28 @@ class SceneIndexNode : public graph::Node {
     const std::filesystem::path manifest = sc.global_dir / "scene_index.json";
 
     std::shared_ptr<const scene::SceneIndex> index;
-    const bool reuse = std::filesystem::exists(vdb) && read_fingerprint(manifest) == fp.hex();
-    if (reuse) {
-      index = std::make_shared<const scene::SceneIndex>(scene::SceneIndex::load(vdb));
-    } else {
+    const std::optional<IndexRecord> record = read_record(manifest);
+    if (record && record->fingerprint == fp.hex()) {
+      // Same inputs: reuse the index only if it is the file the record describes and it loads.
+      const std::optional<scene::FileStamp> on_disk = scene::stamp_of_file(vdb);
+      if (!on_disk) {
+        ctx.warn(vdb.string() + " is missing or unreadable; rebuilding the scene index");
+      } else if (!(*on_disk == record->stamp)) {
+        ctx.warn(vdb.string() + " does not match its completion record (" + std::to_string(on_disk->size) + " bytes, " +
+                 std::to_string(record->stamp.size) + " written); rebuilding the scene index");
+      } else {
+        try {
+          index = std::make_shared<const scene::SceneIndex>(scene::SceneIndex::load(vdb));
+        } catch (const scene::SceneIndexError& e) {
+          ctx.warn(std::string(e.what()) + "; rebuilding the scene index");
+        }
+      }
+    }
+    const bool reuse = index != nullptr;
+    if (!reuse) {
+      // The record goes first and comes back last: an interrupted rebuild leaves no record.
+      std::error_code ignored;
+      std::filesystem::remove(manifest, ignored);
       scene::SceneIndex::Builder builder(voxel);
       for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
         ctx.check_cancelled();
@@ -62,10 +95,15 @@ class SceneIndexNode : public graph::Node {
         ctx.progress(double(t + 1) / scene.tiles.size(), "tile " + scene.tiles[t].id);
       }
       auto built = std::make_shared<scene::SceneIndex>(builder.finish());
-      built->save(vdb);
-      // The manifest goes last: a crash before it leaves an index that is rebuilt next time.
+      const scene::FileStamp stamp = built->save(vdb);
       scene::write_file_atomically(manifest, [&](std::ostream& out) {
-        out << nlohmann::json{{"fingerprint", fp.hex()}, {"voxel_size", voxel}}.dump(1) << '\n';
+        out << nlohmann::json{{"fingerprint", fp.hex()},
+                              {"voxel_size", voxel},
+                              {"file", {{"name", vdb.filename().string()},
+                                        {"size", stamp.size},
+                                        {"checksum", scene::checksum_hex(stamp.checksum)}}}}
+                   .dump(1)
+            << '\n';
       });
       index = std::move(built);
     }

@@ -6,14 +6,17 @@
 #include <array>
 #include <cmath>
 #include <mutex>
+#include <fstream>
 #include <system_error>
 
 #include <Eigen/Geometry>
-#include <openvdb/io/File.h>
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tree/ValueAccessor.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
+
+#include "scene/atomic_file.h"
 
 namespace utx::scene {
 namespace {
@@ -187,38 +190,41 @@ SceneIndex::~SceneIndex() = default;
 SceneIndex::SceneIndex(SceneIndex&&) noexcept = default;
 SceneIndex& SceneIndex::operator=(SceneIndex&&) noexcept = default;
 
-void SceneIndex::save(const std::filesystem::path& path) const {
-  const std::filesystem::path tmp = path.string() + ".tmp";
+FileStamp SceneIndex::save(const std::filesystem::path& path) const {
   try {
-    openvdb::io::File file(tmp.string());
-    file.write(openvdb::GridCPtrVec{impl_->grid});
-    file.close();
+    // Through a checked stream (openvdb::io::File writes with an unchecked std::ofstream, so a
+    // short write went unnoticed and a truncated index was renamed into place).
+    return write_file_atomically(path, [&](std::ostream& out) {
+      openvdb::io::Stream(out).write(openvdb::GridCPtrVec{impl_->grid});
+    });
   } catch (const openvdb::Exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
     throw SceneIndexError(path.string() + ": cannot write the scene index: " + e.what());
+  } catch (const FileWriteError& e) {
+    throw SceneIndexError(std::string(e.what()) + " (scene index)");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw SceneIndexError(path.string() + ": cannot move the scene index into place: " + ec.message());
 }
 
 SceneIndex SceneIndex::load(const std::filesystem::path& path) {
   initialise_openvdb();
   SceneIndex index;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneIndexError(path.string() + ": cannot open the scene index");
   try {
-    openvdb::io::File file(path.string());
-    file.open();
-    if (!file.hasGrid(kGridName)) throw SceneIndexError(path.string() + ": no grid named '" + kGridName + "'");
-    auto grid = openvdb::gridPtrCast<MaskGrid>(file.readGrid(kGridName));
-    file.close();
+    openvdb::io::Stream stream(in, /*delayLoad=*/false);
+    openvdb::GridBase::Ptr found;
+    for (const auto& g : *stream.getGrids())
+      if (g && g->getName() == kGridName) found = g;
+    if (!found) throw SceneIndexError(path.string() + ": no grid named '" + kGridName + "'");
+    auto grid = openvdb::gridPtrCast<MaskGrid>(found);
     if (!grid) throw SceneIndexError(path.string() + ": grid '" + kGridName + "' is not a mask grid");
     const openvdb::Vec3d vs = grid->voxelSize();
     if (!(vs[0] > 0) || vs[0] != vs[1] || vs[0] != vs[2])
       throw SceneIndexError(path.string() + ": grid '" + kGridName + "' does not have cubic voxels");
     index.impl_->grid = grid;
     index.impl_->voxel_size = vs[0];
-  } catch (const openvdb::Exception& e) {
+  } catch (const SceneIndexError&) {
+    throw;
+  } catch (const std::exception& e) {  // openvdb::Exception, and std::bad_alloc for damaged sizes
     throw SceneIndexError(path.string() + ": cannot read the scene index: " + e.what());
   }
   index.impl_->finalise();

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "scene/atomic_file.h"
 #include "scene/mesh.h"
 
 namespace utx::scene {
@@ -46,8 +47,9 @@ class SceneIndex {
   SceneIndex(SceneIndex&&) noexcept;
   SceneIndex& operator=(SceneIndex&&) noexcept;
 
-  // Atomic write (temporary file, then rename). load() throws SceneIndexError naming the file.
-  void save(const std::filesystem::path& path) const;
+  // Atomic, checked write (scene/atomic_file.h); returns the file's stamp for the caller's
+  // completion record. Both throw SceneIndexError naming the file and the cause.
+  FileStamp save(const std::filesystem::path& path) const;
   static SceneIndex load(const std::filesystem::path& path);
 
   // Distance along the unit `direction` from `origin` to the entry of the first active voxel in

@@ -104,6 +104,31 @@ TEST(SceneIndex, LoadingGarbageNamesTheFile) {
   }
 }
 
+// A short write once left a truncated index that every later run failed to load. The completion
+// record (size + checksum) catches it before loading, and the index is rebuilt with a warning.
+TEST(SceneIndexNode, TruncatedOrAlteredIndexIsRebuiltWithAWarning) {
+  testing::TestScene s;
+  s.add_tile("a", horizontal_plane(0, 4, -2, 2, 0, 4), box(0, -2, -1, 4, 2, 1));
+  const SceneContext ctx = s.context();
+  graph::NodeHarness first(registry(), "SceneIndex");
+  first.input("scene", ctx).run();
+  const auto path = first.output<SceneIndexPacket>("index").path;
+  const auto voxels = first.output<SceneIndexPacket>("index").index->active_voxels();
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
+
+  graph::NodeHarness truncated(registry(), "SceneIndex");
+  truncated.input("scene", ctx).run();
+  EXPECT_EQ(truncated.stats().at("recomputed"), 1.0);
+  ASSERT_EQ(truncated.warnings().size(), 1u);
+  EXPECT_NE(truncated.warnings()[0].find("does not match its completion record"), std::string::npos) << truncated.warnings()[0];
+  EXPECT_EQ(truncated.output<SceneIndexPacket>("index").index->active_voxels(), voxels);
+
+  graph::NodeHarness intact(registry(), "SceneIndex");
+  intact.input("scene", ctx).run();
+  EXPECT_EQ(intact.stats().at("recomputed"), 0.0);
+  EXPECT_TRUE(intact.warnings().empty());
+}
+
 TEST(SceneIndexNode, BuildsFromAllTilesOnceAndReusesTheFile) {
   testing::TestScene s;
   s.add_tile("a", horizontal_plane(0, 4, -2, 2, 0, 4), box(0, -2, -1, 4, 2, 1));
