@@ -239,9 +239,14 @@ struct TileDoneBody {
         try {
           state->options->on_tile_done(TileOutcome{report, tile->index, tile->packets});
         } catch (const std::exception& e) {
-          report.status = TileStatus::Failed;
-          report.failed_node = "<on_tile_done>";
-          report.error = e.what();
+          if (report.status == TileStatus::Failed) {
+            // Keep the node's failure first: it is the cause the user has to act on.
+            report.error += "; recording the failure also failed: " + std::string(e.what());
+          } else {
+            report.status = TileStatus::Failed;
+            report.failed_node = "<on_tile_done>";
+            report.error = e.what();
+          }
         }
       }
       if (state->progress() != nullptr) state->progress()->tile_finished(tile->id, report.status);

@@ -217,6 +217,22 @@ TEST(Executor, FailingTileDoesNotStopTheOthers) {
   EXPECT_EQ(report.to_json()["tiles"][3]["failed_node"], "read");
 }
 
+// Recording a failed tile can fail too (a full disk fails both): the node's error stays the
+// reported cause, with the recording failure after it.
+TEST(Executor, FailureOfTheDoneCallbackKeepsTheNodesError) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline, {R"(read.fail_tiles=["t1"])"});
+  ExecutorOptions options;
+  options.on_tile_done = [](const TileOutcome&) { throw std::runtime_error("cannot write the record: No space left on device"); };
+  const RunReport report = run_test_pipeline(p, 2, options);
+  EXPECT_EQ(report.tiles[0].failed_node, "<on_tile_done>");
+  EXPECT_THAT(report.tiles[0].error, HasSubstr("No space left on device"));
+  EXPECT_EQ(report.tiles[1].failed_node, "read");
+  EXPECT_THAT(report.tiles[1].error, HasSubstr("asked to fail on t1"));
+  EXPECT_THAT(report.tiles[1].error, HasSubstr("recording the failure also failed: cannot write the record"));
+}
+
 TEST(Executor, StopOnErrorStartsNoNewTiles) {
   Registry registry;
   register_test_nodes(registry);
