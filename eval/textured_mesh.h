@@ -44,7 +44,12 @@ struct TexturedMesh {
 // Reads an OBJ with its MTL files and map_Kd textures (polygons are fanned into triangles).
 TexturedMesh load_textured_obj(const std::filesystem::path& obj, const scene::ImageStore& images);
 
-// Every *.obj under `folder`, sorted by path.
+// A folder written by `utexgen run` (it holds run.json): the OBJ of every tile the run recorded
+// as done or skipped (RESULT/tiles/<id>/<id>.obj). Any other folder: every *.obj under it. Sorted.
 std::vector<std::filesystem::path> find_obj_files(const std::filesystem::path& folder);
+
+// The ids of `scene_tiles` without a result recorded in folder/run.json; empty for a folder
+// without run.json.
+std::vector<std::string> tiles_without_result(const std::filesystem::path& folder, const std::vector<std::string>& scene_tiles);
 
 }  // namespace utx::eval

@@ -3,16 +3,29 @@
 #include <chrono>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "apps/utexgen/commands.h"
 #include "eval/evaluate.h"
 #include "eval/textured_mesh.h"
+#include "scene/scene_json.h"
+#include "scene/tiles_json.h"
 
 namespace utx::app {
 
 namespace {
+
+// The tile ids the scene lists (none when it names no tiles.json).
+std::vector<std::string> scene_tile_ids(const std::filesystem::path& scene_path) {
+  const std::filesystem::path file = std::filesystem::is_directory(scene_path) ? scene_path / "scene.json" : scene_path;
+  const scene::SceneDescription d = scene::read_scene_json(file);
+  std::vector<std::string> ids;
+  if (d.tiles)
+    for (const scene::Tile& t : scene::read_tiles_json(*d.tiles)) ids.push_back(t.id);
+  return ids;
+}
 
 int run_eval(eval::EvalOptions options) {
   if (options.report.empty()) options.report = options.result / "eval";
@@ -29,6 +42,14 @@ int run_eval(eval::EvalOptions options) {
       std::cout << ", visibility errors " << 100.0 * r["faces"]["visibility_error_rate"].get<double>() << " %, occluders "
                 << 100.0 * r["faces"]["occluder_rate"].get<double>() << " %";
     std::cout << "\neval: report in " << options.report.string() << " (" << seconds << " s)\n";
+    const std::vector<std::string> missing = eval::tiles_without_result(options.result, scene_tile_ids(options.scene));
+    if (!missing.empty()) {
+      std::cerr << "eval: warning: " << missing.size() << " tile(s) of the scene have no result in "
+                << options.result.string() << " (failed, cancelled or not run), so the scores above leave them out:";
+      for (const std::string& id : missing) std::cerr << " " << id;
+      std::cerr << "\n";
+      return 1;
+    }
     return 0;
   } catch (const eval::ResultError& e) {
     std::cerr << "eval: " << e.what() << '\n';
