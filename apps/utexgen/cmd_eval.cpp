@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/utexgen/commands.h"
+#include "apps/utexgen/option_checks.h"
 #include "eval/evaluate.h"
 #include "eval/textured_mesh.h"
 #include "scene/scene_json.h"
@@ -68,11 +69,13 @@ void add_eval_command(CLI::App& app, CommandStatus& status) {
   cmd->add_option("--scene", options->scene, "synth scene folder, or (with --holdout) any folder with scene.json")->required();
   cmd->add_option("--result", options->result, "result folder")->required();
   cmd->add_option("--report", options->report, "report folder (default RESULT/eval)");
-  cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)");
+  cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)")
+      ->check(holdout_count());
   cmd->add_option("--holdout-fold", options->holdout_fold, "hold out the photos at index F modulo K instead (0..K-1)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--supersample", options->supersample, "samples per pixel side (default: the preset's, or 2)");
-  cmd->add_option("--gross-threshold", options->gross_threshold, "error counted as gross")->capture_default_str();
+      ->check(whole_number(0, 999));
+  cmd->add_option("--supersample", options->supersample, "samples per pixel side (default: the preset's, or 2)")
+      ->check(whole_number(1, 16));
+  cmd->add_option("--gross-threshold", options->gross_threshold, "error counted as gross")->check(real_number(0, 1))->capture_default_str();
   cmd->callback([options, &status] { status.exit_code = run_eval(*options); });
 }
 

@@ -11,12 +11,17 @@
 #include <set>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include "apps/utexgen/commands.h"
+#include "apps/utexgen/option_checks.h"
 #include "apps/utexgen/default_pipeline.h"
 #include "apps/utexgen/node_registry.h"
+#include "apps/utexgen/output_folder.h"
+#include "apps/utexgen/pipeline_file.h"
 #include "apps/utexgen/run_report_writer.h"
 #include "apps/utexgen/run_sources.h"
 #include "apps/utexgen/tile_inputs_key.h"
@@ -26,6 +31,7 @@
 #include "graph/pipeline_load.h"
 #include "graph/progress.h"
 #include "nodes/common/run_inputs.h"
+#include "scene/atomic_file.h"
 #include "scene/image_store.h"
 #include "scene/scene.h"
 
@@ -33,6 +39,8 @@ namespace utx::app {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+
+constexpr const char* kMeshCheck = "<mesh check>";
 
 extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
@@ -67,6 +75,65 @@ std::vector<std::string> apply_holdout(scene::Scene& scene, int k, int fold) {
   return held;
 }
 
+// "size:mtime" of a mesh file, the same stamp the global products' fingerprints use.
+std::string mesh_file_stamp(const std::filesystem::path& mesh) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(mesh, ec);
+  if (ec) return {};
+  const auto time = std::filesystem::last_write_time(mesh, ec);
+  if (ec) return {};
+  return std::to_string(size) + ":" + std::to_string(time.time_since_epoch().count());
+}
+
+// Loads every tile mesh before the global stage reads them all: a broken mesh then fails its own
+// tile, with its cause, instead of the global stage and with it every tile. Meshes that loaded in
+// an earlier run and are unchanged since (OUT/global/mesh_check.json) are not read again, so
+// a rerun of a large scene does not load every mesh once more.
+std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std::filesystem::path& record_file) {
+  std::ifstream in(record_file);
+  const nlohmann::json previous = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  std::vector<std::string> stamps(scene.tiles.size()), problems(scene.tiles.size());
+  tbb::parallel_for(std::size_t{0}, scene.tiles.size(), [&](std::size_t i) {
+    const std::string key = scene.tiles[i].mesh_path.string();
+    stamps[i] = mesh_file_stamp(scene.tiles[i].mesh_path);
+    if (!stamps[i].empty() && previous.is_object() && previous.value(key, std::string()) == stamps[i]) return;
+    try {
+      (void)scene::load_mesh(scene.tiles[i].mesh_path);
+    } catch (const std::exception& e) {
+      problems[i] = e.what();
+    }
+  });
+  std::vector<graph::TileReport> broken;
+  std::vector<scene::Tile> usable;
+  nlohmann::json checked = nlohmann::json::object();
+  for (std::size_t i = 0; i < scene.tiles.size(); ++i) {
+    if (problems[i].empty()) {
+      if (!stamps[i].empty()) checked[scene.tiles[i].mesh_path.string()] = stamps[i];
+      usable.push_back(std::move(scene.tiles[i]));
+      continue;
+    }
+    graph::TileReport r;
+    r.tile = scene.tiles[i].id;
+    r.status = graph::TileStatus::Failed;
+    r.failed_node = kMeshCheck;
+    r.error = problems[i];
+    broken.push_back(std::move(r));
+  }
+  scene.tiles = std::move(usable);
+  scene::write_file_atomically(record_file, [&](std::ostream& out) { out << checked.dump(1) << "\n"; });
+  return broken;
+}
+
+// Old results of a tile that failed now were made from other inputs (or the key would match):
+// they go, so nothing in OUT/tiles can be taken for a result of the current inputs.
+void remove_outdated_results(const std::filesystem::path& tile_dir, std::uint64_t current_key) {
+  const auto stored = read_stored_key(tile_dir);
+  if (stored && *stored == current_key) return;
+  std::error_code ec;
+  std::filesystem::remove_all(tile_dir, ec);
+  if (ec) throw scene::FileWriteError("cannot remove the outdated results in '" + tile_dir.string() + "': " + ec.message());
+}
+
 int run_pipeline(const RunOptions& options) {
   std::optional<tbb::global_control> thread_limit;
   if (options.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
@@ -83,8 +150,7 @@ int run_pipeline(const RunOptions& options) {
                                          texturing_run_sources(), options.overrides, diagnostics);
   } else {
     pipeline_origin = options.pipeline;
-    pipeline = graph::load_pipeline(options.pipeline, nodes.registry(), nodes.plugins(), texturing_run_sources(),
-                                    options.overrides, diagnostics);
+    pipeline = load_pipeline_file(options.pipeline, nodes, options.overrides, diagnostics);
   }
   if (!pipeline) {
     std::cerr << diagnostics.format(pipeline_origin);
@@ -99,99 +165,153 @@ int run_pipeline(const RunOptions& options) {
     std::cerr << "utexgen run: " << e.what() << "\nnothing was run\n";
     return 2;
   }
+  if (scene->tiles.empty()) {
+    std::cerr << "utexgen run: scene '" << options.scene << "' has no tiles (its scene.json names no tiles.json, or "
+              << "that lists none); nothing was run\n";
+    return 2;
+  }
   std::vector<std::string> held_out;
   if (options.holdout_fold >= 0 && options.holdout_fold >= options.holdout) {
     std::cerr << "utexgen run: --holdout-fold " << options.holdout_fold << " must be below --holdout " << options.holdout
               << "\nnothing was run\n";
     return 2;
   }
-  if (options.holdout > 0) held_out = apply_holdout(*scene, options.holdout, options.holdout_fold);
-
-  std::vector<const scene::Tile*> tiles;
-  for (const auto& tile : scene->tiles)
-    if (options.only_tiles.empty() ||
-        std::find(options.only_tiles.begin(), options.only_tiles.end(), tile.id) != options.only_tiles.end())
-      tiles.push_back(&tile);
+  if (options.holdout > 0) {
+    held_out = apply_holdout(*scene, options.holdout, options.holdout_fold);
+    if (scene->views.empty()) {
+      std::cerr << "utexgen run: --holdout " << options.holdout << " leaves none of the " << held_out.size()
+                << " photos to texture with\nnothing was run\n";
+      return 2;
+    }
+  }
   for (const auto& id : options.only_tiles)
     if (std::none_of(scene->tiles.begin(), scene->tiles.end(), [&](const scene::Tile& t) { return t.id == id; })) {
       std::cerr << "utexgen run: --tiles names '" << id << "', which is not a tile of " << options.scene << "\n";
       return 2;
     }
 
-  // 2. Skip tiles whose stored key matches their current inputs.
   const std::filesystem::path out = options.out;
-  std::filesystem::create_directories(out / "tiles");
-  std::filesystem::create_directories(out / "global");
-  const std::uint64_t fingerprint = graph::pipeline_fingerprint(*pipeline);
-  const std::uint64_t scene_key = scene_inputs_key(*scene);
-  std::map<std::string, std::uint64_t> tile_keys;
-  std::vector<std::string> to_run, skipped;
-  for (const auto* tile : tiles) {
-    const std::uint64_t key = tile_inputs_key(fingerprint, scene_key, *tile);
-    tile_keys[tile->id] = key;
-    const auto stored = read_stored_key(out / "tiles" / tile->id);
-    if (!options.force && stored && *stored == key) skipped.push_back(tile->id);
-    else to_run.push_back(tile->id);
+  try {
+    // 2. The output folder: locked for this run, cleared of what a killed run left behind.
+    const OutputLock lock(out);
+    if (!lock.taken_over_from().empty())
+      std::cerr << "utexgen run: took over the lock of a run that is no longer running (" << lock.taken_over_from() << ")\n";
+    create_output_folders({out / "tiles", out / "global", out / "records"});
+    const std::vector<std::filesystem::path> leftovers = remove_leftovers(out);
+    if (!leftovers.empty())
+      std::cerr << "utexgen run: removed " << leftovers.size() << " leftover(s) of an interrupted run (e.g. "
+                << leftovers.front().string() << ")\n";
+
+    // 3. Broken meshes fail their tiles before the global stage, which reads every mesh.
+    std::vector<graph::TileReport> broken = check_tile_meshes(*scene, out / "global" / "mesh_check.json");
+
+    std::vector<const scene::Tile*> tiles;
+    for (const auto& tile : scene->tiles)
+      if (options.only_tiles.empty() ||
+          std::find(options.only_tiles.begin(), options.only_tiles.end(), tile.id) != options.only_tiles.end())
+        tiles.push_back(&tile);
+    std::erase_if(broken, [&](const graph::TileReport& r) {
+      return !options.only_tiles.empty() &&
+             std::find(options.only_tiles.begin(), options.only_tiles.end(), r.tile) == options.only_tiles.end();
+    });
+
+    // 4. Skip tiles whose stored key matches their current inputs.
+    const std::uint64_t fingerprint = graph::pipeline_fingerprint(*pipeline);
+    const std::uint64_t scene_key = scene_inputs_key(*scene);
+    std::map<std::string, std::uint64_t> tile_keys;
+    std::vector<std::string> to_run, skipped;
+    for (const auto* tile : tiles) {
+      const std::uint64_t key = tile_inputs_key(fingerprint, scene_key, *tile);
+      tile_keys[tile->id] = key;
+      const auto stored = read_stored_key(out / "tiles" / tile->id);
+      if (!options.force && stored && *stored == key) skipped.push_back(tile->id);
+      else to_run.push_back(tile->id);
+    }
+
+    auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
+    nodes::SceneContext scene_context{scene, images, out / "global"};
+
+    std::unique_ptr<graph::ProgressSink> progress;
+    const bool terminal = isatty(STDERR_FILENO) != 0;
+    if (options.progress == "json") progress = graph::make_json_lines_progress(std::cout);
+    else if (options.progress == "bar" || (options.progress == "auto" && terminal)) progress = graph::make_terminal_progress(std::cerr);
+
+    RunReportWriter writer(out, pipeline_origin, options.scene, *scene);
+    writer.set_held_out(held_out);
+    writer.set_skipped(skipped);
+
+    // Installed until the run record and the report are written: Ctrl-C stops the tiles, never
+    // the writing of what they did.
+    g_interrupted.store(false);
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+
+    std::map<std::string, const scene::Tile*> tile_by_id;
+    for (const auto* t : tiles) tile_by_id[t->id] = t;
+
+    graph::ExecutorOptions exec_options;
+    exec_options.cancel = &g_interrupted;
+    exec_options.progress = progress.get();
+    exec_options.max_tiles_in_flight = options.tiles_in_flight;
+    exec_options.on_tile_done = [&](const graph::TileOutcome& outcome) {
+      const auto& id = outcome.report.tile;
+      if (outcome.report.status == graph::TileStatus::Done) store_key(out / "tiles" / id, tile_keys.at(id));
+      else remove_outdated_results(out / "tiles" / id, tile_keys.at(id));
+      writer.tile_finished(outcome);
+    };
+
+    graph::TileSource source;
+    source.tile_ids = to_run;
+    source.load = [&](const std::string& id) {
+      const scene::Tile& tile = *tile_by_id.at(id);
+      nodes::TileInput input;
+      input.id = id;
+      input.tile = &tile;
+      input.mesh = std::make_shared<const scene::TriangleMesh>(scene::load_mesh(tile.mesh_path));
+      for (std::size_t v : scene->tile_views(tile)) input.views.push_back(static_cast<std::uint32_t>(v));
+      input.output_dir = out / "tiles" / id;
+      return std::map<std::string, graph::Packet>{{"tile", graph::Packet::make(std::move(input))}};
+    };
+
+    graph::RunReport report;
+    if (to_run.empty() && broken.empty()) {
+      std::cerr << "utexgen run: all " << skipped.size() << " tile(s) unchanged since the last run; nothing to do\n";
+    } else if (!to_run.empty()) {
+      graph::Executor executor(*pipeline);
+      report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
+    }
+    for (graph::TileReport& r : broken) {
+      // Their old results, if any, were made from another mesh: the key cannot match.
+      remove_outdated_results(out / "tiles" / r.tile, 0);
+      writer.tile_failed_before_start(r);
+      report.tiles.push_back(std::move(r));
+    }
+
+    const bool report_written = writer.finish(report, options.report);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    for (const auto& node : report.global_nodes)
+      for (const auto& warning : node.warnings) std::cerr << "warning: " << node.node << ": " << warning << "\n";
+    std::cerr << report.summary();
+    if (!skipped.empty()) std::cerr << skipped.size() << " tile(s) skipped: unchanged since the last run\n";
+    std::cerr << "results: " << (out / "tiles").string() << "\nrun record: " << (out / "run.json").string() << "\n";
+    if (options.report && report_written) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
+    if (report.cancelled || g_interrupted.load()) return 130;
+    if (!report_written) return 1;
+    return report.ok() || report.tiles.empty() ? 0 : 1;
+  } catch (const OutputFolderError& e) {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    std::cerr << "utexgen run: " << e.what() << "\nnothing was run\n";
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    // A write of the run itself (run.json, a tile record, a key) failed: the full disk, a
+    // read-only or vanished folder. std::filesystem errors name their paths.
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    std::cerr << "utexgen run: " << e.what() << "\n";
+    return 1;
   }
-
-  auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
-  nodes::SceneContext scene_context{scene, images, out / "global"};
-
-  std::unique_ptr<graph::ProgressSink> progress;
-  const bool terminal = isatty(STDERR_FILENO) != 0;
-  if (options.progress == "json") progress = graph::make_json_lines_progress(std::cout);
-  else if (options.progress == "bar" || (options.progress == "auto" && terminal)) progress = graph::make_terminal_progress(std::cerr);
-
-  RunReportWriter writer(out, pipeline_origin, options.scene, *scene);
-  writer.set_held_out(held_out);
-  writer.set_skipped(skipped);
-
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
-
-  std::map<std::string, const scene::Tile*> tile_by_id;
-  for (const auto* t : tiles) tile_by_id[t->id] = t;
-
-  graph::ExecutorOptions exec_options;
-  exec_options.cancel = &g_interrupted;
-  exec_options.progress = progress.get();
-  exec_options.max_tiles_in_flight = options.tiles_in_flight;
-  exec_options.on_tile_done = [&](const graph::TileOutcome& outcome) {
-    const auto& id = outcome.report.tile;
-    if (outcome.report.status == graph::TileStatus::Done) store_key(out / "tiles" / id, tile_keys.at(id));
-    writer.tile_finished(outcome);
-  };
-
-  graph::TileSource source;
-  source.tile_ids = to_run;
-  source.load = [&](const std::string& id) {
-    const scene::Tile& tile = *tile_by_id.at(id);
-    nodes::TileInput input;
-    input.id = id;
-    input.tile = &tile;
-    input.mesh = std::make_shared<const scene::TriangleMesh>(scene::load_mesh(tile.mesh_path));
-    for (std::size_t v : scene->tile_views(tile)) input.views.push_back(static_cast<std::uint32_t>(v));
-    input.output_dir = out / "tiles" / id;
-    return std::map<std::string, graph::Packet>{{"tile", graph::Packet::make(std::move(input))}};
-  };
-
-  graph::RunReport report;
-  if (to_run.empty()) {
-    std::cerr << "utexgen run: all " << skipped.size() << " tile(s) unchanged since the last run; nothing to do\n";
-  } else {
-    graph::Executor executor(*pipeline);
-    report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
-  }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-
-  writer.finish(report, options.report);
-  std::cerr << report.summary();
-  if (!skipped.empty()) std::cerr << skipped.size() << " tile(s) skipped: unchanged since the last run\n";
-  std::cerr << "results: " << (out / "tiles").string() << "\nrun record: " << (out / "run.json").string() << "\n";
-  if (options.report) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
-  if (report.cancelled) return 130;
-  return (to_run.empty() || report.ok()) ? 0 : 1;
 }
 
 }  // namespace
@@ -203,16 +323,16 @@ void add_run_command(CLI::App& app, CommandStatus& status) {
   run->add_option("--scene", options->scene, "scene.json, or a folder holding one")->required();
   run->add_option("--out", options->out, "Output folder")->required();
   run->add_option("--set", options->overrides, "Override a parameter: NODE.PARAM=VALUE (repeatable)");
-  run->add_option("--threads", options->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads", options->threads, "Worker threads (default: all cores)")->check(whole_number(1, 4096));
   run->add_option("--tiles-in-flight", options->tiles_in_flight, "Tiles processed at once (default: the pipeline's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number(1, 4096));
   run->add_option("--plugin-dir", options->plugin_dirs, "Folder of plugins to load (repeatable)");
   run->add_option("--tiles", options->only_tiles, "Only these tile ids (repeatable)");
   run->add_option("--holdout", options->holdout, "Leave out every K-th photo (sorted by name), for utexgen eval --holdout K")
-      ->check(CLI::NonNegativeNumber);
+      ->check(holdout_count());
   run->add_option("--holdout-fold", options->holdout_fold, "Leave out the photos at index F modulo K instead (0..K-1)")
-      ->check(CLI::NonNegativeNumber);
-  run->add_option("--cache-mib", options->cache_mib, "Image cache memory cap in MiB")->check(CLI::PositiveNumber);
+      ->check(whole_number(0, 999));
+  run->add_option("--cache-mib", options->cache_mib, "Image cache memory cap in MiB")->check(whole_number(16, 1 << 20));
   run->add_option("--progress", options->progress, "Progress display: auto, bar, json or none")
       ->check(CLI::IsMember({"auto", "bar", "json", "none"}));
   run->add_flag("--force", options->force, "Redo every tile, even unchanged ones");

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/utexgen/commands.h"
+#include "apps/utexgen/option_checks.h"
 #include "apps/utexgen/grid_arg.h"
 #include "scene/colmap.h"
 #include "scene/mesh.h"
@@ -209,11 +210,12 @@ void add_scene_commands(CLI::App& app, CommandStatus& status) {
   CLI::App* cmd = app.add_subcommand("tile", "Cut one mesh into a grid of overlapping tiles and assign cameras to each");
   cmd->add_option("--mesh", tile->mesh, "the mesh to cut (PLY or OBJ)")->required();
   cmd->add_option("--grid", tile->grid, "tiles in x and y, e.g. 4x3")->required();
-  cmd->add_option("--overlap", tile->overlap, "overlap as a fraction of the tile size")->capture_default_str();
+  cmd->add_option("--overlap", tile->overlap, "overlap as a fraction of the tile size")->check(real_number(0, 0.5))->capture_default_str();
   cmd->add_option("--scene", tile->scene, "scene.json, its folder, a COLMAP model folder or a .cam folder");
   cmd->add_option("--images", tile->images, "photo folder (default: <COLMAP model>/../images)");
   cmd->add_option("--max-gsd-ratio", tile->max_gsd_ratio,
                   "drop cameras whose ground sampling distance at a tile exceeds this multiple of the best one")
+      ->check(real_number(1, 1e6))
       ->capture_default_str();
   cmd->add_option("--out", tile->out, "output folder (tiles/, tiles.json, scene.json)")->required();
   cmd->callback([tile, &status] { status.exit_code = run_tile(*tile); });

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/utexgen/commands.h"
+#include "apps/utexgen/option_checks.h"
 #include "apps/utexgen/grid_arg.h"
 #include "synth/generate.h"
 #include "synth/preset.h"
@@ -57,14 +58,18 @@ void add_synth_command(CLI::App& app, CommandStatus& status) {
   auto args = std::make_shared<SynthArgs>();
   CLI::App* cmd = app.add_subcommand("synth", "Write a synthetic aerial scene with ground truth for testing and evaluation");
   cmd->add_option("--preset", args->preset, "tiny | small | medium | large")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "random seed; same preset and seed give identical files")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "random seed; same preset and seed give identical files")
+      ->check(whole_number(0, 999999999999LL))
+      ->capture_default_str();
   cmd->add_option("--tiles", args->tiles, "tile grid NXxNY instead of the preset's, same tile size and survey density");
   cmd->add_option("--out", args->out, "output folder (must not exist or be empty)")->required();
   cmd->add_option("--pose-noise-m", args->options.pose_noise_m, "std. dev. of camera centre error written to the model (m)")
+      ->check(real_number(0, 100))
       ->capture_default_str();
   cmd->add_option("--pose-noise-deg", args->options.pose_noise_deg, "std. dev. of camera rotation error written (degrees)")
+      ->check(real_number(0, 45))
       ->capture_default_str();
-  cmd->add_option("--photo-noise", args->options.photo_noise, "std. dev. of pixel noise, linear RGB")->capture_default_str();
+  cmd->add_option("--photo-noise", args->options.photo_noise, "std. dev. of pixel noise, linear RGB")->check(real_number(0, 1))->capture_default_str();
   cmd->add_option("--photo-format", args->options.photo_format, "survey photo files: jpg (quality 95, as drones write) or png")
       ->check(CLI::IsMember({"jpg", "png"}))
       ->capture_default_str();

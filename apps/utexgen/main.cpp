@@ -1,3 +1,4 @@
+#include <csignal>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -25,11 +26,18 @@ int main(int argc, char** argv) {
   utx::app::add_eval_command(app, status);
   // --- end command groups ---
 
+  // Past a file-size limit a write then fails with EFBIG and is reported like a full disk,
+  // instead of the process being killed in the middle of a file.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;  // usage errors are "invalid input"
+  } catch (const std::exception& e) {
+    // Commands report their own errors; this is the last guard against an abort.
+    std::cerr << "utexgen: " << e.what() << "\n";
+    return 1;
   }
   return status.exit_code;
 }

@@ -5,20 +5,13 @@
 #include <sstream>
 
 #include "report/run_folder_report.h"
+#include "scene/atomic_file.h"
 
 namespace utx::app {
 namespace {
 
-constexpr const char* kTileRecord = "run_record.json";
-
 void write_json_atomically(const std::filesystem::path& file, const nlohmann::json& j) {
-  const auto temp = file.parent_path() / ("." + file.filename().string() + ".tmp");
-  {
-    std::ofstream out(temp, std::ios::trunc);
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + temp.string());
-  }
-  std::filesystem::rename(temp, file);
+  scene::write_file_atomically(file, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 nlohmann::json tile_json(const graph::TileReport& tile) {
@@ -46,13 +39,17 @@ RunReportWriter::RunReportWriter(std::filesystem::path out, std::string pipeline
                                  const scene::Scene& scene)
     : out_(std::move(out)), pipeline_(std::move(pipeline)), scene_path_(std::move(scene_path)), scene_(scene) {}
 
-void RunReportWriter::tile_finished(const graph::TileOutcome& outcome) {
-  const auto dir = out_ / "tiles" / outcome.report.tile;
-  std::filesystem::create_directories(dir);
-  write_json_atomically(dir / kTileRecord, tile_json(outcome.report));
+std::filesystem::path RunReportWriter::record_file(const std::string& tile) const {
+  return out_ / "records" / (tile + ".json");
 }
 
-void RunReportWriter::finish(const graph::RunReport& report, bool write_report) {
+void RunReportWriter::tile_finished(const graph::TileOutcome& outcome) { tile_failed_before_start(outcome.report); }
+
+void RunReportWriter::tile_failed_before_start(const graph::TileReport& tile) {
+  write_json_atomically(record_file(tile.tile), tile_json(tile));
+}
+
+bool RunReportWriter::finish(const graph::RunReport& report, bool write_report) {
   nlohmann::json run = report.to_json();
   run["pipeline_file"] = pipeline_;
   run["scene"] = scene_path_;
@@ -62,20 +59,21 @@ void RunReportWriter::finish(const graph::RunReport& report, bool write_report) 
   run["peak_rss_mib"] = peak_rss_mib();
   // Skipped tiles keep the record of the run that made them, so run.json always covers every tile.
   for (const auto& id : skipped_) {
-    std::ifstream in(out_ / "tiles" / id / kTileRecord);
+    std::ifstream in(record_file(id));
     nlohmann::json previous = nlohmann::json::parse(in, nullptr, false);
     if (previous.is_discarded()) previous = {{"tile", id}};
     previous["status"] = "skipped";
     run["tiles"].push_back(previous);
   }
   write_json_atomically(out_ / "run.json", run);
-  if (write_report) {
-    try {
-      report::write_run_folder_report(out_, scene_, {});
-    } catch (const std::exception& e) {
-      std::cerr << "utexgen run: the report could not be written: " << e.what() << "\n";
-    }
+  if (!write_report) return true;
+  try {
+    report::write_run_folder_report(out_, scene_, {});
+  } catch (const std::exception& e) {
+    std::cerr << "utexgen run: the report could not be written: " << e.what() << "\n";
+    return false;
   }
+  return true;
 }
 
 }  // namespace utx::app

@@ -1,6 +1,6 @@
 #pragma once
 // Everything a run leaves besides the tiles: OUT/run.json (per-node and per-tile timings, counts,
-// failures) and the HTML report in OUT/report/.
+// failures), one record per tile in OUT/records/ and the HTML report in OUT/report/.
 
 #include <chrono>
 #include <filesystem>
@@ -22,12 +22,18 @@ class RunReportWriter {
 
   void set_held_out(std::vector<std::string> views) { held_out_ = std::move(views); }
   void set_skipped(std::vector<std::string> tiles) { skipped_ = std::move(tiles); }
-  // Called as each tile finishes; keeps what its node outputs say about it (BakedTile counts).
+  // Called as each tile finishes: writes its record, OUT/records/<id>.json (outside OUT/tiles, so
+  // a failed or cancelled tile leaves nothing there that could be taken for a result).
   void tile_finished(const graph::TileOutcome& outcome);
-  // Writes run.json and, when asked, the report.
-  void finish(const graph::RunReport& report, bool write_report);
+  // The record of a tile that failed before it entered the graph (its mesh did not load).
+  void tile_failed_before_start(const graph::TileReport& tile);
+  // Writes run.json (throws scene::FileWriteError naming the file and the cause) and, when asked,
+  // the report; false when the report could not be written (the reason is printed).
+  bool finish(const graph::RunReport& report, bool write_report);
 
  private:
+  std::filesystem::path record_file(const std::string& tile) const;
+
   std::filesystem::path out_;
   std::string pipeline_;
   std::string scene_path_;

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "graph/cache_key.h"
+#include "scene/atomic_file.h"
 
 namespace utx::app {
 namespace {
@@ -81,13 +82,10 @@ std::optional<std::uint64_t> read_stored_key(const std::filesystem::path& tile_d
 }
 
 void store_key(const std::filesystem::path& tile_dir, std::uint64_t key) {
-  const auto temp = tile_dir / (std::string(kKeyFile) + ".tmp");
-  {
-    std::ofstream out(temp, std::ios::trunc);
-    out << graph::to_hex(key) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + temp.string());
-  }
-  std::filesystem::rename(temp, tile_dir / kKeyFile);
+  std::error_code ec;
+  std::filesystem::create_directories(tile_dir, ec);  // a pipeline without Bake writes no folder
+  if (ec) throw scene::FileWriteError("cannot create the folder '" + tile_dir.string() + "': " + ec.message());
+  scene::write_file_atomically(tile_dir / kKeyFile, [&](std::ostream& out) { out << graph::to_hex(key) << "\n"; });
 }
 
 }  // namespace utx::app

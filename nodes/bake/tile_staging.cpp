@@ -12,6 +12,18 @@ namespace {
 std::atomic<unsigned> staging_counter{0};
 }
 
+bool is_staging_folder_name(const std::string& name) {
+  if (name.size() < 2 || name[0] != '.') return false;
+  const std::size_t at = name.rfind(".bake-");
+  if (at == std::string::npos || at == 0) return false;
+  const std::string rest = name.substr(at + 6);  // <pid>-<n>
+  const std::size_t dash = rest.find('-');
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  return dash != std::string::npos && digits(rest.substr(0, dash)) && digits(rest.substr(dash + 1));
+}
+
 TileStaging::TileStaging(std::filesystem::path output_dir) : output_(std::move(output_dir)) {
   if (output_.empty()) throw std::invalid_argument("tile output folder is empty");
   if (!output_.has_filename()) output_ = output_.parent_path();

@@ -14,6 +14,10 @@
 
 namespace utx::nodes::bake {
 
+// Whether a folder name has the form of a staging folder (".<tile>.bake-<pid>-<n>"): the leftover
+// of a killed run when no run holds the output folder.
+bool is_staging_folder_name(const std::string& name);
+
 class TileStaging {
  public:
   explicit TileStaging(std::filesystem::path output_dir);

@@ -1,0 +1,32 @@
+#include "apps/utexgen/pipeline_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include "apps/utexgen/node_registry.h"
+#include "apps/utexgen/run_sources.h"
+
+namespace utx::app {
+
+std::optional<graph::Pipeline> load_pipeline_file(const std::filesystem::path& file, NodeRegistry& nodes,
+                                                  const std::vector<std::string>& overrides,
+                                                  graph::Diagnostics& diagnostics) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!std::filesystem::exists(status)) {
+    diagnostics.error("", "the file does not exist");
+    return std::nullopt;
+  }
+  if (std::filesystem::is_directory(status)) {
+    diagnostics.error("", "is a folder, not a pipeline file");
+    return std::nullopt;
+  }
+  try {
+    return graph::load_pipeline(file, nodes.registry(), nodes.plugins(), texturing_run_sources(), overrides, diagnostics);
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range 406 "number overflow parsing '1e999'": the parser reports it by exception.
+    diagnostics.error("", std::string("invalid JSON: ") + e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace utx::app
