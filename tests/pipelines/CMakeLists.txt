@@ -3,3 +3,13 @@ utexgen_add_test(utexgen_end_to_end_tests SOURCES end_to_end_test.cpp LIBS nlohm
 target_compile_definitions(utexgen_end_to_end_tests PRIVATE UTEXGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(utexgen_end_to_end_tests utexgen)
 set_tests_properties(utexgen_end_to_end_tests PROPERTIES TIMEOUT 900)
+
+# Faults a long run meets (file-size limits, read-only and locked folders, kill -9, damaged
+# caches), through the utexgen binary on the tiny synthetic survey.
+utexgen_add_test(utexgen_fault_tests SOURCES faults_test.cpp fault_harness.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(utexgen_fault_tests PRIVATE UTEXGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(utexgen_fault_tests utexgen)
+set_tests_properties(utexgen_fault_tests PROPERTIES TIMEOUT 900)
+add_test(NAME utexgen_errors_doc_current
+         COMMAND ${CMAKE_COMMAND} -DTESTS=${CMAKE_CURRENT_SOURCE_DIR}/faults_test.cpp -DDOC=${PROJECT_SOURCE_DIR}/docs/errors.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/errors_doc_test.cmake)

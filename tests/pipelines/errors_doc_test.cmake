@@ -1,0 +1,23 @@
+# docs/errors.md is the table of bad inputs and faults; each fault test asserts the message of its
+# line. Fails when a test of faults_test.cpp is missing from the table, or the table names a test
+# that does not exist, so the two cannot drift apart.
+file(READ ${TESTS} tests_text)
+file(READ ${DOC} doc_text)
+string(REGEX MATCHALL "TEST_F\\(Faults, [A-Za-z0-9_]+\\)" declared "${tests_text}")
+foreach(match ${declared})
+  string(REGEX REPLACE "TEST_F\\(Faults, ([A-Za-z0-9_]+)\\)" "\\1" name "${match}")
+  string(FIND "${doc_text}" "`${name}`" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "docs/errors.md does not list the fault test ${name}")
+  endif()
+endforeach()
+string(REGEX MATCHALL "`[A-Z][A-Za-z0-9]+(\\.[A-Z][A-Za-z0-9]+)?`" cited "${doc_text}")
+foreach(quoted ${cited})
+  string(REGEX REPLACE "`([^`]+)`" "\\1" name "${quoted}")
+  if(name MATCHES "^[A-Z][a-z]+[A-Z].*[a-z]$" AND NOT name MATCHES "\\.")
+    string(FIND "${tests_text}" "TEST_F(Faults, ${name})" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "docs/errors.md names ${name}, which is not a test in faults_test.cpp")
+    endif()
+  endif()
+endforeach()
