@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include <CLI/CLI.hpp>
@@ -126,9 +127,9 @@ std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std:
 
 // Old results of a tile that failed now were made from other inputs (or the key would match):
 // they go, so nothing in OUT/tiles can be taken for a result of the current inputs.
-void remove_outdated_results(const std::filesystem::path& tile_dir, std::uint64_t current_key) {
+void remove_outdated_results(const std::filesystem::path& tile_dir, std::optional<std::uint64_t> current_key) {
   const auto stored = read_stored_key(tile_dir);
-  if (stored && *stored == current_key) return;
+  if (stored && current_key && *stored == *current_key) return;
   std::error_code ec;
   std::filesystem::remove_all(tile_dir, ec);
   if (ec) throw scene::FileWriteError("cannot remove the outdated results in '" + tile_dir.string() + "': " + ec.message());
@@ -281,8 +282,8 @@ int run_pipeline(const RunOptions& options) {
       report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
     }
     for (graph::TileReport& r : broken) {
-      // Their old results, if any, were made from another mesh: the key cannot match.
-      remove_outdated_results(out / "tiles" / r.tile, 0);
+      // Their old results, if any, were made from another mesh.
+      remove_outdated_results(out / "tiles" / r.tile, std::nullopt);
       writer.tile_failed_before_start(r);
       report.tiles.push_back(std::move(r));
     }

@@ -450,6 +450,10 @@ TEST_F(Faults, BrokenMeshFailsItsTileOnlyAndLeavesNoResultBehind) {
   // The old textures of the failed tile are gone; its record is kept outside tiles/.
   EXPECT_FALSE(fs::exists(out / "tiles" / broken_id));
   EXPECT_EQ(json::parse(read_text(out / "records" / (broken_id + ".json")))["status"], "failed");
+  // The meshes that loaded are remembered (not read again while unchanged); the broken one is not.
+  const json checked = json::parse(read_text(out / "global" / "mesh_check.json"));
+  EXPECT_EQ(checked.size(), tile_ids().size() - 1) << checked.dump();
+  EXPECT_FALSE(checked.contains((bad_scene / "broken.ply").string())) << checked.dump();
   EXPECT_EQ(leftovers(out), std::vector<std::string>{});
 
   // eval scores what there is, and says which tile has no result.
