@@ -3,16 +3,30 @@
 #include <chrono>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "apps/utexgen/commands.h"
+#include "apps/utexgen/option_checks.h"
 #include "eval/evaluate.h"
 #include "eval/textured_mesh.h"
+#include "scene/scene_json.h"
+#include "scene/tiles_json.h"
 
 namespace utx::app {
 
 namespace {
+
+// The tile ids the scene lists (none when it names no tiles.json).
+std::vector<std::string> scene_tile_ids(const std::filesystem::path& scene_path) {
+  const std::filesystem::path file = std::filesystem::is_directory(scene_path) ? scene_path / "scene.json" : scene_path;
+  const scene::SceneDescription d = scene::read_scene_json(file);
+  std::vector<std::string> ids;
+  if (d.tiles)
+    for (const scene::Tile& t : scene::read_tiles_json(*d.tiles)) ids.push_back(t.id);
+  return ids;
+}
 
 int run_eval(eval::EvalOptions options) {
   if (options.report.empty()) options.report = options.result / "eval";
@@ -29,6 +43,14 @@ int run_eval(eval::EvalOptions options) {
       std::cout << ", visibility errors " << 100.0 * r["faces"]["visibility_error_rate"].get<double>() << " %, occluders "
                 << 100.0 * r["faces"]["occluder_rate"].get<double>() << " %";
     std::cout << "\neval: report in " << options.report.string() << " (" << seconds << " s)\n";
+    const std::vector<std::string> missing = eval::tiles_without_result(options.result, scene_tile_ids(options.scene));
+    if (!missing.empty()) {
+      std::cerr << "eval: warning: " << missing.size() << " tile(s) of the scene have no result in "
+                << options.result.string() << " (failed, cancelled or not run), so the scores above leave them out:";
+      for (const std::string& id : missing) std::cerr << " " << id;
+      std::cerr << "\n";
+      return 1;
+    }
     return 0;
   } catch (const eval::ResultError& e) {
     std::cerr << "eval: " << e.what() << '\n';
@@ -47,11 +69,13 @@ void add_eval_command(CLI::App& app, CommandStatus& status) {
   cmd->add_option("--scene", options->scene, "synth scene folder, or (with --holdout) any folder with scene.json")->required();
   cmd->add_option("--result", options->result, "result folder")->required();
   cmd->add_option("--report", options->report, "report folder (default RESULT/eval)");
-  cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)");
+  cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)")
+      ->check(holdout_count());
   cmd->add_option("--holdout-fold", options->holdout_fold, "hold out the photos at index F modulo K instead (0..K-1)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--supersample", options->supersample, "samples per pixel side (default: the preset's, or 2)");
-  cmd->add_option("--gross-threshold", options->gross_threshold, "error counted as gross")->capture_default_str();
+      ->check(whole_number(0, 999));
+  cmd->add_option("--supersample", options->supersample, "samples per pixel side (default: the preset's, or 2)")
+      ->check(whole_number(1, 16));
+  cmd->add_option("--gross-threshold", options->gross_threshold, "error counted as gross")->check(real_number(0, 1))->capture_default_str();
   cmd->callback([options, &status] { status.exit_code = run_eval(*options); });
 }
 
