@@ -13,6 +13,9 @@ endif()
 option(UTEXGEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UTEXGEN_BUILD_TESTS "Build the test suite" ON)
 option(UTEXGEN_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets (fuzz/, scripts/fuzz): needs clang; the libraries they test are compiled with
+# the fuzzer's coverage instrumentation and ASan + UBSan, and nothing else is built.
+option(UTEXGEN_FUZZ "Build only the fuzz targets and the parsers they test" OFF)
 # Most of the build time is spent instantiating the same nlohmann::json, Eigen and TBB templates
 # in every translation unit; compiling each target's sources in batches does that once per batch.
 # A from-scratch release build takes about 4 min on 2 cores this way; the whole CI run (two builds
@@ -32,6 +35,15 @@ if(UTEXGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(UTEXGEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "UTEXGEN_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # -UNDEBUG: assertions (nlohmann-json's among them) stay on, they catch misuse no sanitizer sees.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g1 -UNDEBUG)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(UtexgenDependencies)
@@ -47,6 +59,10 @@ endif()
 
 add_subdirectory(graph)
 add_subdirectory(scene)
+if(UTEXGEN_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 # --- more library folders (one line each) ---
 add_subdirectory(synth)
 add_subdirectory(eval)

@@ -15,6 +15,8 @@ utexgen_add_bench(utexgen_colour_bench SOURCES colour_bench.cpp
 utexgen_add_bench(utexgen_selection_bench SOURCES selection_bench.cpp selection_synthetic_scene.cpp
   LIBS utexgen_node_photo_consistency utexgen_node_graph_cut_select utexgen_scene)
 utexgen_add_bench(utexgen_executor_bench SOURCES executor_bench.cpp LIBS utexgen_graph)
+utexgen_add_bench(utexgen_pipeline_bench SOURCES pipeline_validation_bench.cpp ${PROJECT_SOURCE_DIR}/tests/graph/test_nodes.cpp
+  LIBS utexgen_graph)
 utexgen_add_bench(utexgen_bake_bench SOURCES bake_bench.cpp LIBS utexgen_node_bake utexgen_scene)
 utexgen_add_bench(utexgen_scene_bench SOURCES scene_bench.cpp LIBS utexgen_scene)
 utexgen_add_bench(utexgen_colour_seams SOURCES colour_seams.cpp

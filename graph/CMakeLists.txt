@@ -8,6 +8,7 @@ add_library(utexgen_graph SHARED
   edit_distance.cpp
   executor.cpp
   harness.cpp
+  json_limits.cpp
   json_location.cpp
   node.cpp
   node_docs.cpp
@@ -22,7 +23,7 @@ add_library(utexgen_graph SHARED
 )
 target_include_directories(utexgen_graph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_graph PUBLIC TBB::tbb nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})
-if(UTEXGEN_SANITIZE)
+if(UTEXGEN_SANITIZE OR UTEXGEN_FUZZ)
   # oneTBB 2021.8's graph_task::destruct_and_deallocate downcasts `this` after running its
   # destructor; UBSan's vptr check flags that inside TBB's own header. Only this file
   # instantiates flow-graph tasks.

@@ -9,6 +9,9 @@ std::string Diagnostics::format(const std::string& origin) const {
     if (!d.location.empty()) text += (text.empty() ? "" : ": ") + d.location;
     text += ": error: " + d.message + "\n";
   }
+  if (not_kept_ > 0)
+    text += origin + ": error: " + std::to_string(not_kept_) + " more problem(s), not listed (only the first " +
+            std::to_string(kMaxKept) + " are)\n";
   return text;
 }
 

@@ -17,18 +17,25 @@ struct Diagnostic {
 
 class Diagnostics {
  public:
+  // More problems than anyone reads are counted but not kept: a hostile file with millions of
+  // mistakes must not cost memory in proportion to its mistakes times their locations.
+  static constexpr std::size_t kMaxKept = 1000;
+
   void error(std::string location, std::string message) {
-    items_.push_back({std::move(location), std::move(message)});
+    if (items_.size() < kMaxKept) items_.push_back({std::move(location), std::move(message)});
+    else ++not_kept_;
   }
   bool empty() const { return items_.empty(); }
-  std::size_t size() const { return items_.size(); }
-  const std::vector<Diagnostic>& items() const { return items_; }
+  std::size_t size() const { return items_.size() + not_kept_; }  // every problem found, kept or not
+  const std::vector<Diagnostic>& items() const { return items_; }  // the first kMaxKept
 
-  // One line per problem: "<origin>: <location>: <message>".
+  // One line per kept problem: "<origin>: <location>: <message>", then one saying how many more
+  // were found, if any.
   std::string format(const std::string& origin) const;
 
  private:
   std::vector<Diagnostic> items_;
+  std::size_t not_kept_ = 0;
 };
 
 // Thrown where a caller wants an exception rather than a list (NodeHarness, Executor misuse).

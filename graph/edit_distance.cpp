@@ -40,4 +40,17 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
   return match.empty() ? std::string{} : " (did you mean '" + match + "'?)";
 }
 
+std::string SuggestionBudget::did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {
+  std::size_t steps = 0;
+  for (const auto& c : candidates) {
+    steps += (name.size() + 1) * (c.size() + 1);
+    if (steps > steps_left_) {
+      steps_left_ = 0;  // a search it cannot pay ends the suggestions, so counting stays bounded too
+      return {};
+    }
+  }
+  steps_left_ -= steps;
+  return graph::did_you_mean(name, candidates);
+}
+
 }  // namespace utx::graph

@@ -1,10 +1,11 @@
 #include "graph/pipeline.h"
 
 #include <fstream>
+#include <optional>
 #include <set>
-#include <sstream>
 
 #include "graph/edit_distance.h"
+#include "graph/json_limits.h"
 #include "graph/json_location.h"
 
 namespace utx::graph {
@@ -14,7 +15,9 @@ namespace {
 using nlohmann::json;
 
 // nlohmann keeps the last of duplicate keys silently; its parser callback sees every key, so we
-// track the pointer of each open container and report repeats.
+// track the open containers and report repeats. A container's JSON pointer is only built when a
+// repeat inside it is reported: building it for every container would cost the depth times the
+// key lengths per container.
 class DuplicateKeyFinder {
  public:
   explicit DuplicateKeyFinder(Diagnostics& diagnostics) : diagnostics_(diagnostics) {}
@@ -37,7 +40,8 @@ class DuplicateKeyFinder {
  private:
   struct Frame {
     bool is_object = false;
-    std::string pointer;
+    std::string token;                   // this container's key or index in its parent
+    std::optional<std::string> pointer;  // built on first use
     std::set<std::string> keys;
     std::string last_key;
     std::size_t next_index = 0;
@@ -48,10 +52,16 @@ class DuplicateKeyFinder {
     frame.is_object = is_object;
     if (!frames_.empty()) {
       const Frame& parent = frames_.back();
-      frame.pointer = pointer_append(parent.pointer, parent.is_object ? parent.last_key
-                                                                      : std::to_string(parent.next_index));
+      frame.token = parent.is_object ? parent.last_key : std::to_string(parent.next_index);
+    } else {
+      frame.pointer = "";
     }
     frames_.push_back(std::move(frame));
+  }
+  const std::string& pointer_of(std::size_t index) {
+    Frame& frame = frames_[index];
+    if (!frame.pointer) frame.pointer = pointer_append(pointer_of(index - 1), frame.token);
+    return *frame.pointer;
   }
   void element_done() {
     if (!frames_.empty() && !frames_.back().is_object) ++frames_.back().next_index;
@@ -60,10 +70,11 @@ class DuplicateKeyFinder {
     Frame& frame = frames_.back();
     frame.last_key = key;
     if (frame.keys.insert(key).second) return;
-    if (frame.pointer == "/nodes")
-      diagnostics_.error(pointer_append(frame.pointer, key), "duplicate node name '" + key + "'");
+    const std::string& pointer = pointer_of(frames_.size() - 1);
+    if (pointer == "/nodes")
+      diagnostics_.error(pointer_append(pointer, key), "duplicate node name '" + key + "'");
     else
-      diagnostics_.error(pointer_append(frame.pointer, key), "duplicate key '" + key + "'");
+      diagnostics_.error(pointer_append(pointer, key), "duplicate key '" + key + "'");
   }
 
   Diagnostics& diagnostics_;
@@ -78,15 +89,22 @@ std::string parse_error_reason(const json::parse_error& e) {
   return colon == std::string::npos ? what : what.substr(colon + 2);
 }
 
+// Without the "[json.exception.out_of_range.406] " prefix.
+std::string exception_reason(const json::exception& e) {
+  const std::string what = e.what();
+  const auto bracket = what.find("] ");
+  return bracket == std::string::npos ? what : what.substr(bracket + 2);
+}
+
 std::string unknown_key_message(const std::string& what, const std::string& key,
-                                const std::vector<std::string>& allowed) {
+                                const std::vector<std::string>& allowed, SuggestionBudget& suggestions) {
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-  return "unknown " + what + " '" + key + "'" + did_you_mean(key, allowed) + "; allowed: " + list;
+  return "unknown " + what + " '" + key + "'" + suggestions.did_you_mean(key, allowed) + "; allowed: " + list;
 }
 
 void parse_node(const std::string& name, const json& value, const std::string& pointer, PipelineDocument& doc,
-                Diagnostics& diagnostics) {
+                Diagnostics& diagnostics, SuggestionBudget& suggestions) {
   if (!value.is_object()) {
     diagnostics.error(pointer, "node '" + name + "' must be an object");
     return;
@@ -115,7 +133,7 @@ void parse_node(const std::string& name, const json& value, const std::string& p
         else diagnostics.error(pointer_append(at, port), "a connection must be a string (\"source\" or \"node.port\")");
       }
     } else {
-      diagnostics.error(at, unknown_key_message("node key", key, kNodeKeys));
+      diagnostics.error(at, unknown_key_message("node key", key, kNodeKeys, suggestions));
     }
   }
   if (!value.contains("type")) diagnostics.error(pointer, "node '" + name + "' has no 'type'");
@@ -144,6 +162,7 @@ PipelineDocument parse_pipeline_text(std::string_view text, const std::filesyste
                                      Diagnostics& diagnostics) {
   PipelineDocument doc;
   doc.base_dir = base_dir;
+  if (!check_json_limits(text, kPipelineLimits, diagnostics)) return doc;
   json root;
   try {
     DuplicateKeyFinder duplicates(diagnostics);
@@ -151,7 +170,11 @@ PipelineDocument parse_pipeline_text(std::string_view text, const std::filesyste
   } catch (const json::parse_error& e) {
     diagnostics.error(format_position(position_of_byte(text, e.byte)), "invalid JSON: " + parse_error_reason(e));
     return doc;
+  } catch (const json::exception& e) {  // a number too large for a double: "1e999"
+    diagnostics.error("", "invalid JSON: " + exception_reason(e));
+    return doc;
   }
+  SuggestionBudget suggestions;
   if (!root.is_object()) {
     diagnostics.error("", "a pipeline must be a JSON object");
     return doc;
@@ -185,9 +208,10 @@ PipelineDocument parse_pipeline_text(std::string_view text, const std::filesyste
         diagnostics.error(at, "'nodes' must be an object mapping node name to node");
         continue;
       }
-      for (const auto& [name, node] : value.items()) parse_node(name, node, pointer_append(at, name), doc, diagnostics);
+      for (const auto& [name, node] : value.items())
+        parse_node(name, node, pointer_append(at, name), doc, diagnostics, suggestions);
     } else {
-      diagnostics.error(at, unknown_key_message("key", key, kTopKeys));
+      diagnostics.error(at, unknown_key_message("key", key, kTopKeys, suggestions));
     }
   }
   if (!root.contains("nodes")) diagnostics.error("", "a pipeline needs a 'nodes' object");
@@ -195,16 +219,25 @@ PipelineDocument parse_pipeline_text(std::string_view text, const std::filesyste
 }
 
 PipelineDocument read_pipeline_file(const std::filesystem::path& file, Diagnostics& diagnostics) {
+  PipelineDocument doc;
+  doc.base_dir = file.parent_path();
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     diagnostics.error("", "cannot read the file");
-    PipelineDocument doc;
-    doc.base_dir = file.parent_path();
     return doc;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_pipeline_text(text.str(), file.parent_path(), diagnostics);
+  // Reading stops one chunk past the size limit: a huge file is reported without being read whole.
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kPipelineLimits.max_bytes && in) {
+    in.read(chunk, sizeof chunk);
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) {
+    diagnostics.error("", "cannot read the file");
+    return doc;
+  }
+  return parse_pipeline_text(text, file.parent_path(), diagnostics);
 }
 
 const PipelineNode* Pipeline::find(const std::string& node_name) const {

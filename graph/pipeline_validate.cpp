@@ -54,11 +54,11 @@ class Validator {
   void resolve_descriptor(const std::string& name, const PipelineNodeDoc& node) {
     descriptors_[name] = nullptr;
     if (node.type.empty()) return;  // reported while parsing
-    const auto types = registry_.types();
     const auto impls = registry_.impls(node.type);
     if (impls.empty()) {
+      const auto types = registry_.types();
       diag_.error(pointer_append(node_pointer(name), "type"), "unknown node type '" + node.type + "'" +
-                                                                  did_you_mean(node.type, types) +
+                                                                  suggestions_.did_you_mean(node.type, types) +
                                                                   "; registered types: " + join(types));
       return;
     }
@@ -76,7 +76,8 @@ class Validator {
       std::vector<std::string> plain;
       for (const auto* i : impls) plain.push_back(i->impl);
       diag_.error(pointer_append(node_pointer(name), "impl"),
-                  "unknown impl '" + node.impl + "' of node type '" + node.type + "'" + did_you_mean(node.impl, plain) +
+                  "unknown impl '" + node.impl + "' of node type '" + node.type + "'" +
+                      suggestions_.did_you_mean(node.impl, plain) +
                       "; registered: " + join(impl_names));
     }
   }
@@ -91,7 +92,7 @@ class Validator {
   void check_overrides_name_nodes() {
     for (const auto& o : overrides_)
       if (!doc_.nodes.contains(o.node))
-        diag_.error(o.location(), "unknown node '" + o.node + "'" + did_you_mean(o.node, node_names_));
+        diag_.error(o.location(), "unknown node '" + o.node + "'" + suggestions_.did_you_mean(o.node, node_names_));
   }
 
   Params resolve_params(const std::string& name, const PipelineNodeDoc& node, const NodeDescriptor& d) {
@@ -112,7 +113,8 @@ class Validator {
       for (const auto& p : d.params)
         if (p.name == key) spec = &p;
       if (spec == nullptr) {
-        diag_.error(location, "unknown parameter '" + key + "' of " + d.type + "/" + d.impl + did_you_mean(key, declared) +
+        diag_.error(location, "unknown parameter '" + key + "' of " + d.type + "/" + d.impl +
+                                  suggestions_.did_you_mean(key, declared) +
                                   (declared.empty() ? "; it has no parameters" : "; parameters: " + join(declared)));
         continue;
       }
@@ -140,7 +142,8 @@ class Validator {
         for (const auto& p : d->inputs)
           if (p.name == port) spec = &p;
         if (spec == nullptr) {
-          diag_.error(at, "unknown input port '" + port + "' of " + d->type + "/" + d->impl + did_you_mean(port, declared) +
+          diag_.error(at, "unknown input port '" + port + "' of " + d->type + "/" + d->impl +
+                              suggestions_.did_you_mean(port, declared) +
                               "; inputs: " + join(declared));
           continue;
         }
@@ -176,14 +179,14 @@ class Validator {
         if (s.name == text) return std::pair{Connection{true, text, {}}, std::optional<Produced>{{s.type, s.scope}}};
       }
       const std::string hint = doc_.nodes.contains(text) ? "; '" + text + "' is a node: write '" + text + ".PORT'"
-                                                         : did_you_mean(text, names);
+                                                         : suggestions_.did_you_mean(text, names);
       diag_.error(at, "unknown run source '" + text + "'" + hint + "; sources: " + join(names));
       return std::nullopt;
     }
     const std::string node = text.substr(0, dot);
     const std::string port = text.substr(dot + 1);
     if (!doc_.nodes.contains(node)) {
-      diag_.error(at, "connection to unknown node '" + node + "'" + did_you_mean(node, node_names_));
+      diag_.error(at, "connection to unknown node '" + node + "'" + suggestions_.did_you_mean(node, node_names_));
       return std::nullopt;
     }
     const NodeDescriptor* producer = descriptors_.at(node);
@@ -195,7 +198,7 @@ class Validator {
         return std::pair{Connection{false, node, port}, std::optional<Produced>{{p.type, producer->scope}}};
     }
     diag_.error(at, "node '" + node + "' (" + producer->type + ") has no output port '" + port + "'" +
-                        did_you_mean(port, outputs) + "; outputs: " + join(outputs));
+                        suggestions_.did_you_mean(port, outputs) + "; outputs: " + join(outputs));
     return std::nullopt;
   }
 
@@ -256,6 +259,7 @@ class Validator {
   Diagnostics& diag_;
   std::vector<std::string> node_names_;
   std::map<std::string, const NodeDescriptor*> descriptors_;
+  SuggestionBudget suggestions_;
 };
 
 }  // namespace

@@ -1,25 +1,35 @@
-# The scene layer: cameras, views, photos (OIIO ImageCache), tile meshes, ray casting, importers.
-# Heavy headers (OIIO, Embree) stay inside the .cpp files listed here.
-add_library(utexgen_scene STATIC
+# The scene's file formats: meshes (PLY, OBJ), COLMAP models, scene.json, tiles.json, cameras.
+# No image or ray-tracing library, so the fuzz targets (fuzz/) build and link only this part.
+add_library(utexgen_scene_formats STATIC
   atomic_file.cpp
   camera.cpp
   colmap.cpp
-  image_store.cpp
-  strip_cache.cpp
-  image_write.cpp
   mesh.cpp
   mesh_cleanup.cpp
   obj_reader.cpp
   ply_reader.cpp
   ply_writer.cpp
+  scene_json.cpp
+  srgb.cpp
+  tiles_json.cpp
+)
+target_include_directories(utexgen_scene_formats PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(utexgen_scene_formats
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
+
+# The scene layer: views, photos (OIIO ImageCache), ray casting, scene loading, tiling.
+# Heavy headers (OIIO, Embree) stay inside the .cpp files listed here.
+add_library(utexgen_scene STATIC
+  image_store.cpp
+  strip_cache.cpp
+  image_write.cpp
   raycaster.cpp
   scene.cpp
-  scene_json.cpp
   texrecon_cam.cpp
-  tiles_json.cpp
   tiling.cpp
 )
 target_include_directories(utexgen_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_scene
-  PUBLIC Eigen3::Eigen
+  PUBLIC utexgen_scene_formats Eigen3::Eigen
   PRIVATE OpenImageIO::OpenImageIO embree OpenMeshCore nlohmann_json::nlohmann_json TBB::tbb)

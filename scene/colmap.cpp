@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -30,8 +31,8 @@ struct ImageRecord {
   std::string where;
 };
 
-std::string at_line(const std::filesystem::path& file, std::size_t line) {
-  return file.string() + ":" + std::to_string(line);
+std::string at_line(const std::string& file, std::size_t line) {
+  return file + ":" + std::to_string(line);
 }
 
 // COLMAP parameter order per model: f cx cy | fx fy cx cy | f cx cy k | f cx cy k1 k2 |
@@ -68,6 +69,9 @@ void check_intrinsics(const Intrinsics& in, const std::string& where, std::vecto
   if (!(in.fx > 0) || !(in.fy > 0) || !std::isfinite(in.fx) || !std::isfinite(in.fy))
     problems.push_back(where + ": focal length must be positive, got " + std::to_string(in.fx) +
                        (in.fx != in.fy ? " / " + std::to_string(in.fy) : ""));
+  const std::vector<double> params = params_of(in);
+  if (!std::all_of(params.begin(), params.end(), [](double p) { return std::isfinite(p); }))
+    problems.push_back(where + ": every camera parameter must be a finite number");
   if (in.width <= 0 || in.height <= 0)
     problems.push_back(where + ": image size must be positive, got " + std::to_string(in.width) + "x" + std::to_string(in.height));
 }
@@ -77,13 +81,13 @@ bool is_blank_or_comment(const std::string& line) {
   return first == std::string::npos || line[first] == '#';
 }
 
-void read_cameras_text(const std::filesystem::path& file, std::map<std::uint32_t, CameraRecord>& cameras,
+// COLMAP image sizes are 64-bit in its files; ours are int.
+bool valid_image_size(long long width, long long height) {
+  return width > 0 && height > 0 && width <= std::numeric_limits<int>::max() && height <= std::numeric_limits<int>::max();
+}
+
+void read_cameras_text(std::istream& in, const std::string& file, std::map<std::uint32_t, CameraRecord>& cameras,
                        std::vector<std::string>& problems) {
-  std::ifstream in(file);
-  if (!in) {
-    problems.push_back(file.string() + ": cannot open");
-    return;
-  }
   std::string line;
   std::size_t number = 0;
   while (std::getline(in, line)) {
@@ -102,6 +106,12 @@ void read_cameras_text(const std::filesystem::path& file, std::map<std::uint32_t
     if (!camera_model_from_string(model_name, model)) {
       problems.push_back(where + ": camera " + std::to_string(id) + " has unsupported model '" + model_name +
                          "' (supported: SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV)");
+      continue;
+    }
+    if (!valid_image_size(width, height)) {
+      problems.push_back(where + ": camera " + std::to_string(id) + " has image size " + std::to_string(width) + "x" +
+                         std::to_string(height) + " (each side must be between 1 and " +
+                         std::to_string(std::numeric_limits<int>::max()) + ")");
       continue;
     }
     std::vector<double> params;
@@ -126,12 +136,8 @@ void read_cameras_text(const std::filesystem::path& file, std::map<std::uint32_t
   }
 }
 
-void read_images_text(const std::filesystem::path& file, std::vector<ImageRecord>& images, std::vector<std::string>& problems) {
-  std::ifstream in(file);
-  if (!in) {
-    problems.push_back(file.string() + ": cannot open");
-    return;
-  }
+void read_images_text(std::istream& in, const std::string& file, std::vector<ImageRecord>& images,
+                      std::vector<std::string>& problems) {
   std::string line, points;
   std::size_t number = 0;
   while (std::getline(in, line)) {
@@ -159,12 +165,11 @@ void read_images_text(const std::filesystem::path& file, std::vector<ImageRecord
 
 class BinaryFile {
  public:
-  explicit BinaryFile(const std::filesystem::path& path) : path_(path), in_(path, std::ios::binary) {}
-  bool is_open() const { return static_cast<bool>(in_); }
+  BinaryFile(std::istream& in, const std::string& name) : name_(name), in_(in) {}
   template <typename T>
   bool read(T& value, const std::string& what, std::vector<std::string>& problems) {
     if (in_.read(reinterpret_cast<char*>(&value), sizeof(T))) return true;
-    problems.push_back(path_.string() + ": file is truncated while reading " + what);
+    problems.push_back(name_ + ": file is truncated while reading " + what);
     return false;
   }
   bool read_string(std::string& out, const std::string& what, std::vector<std::string>& problems) {
@@ -174,9 +179,20 @@ class BinaryFile {
       if (c == '\0') return true;
       out.push_back(c);
     }
-    problems.push_back(path_.string() + ": file is truncated while reading " + what);
+    problems.push_back(name_ + ": file is truncated while reading " + what);
     return false;
   }
+  // A count read from the file, checked against the bytes left before anything is sized by it.
+  bool count_fits(std::uint64_t count, std::uint64_t min_item_bytes, const std::string& what,
+                  std::vector<std::string>& problems) {
+    const std::uint64_t left = remaining();
+    if (count <= left / min_item_bytes) return true;
+    problems.push_back(name_ + ": the file declares " + std::to_string(count) + " " + what + " of at least " +
+                       std::to_string(min_item_bytes) + " bytes each, but only " + std::to_string(left) +
+                       " bytes follow the count");
+    return false;
+  }
+  const std::string& name() const { return name_; }
   void skip(std::uint64_t bytes) { in_.seekg(static_cast<std::streamoff>(bytes), std::ios::cur); }
   std::uint64_t remaining() {
     const auto here = in_.tellg();
@@ -187,8 +203,8 @@ class BinaryFile {
   }
 
  private:
-  std::filesystem::path path_;
-  std::ifstream in_;
+  std::string name_;
+  std::istream& in_;
 };
 
 std::optional<CameraModel> model_from_id(int id) {
@@ -198,15 +214,17 @@ std::optional<CameraModel> model_from_id(int id) {
   return std::nullopt;
 }
 
-void read_cameras_binary(const std::filesystem::path& file, std::map<std::uint32_t, CameraRecord>& cameras,
+// The smallest record each binary file can hold: a camera with the fewest parameters (3), an image
+// with an empty name and no 2D points.
+constexpr std::uint64_t kMinCameraBytes = 4 + 4 + 8 + 8 + 3 * 8;
+constexpr std::uint64_t kMinImageBytes = 4 + 7 * 8 + 4 + 1 + 8;
+
+void read_cameras_binary(std::istream& stream, const std::string& file, std::map<std::uint32_t, CameraRecord>& cameras,
                          std::vector<std::string>& problems) {
-  BinaryFile in(file);
-  if (!in.is_open()) {
-    problems.push_back(file.string() + ": cannot open");
-    return;
-  }
+  BinaryFile in(stream, file);
   std::uint64_t count = 0;
   if (!in.read(count, "the camera count", problems)) return;
+  if (!in.count_fits(count, kMinCameraBytes, "cameras", problems)) return;
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::string what = "camera " + std::to_string(i + 1) + " of " + std::to_string(count);
     std::uint32_t id = 0;
@@ -215,7 +233,7 @@ void read_cameras_binary(const std::filesystem::path& file, std::map<std::uint32
     if (!in.read(id, what, problems) || !in.read(model_id, what, problems) || !in.read(width, what, problems) ||
         !in.read(height, what, problems))
       return;
-    const std::string where = file.string() + " (camera " + std::to_string(id) + ")";
+    const std::string where = file + " (camera " + std::to_string(id) + ")";
     const auto model = model_from_id(model_id);
     if (!model) {
       problems.push_back(where + ": unsupported model id " + std::to_string(model_id));
@@ -224,20 +242,24 @@ void read_cameras_binary(const std::filesystem::path& file, std::map<std::uint32
     std::vector<double> params(colmap_param_count(*model));
     for (double& p : params)
       if (!in.read(p, what, problems)) return;
+    if (width > static_cast<std::uint64_t>(std::numeric_limits<int>::max()) ||
+        height > static_cast<std::uint64_t>(std::numeric_limits<int>::max()) || width == 0 || height == 0) {
+      problems.push_back(where + ": image size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " (each side must be between 1 and " + std::to_string(std::numeric_limits<int>::max()) + ")");
+      continue;
+    }
     CameraRecord record{intrinsics_from_params(*model, static_cast<int>(width), static_cast<int>(height), params), where};
     check_intrinsics(record.intrinsics, where, problems);
     if (!cameras.emplace(id, record).second) problems.push_back(where + ": camera id appears twice");
   }
 }
 
-void read_images_binary(const std::filesystem::path& file, std::vector<ImageRecord>& images, std::vector<std::string>& problems) {
-  BinaryFile in(file);
-  if (!in.is_open()) {
-    problems.push_back(file.string() + ": cannot open");
-    return;
-  }
+void read_images_binary(std::istream& stream, const std::string& file, std::vector<ImageRecord>& images,
+                        std::vector<std::string>& problems) {
+  BinaryFile in(stream, file);
   std::uint64_t count = 0;
   if (!in.read(count, "the image count", problems)) return;
+  if (!in.count_fits(count, kMinImageBytes, "images", problems)) return;
   for (std::uint64_t i = 0; i < count; ++i) {
     const std::string what = "image " + std::to_string(i + 1) + " of " + std::to_string(count);
     std::uint32_t image_id = 0;
@@ -251,13 +273,14 @@ void read_images_binary(const std::filesystem::path& file, std::vector<ImageReco
     if (!in.read(num_points, what, problems)) return;
     constexpr std::uint64_t kPointBytes = 2 * sizeof(double) + sizeof(std::uint64_t);
     if (num_points > in.remaining() / kPointBytes) {
-      problems.push_back(file.string() + ": file is truncated while reading the 2D points of " + what);
+      problems.push_back(file + ": the file declares " + std::to_string(num_points) + " 2D points for " + what +
+                         " but is truncated before their end");
       return;
     }
     in.skip(num_points * kPointBytes);
     record.q = Eigen::Quaterniond(v[0], v[1], v[2], v[3]);
     record.t = Eigen::Vector3d(v[4], v[5], v[6]);
-    record.where = file.string() + " (image '" + record.name + "')";
+    record.where = file + " (image '" + record.name + "')";
     images.push_back(std::move(record));
   }
 }
@@ -337,17 +360,38 @@ bool is_colmap_model_dir(const std::filesystem::path& dir) {
 
 std::vector<View> read_colmap_model(const std::filesystem::path& model_dir, const std::filesystem::path& images_dir,
                                     std::vector<std::string>& problems) {
-  std::map<std::uint32_t, CameraRecord> cameras;
-  std::vector<ImageRecord> images;
-  if (std::filesystem::exists(model_dir / "cameras.txt") && std::filesystem::exists(model_dir / "images.txt")) {
-    read_cameras_text(model_dir / "cameras.txt", cameras, problems);
-    read_images_text(model_dir / "images.txt", images, problems);
-  } else if (std::filesystem::exists(model_dir / "cameras.bin") && std::filesystem::exists(model_dir / "images.bin")) {
-    read_cameras_binary(model_dir / "cameras.bin", cameras, problems);
-    read_images_binary(model_dir / "images.bin", images, problems);
-  } else {
+  const auto has_pair = [&](const char* extension) {
+    return std::filesystem::exists(model_dir / ("cameras" + std::string(extension))) &&
+           std::filesystem::exists(model_dir / ("images" + std::string(extension)));
+  };
+  const bool text = has_pair(".txt");
+  if (!text && !has_pair(".bin")) {
     problems.push_back(model_dir.string() + ": no COLMAP model (cameras.txt + images.txt or cameras.bin + images.bin)");
     return {};
+  }
+  const ColmapEncoding encoding = text ? ColmapEncoding::Text : ColmapEncoding::Binary;
+  const std::string extension = text ? ".txt" : ".bin";
+  const std::filesystem::path cameras_file = model_dir / ("cameras" + extension);
+  const std::filesystem::path images_file = model_dir / ("images" + extension);
+  std::ifstream cameras(cameras_file, std::ios::binary);
+  std::ifstream images(images_file, std::ios::binary);
+  if (!cameras) problems.push_back(cameras_file.string() + ": cannot open");
+  if (!images) problems.push_back(images_file.string() + ": cannot open");
+  if (!cameras || !images) return {};
+  return read_colmap_streams(encoding, cameras, cameras_file.string(), images, images_file.string(), images_dir, problems);
+}
+
+std::vector<View> read_colmap_streams(ColmapEncoding encoding, std::istream& cameras_in, const std::string& cameras_name,
+                                      std::istream& images_in, const std::string& images_name,
+                                      const std::filesystem::path& images_dir, std::vector<std::string>& problems) {
+  std::map<std::uint32_t, CameraRecord> cameras;
+  std::vector<ImageRecord> images;
+  if (encoding == ColmapEncoding::Text) {
+    read_cameras_text(cameras_in, cameras_name, cameras, problems);
+    read_images_text(images_in, images_name, images, problems);
+  } else {
+    read_cameras_binary(cameras_in, cameras_name, cameras, problems);
+    read_images_binary(images_in, images_name, images, problems);
   }
   std::vector<View> views;
   std::map<std::string, std::string> seen_names;

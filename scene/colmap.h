@@ -3,6 +3,7 @@
 // COLMAP's poses are world-to-camera, quaternion order qw qx qy qz.
 
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,14 @@ std::vector<View> read_colmap_model(const std::filesystem::path& model_dir, cons
 // be read (load_scene reports these together with its own checks).
 std::vector<View> read_colmap_model(const std::filesystem::path& model_dir, const std::filesystem::path& images_dir,
                                     std::vector<std::string>& problems);
+
+enum class ColmapEncoding { Text, Binary };
+
+// The same on the two files' contents, already open (tests, fuzzing); the names stand for the
+// files in messages.
+std::vector<View> read_colmap_streams(ColmapEncoding encoding, std::istream& cameras, const std::string& cameras_name,
+                                      std::istream& images, const std::string& images_name,
+                                      const std::filesystem::path& images_dir, std::vector<std::string>& problems);
 
 bool is_colmap_model_dir(const std::filesystem::path& dir);
 

@@ -12,6 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "scene/srgb.h"  // the photos' transfer functions, used with every read
+
 namespace utx::scene {
 
 struct PixelRect {  // half-open: [x0, x1) x [y0, y1)
@@ -96,9 +98,5 @@ class ImageStore {
 // Reads only the header of an image file (no cache involved): size, channels, bit depth.
 // Throws ImageError naming the file when it is missing or unreadable.
 ImageInfo probe_image(const std::filesystem::path& path);
-
-// sRGB transfer functions on [0, 1].
-float srgb_to_linear(float v);
-float linear_to_srgb(float v);
 
 }  // namespace utx::scene

@@ -4,6 +4,9 @@
 // Repairs (degenerate/duplicate faces) happen afterwards in clean_mesh().
 
 #include <filesystem>
+#include <istream>
+#include <string>
+#include <string_view>
 
 #include "scene/mesh.h"
 
@@ -11,6 +14,11 @@ namespace utx::scene {
 
 TriangleMesh read_ply(const std::filesystem::path& path);
 TriangleMesh read_obj(const std::filesystem::path& path);
+
+// The same on a file's content already in memory (tests, fuzzing); `name` stands for the file in
+// messages.
+TriangleMesh parse_ply(std::string_view bytes, const std::string& name);
+TriangleMesh parse_obj(std::istream& in, const std::string& name);
 
 // Removes degenerate faces (repeated vertex or zero area) and duplicate faces (same three
 // vertices, any order; the first is kept), counts non-manifold edges (shared by more than two

@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "scene/image_store.h"
+#include "scene/srgb.h"
 #include "scene/mesh_readers.h"
 
 namespace utx::scene {
 namespace {
 
-[[noreturn]] void fail(const std::filesystem::path& path, std::size_t line, const std::string& what) {
-  throw MeshError("mesh '" + path.string() + "', line " + std::to_string(line) + ": " + what);
+[[noreturn]] void fail(const std::string& name, std::size_t line, const std::string& what) {
+  throw MeshError("mesh '" + name + "', line " + std::to_string(line) + ": " + what);
 }
 
 bool parse_double(const std::string& token, double& out) {
@@ -30,6 +30,10 @@ bool parse_double(const std::string& token, double& out) {
 TriangleMesh read_obj(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw MeshError("mesh '" + path.string() + "': cannot open the file");
+  return parse_obj(in, path.string());
+}
+
+TriangleMesh parse_obj(std::istream& in, const std::string& name) {
   TriangleMesh mesh;
   std::vector<Eigen::Vector3f> colours;
   std::vector<long long> polygon;
@@ -43,14 +47,16 @@ TriangleMesh read_obj(const std::filesystem::path& path) {
       std::vector<double> values;
       while (words >> token) {
         double v = 0;
-        if (!parse_double(token, v)) fail(path, line_number, "vertex value '" + token + "' is not a number");
+        if (!parse_double(token, v)) fail(name, line_number, "vertex value '" + token + "' is not a number");
         values.push_back(v);
       }
       if (values.size() != 3 && values.size() != 4 && values.size() != 6)
-        fail(path, line_number, "a vertex needs 3 coordinates (optionally w or r g b), found " + std::to_string(values.size()));
+        fail(name, line_number, "a vertex needs 3 coordinates (optionally w or r g b), found " + std::to_string(values.size()));
       const Eigen::Vector3d p(values[0], values[1], values[2]);
-      if (!p.allFinite()) fail(path, line_number, "vertex " + std::to_string(mesh.vertices.size()) + " has a NaN or infinite coordinate");
-      mesh.vertices.push_back(p.cast<float>());
+      if (!p.allFinite()) fail(name, line_number, "vertex " + std::to_string(mesh.vertices.size()) + " has a NaN or infinite coordinate");
+      const Eigen::Vector3f pf = p.cast<float>();
+      if (!pf.allFinite()) fail(name, line_number, "vertex " + std::to_string(mesh.vertices.size()) + " has a coordinate that does not fit a float");
+      mesh.vertices.push_back(pf);
       if (values.size() == 6) {
         colours.emplace_back(srgb_to_linear(static_cast<float>(values[3])), srgb_to_linear(static_cast<float>(values[4])),
                              srgb_to_linear(static_cast<float>(values[5])));
@@ -63,24 +69,24 @@ TriangleMesh read_obj(const std::filesystem::path& path) {
         char* end = nullptr;
         const long long index = std::strtoll(index_text.c_str(), &end, 10);
         if (index_text.empty() || end != index_text.c_str() + index_text.size() || index == 0)
-          fail(path, line_number, "face index '" + token + "' is not a valid vertex reference");
+          fail(name, line_number, "face index '" + token + "' is not a valid vertex reference");
         // Negative indices count back from the last vertex read so far.
         const long long resolved = index > 0 ? index - 1 : static_cast<long long>(mesh.vertices.size()) + index;
         if (resolved < 0 || resolved >= static_cast<long long>(mesh.vertices.size()))
-          fail(path, line_number, "face refers to vertex " + std::to_string(index) + " but only " +
+          fail(name, line_number, "face refers to vertex " + std::to_string(index) + " but only " +
                                       std::to_string(mesh.vertices.size()) + " vertices are defined before it");
         polygon.push_back(resolved);
       }
-      if (polygon.size() < 3) fail(path, line_number, "a face needs at least 3 vertices, has " + std::to_string(polygon.size()));
+      if (polygon.size() < 3) fail(name, line_number, "a face needs at least 3 vertices, has " + std::to_string(polygon.size()));
       for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
         mesh.faces.push_back({static_cast<std::uint32_t>(polygon[0]), static_cast<std::uint32_t>(polygon[k]),
                               static_cast<std::uint32_t>(polygon[k + 1])});
     }
   }
-  if (in.bad()) throw MeshError("mesh '" + path.string() + "': read error");
+  if (in.bad()) throw MeshError("mesh '" + name + "': read error");
   if (!colours.empty()) {
     if (colours.size() != mesh.vertices.size())
-      throw MeshError("mesh '" + path.string() + "': only some vertices have colours");
+      throw MeshError("mesh '" + name + "': only some vertices have colours");
     mesh.vertex_colors = std::move(colours);
   }
   return mesh;

@@ -5,17 +5,20 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "scene/image_store.h"
+#include "scene/srgb.h"
 #include "scene/mesh_readers.h"
 
 namespace utx::scene {
@@ -66,7 +69,7 @@ enum class Format { Ascii, BinaryLittle, BinaryBig };
 
 class MeshFileError {
  public:
-  explicit MeshFileError(const std::filesystem::path& path) : file_(path.string()) {}
+  explicit MeshFileError(std::string name) : file_(std::move(name)) {}
   [[noreturn]] void fail(const std::string& what) const { throw MeshError("mesh '" + file_ + "': " + what); }
 
  private:
@@ -151,14 +154,14 @@ class AsciiCursor {
   std::size_t pos_ = 0;
 };
 
-std::vector<char> read_whole_file(const std::filesystem::path& path, const MeshFileError& err) {
+std::string read_whole_file(const std::filesystem::path& path, const MeshFileError& err) {
   std::ifstream in(path, std::ios::binary);
   if (!in) err.fail("cannot open the file");
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) err.fail("cannot read the file");
   in.seekg(0);
-  std::vector<char> bytes(static_cast<std::size_t>(size));
+  std::string bytes(static_cast<std::size_t>(size), '\0');
   if (size > 0 && !in.read(bytes.data(), size)) err.fail("cannot read the file");
   return bytes;
 }
@@ -170,7 +173,7 @@ struct Header {
   std::size_t body_first_line = 0;
 };
 
-Header parse_header(const std::vector<char>& bytes, const MeshFileError& err) {
+Header parse_header(std::string_view bytes, const MeshFileError& err) {
   Header header;
   std::size_t pos = 0, line_number = 0;
   bool saw_format = false;
@@ -178,7 +181,7 @@ Header parse_header(const std::vector<char>& bytes, const MeshFileError& err) {
     if (pos >= bytes.size()) return false;
     std::size_t end = pos;
     while (end < bytes.size() && bytes[end] != '\n') ++end;
-    line.assign(bytes.data() + pos, end - pos);
+    line.assign(bytes.substr(pos, end - pos));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     pos = end < bytes.size() ? end + 1 : end;
     ++line_number;
@@ -204,10 +207,12 @@ Header parse_header(const std::vector<char>& bytes, const MeshFileError& err) {
       saw_format = true;
     } else if (keyword == "element") {
       Element e;
-      long long count = -1;
-      words >> e.name >> count;
-      if (e.name.empty() || count < 0 || words.fail()) err.fail(where() + ": malformed element line '" + line + "'");
-      e.count = static_cast<std::size_t>(count);
+      std::string count_text;
+      words >> e.name >> count_text;
+      const char* count_end = count_text.data() + count_text.size();
+      const auto [parsed_end, parse_error] = std::from_chars(count_text.data(), count_end, e.count);
+      if (e.name.empty() || count_text.empty() || parse_error != std::errc{} || parsed_end != count_end)
+        err.fail(where() + ": malformed element line '" + line + "' (expected 'element NAME COUNT')");
       header.elements.push_back(std::move(e));
     } else if (keyword == "property") {
       if (header.elements.empty()) err.fail(where() + ": property before any element");
@@ -235,10 +240,43 @@ Header parse_header(const std::vector<char>& bytes, const MeshFileError& err) {
   return header;
 }
 
+// The fewest bytes one item of `e` can take: a binary scalar's size (a list's count alone), or in
+// ASCII one character per value.
+std::size_t min_item_bytes(const Element& e, Format format) {
+  std::size_t bytes = 0;
+  for (const Property& p : e.properties)
+    bytes += format == Format::Ascii ? 1 : scalar_size(p.is_list ? p.count_type : p.type);
+  return bytes;
+}
+
+// Element counts come from the header and could claim billions of items in a small file: check
+// them against the bytes that are really there before reserving anything.
+void check_counts_fit_file(const Header& header, std::size_t file_size, const MeshFileError& err) {
+  std::size_t remaining = file_size - header.body_offset;
+  for (const Element& e : header.elements) {
+    const std::size_t per_item = min_item_bytes(e, header.format);
+    if (per_item == 0 || e.count == 0) continue;
+    if (e.count > remaining / per_item) {
+      err.fail("the header declares " + std::to_string(e.count) + " '" + e.name + "' elements of at least " +
+               std::to_string(per_item) + " byte(s) each, but the file is " + std::to_string(file_size) +
+               " bytes long (" + std::to_string(file_size - header.body_offset) + " after the header)");
+    }
+    remaining -= e.count * per_item;
+  }
+}
+
 int find_property(const Element& e, const char* name) {
   for (std::size_t i = 0; i < e.properties.size(); ++i)
     if (e.properties[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+// An index value as read, which may be fractional, negative, huge or not a number at all.
+std::string format_index(double v) {
+  if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  std::ostringstream text;
+  text << v;
+  return text.str();
 }
 
 float colour_channel(double value, Scalar type) {
@@ -252,9 +290,14 @@ float colour_channel(double value, Scalar type) {
 }  // namespace
 
 TriangleMesh read_ply(const std::filesystem::path& path) {
-  const MeshFileError err(path);
-  const std::vector<char> bytes = read_whole_file(path, err);
+  const MeshFileError err(path.string());
+  return parse_ply(read_whole_file(path, err), path.string());
+}
+
+TriangleMesh parse_ply(std::string_view bytes, const std::string& name) {
+  const MeshFileError err(name);
   const Header header = parse_header(bytes, err);
+  check_counts_fit_file(header, bytes.size(), err);
 
   const Element* vertex_element = nullptr;
   const Element* face_element = nullptr;
@@ -266,6 +309,8 @@ TriangleMesh read_ply(const std::filesystem::path& path) {
   const int ix = find_property(*vertex_element, "x"), iy = find_property(*vertex_element, "y"),
             iz = find_property(*vertex_element, "z");
   if (ix < 0 || iy < 0 || iz < 0) err.fail("the vertex element lacks x, y or z");
+  if (vertex_element->count > std::numeric_limits<std::uint32_t>::max())
+    err.fail("the header declares " + std::to_string(vertex_element->count) + " vertices; at most 2^32 - 1 are supported");
   int ir = find_property(*vertex_element, "red"), ig = find_property(*vertex_element, "green"),
       ib = find_property(*vertex_element, "blue");
   if (ir < 0 || ig < 0 || ib < 0) {
@@ -295,6 +340,7 @@ TriangleMesh read_ply(const std::filesystem::path& path) {
   std::vector<double> values;
   std::vector<std::uint32_t> polygon;
   for (const Element& e : header.elements) {
+    if (e.properties.empty()) continue;  // nothing stored, whatever its count
     values.resize(e.properties.size());
     for (std::size_t item = 0; item < e.count; ++item) {
       const std::size_t line = ascii ? text.begin_element() : 0;
@@ -324,7 +370,7 @@ TriangleMesh read_ply(const std::filesystem::path& path) {
           read_value(p.type, v);
           if (!is_index_list) continue;
           if (!(v >= 0) || v >= static_cast<double>(vertex_element->count) || v != std::floor(v)) {
-            err.fail(where() + ": vertex index " + std::to_string(static_cast<long long>(v)) + " is out of range (the mesh has " +
+            err.fail(where() + ": vertex index " + format_index(v) + " is out of range (the mesh has " +
                      std::to_string(vertex_element->count) + " vertices)");
           }
           polygon.push_back(static_cast<std::uint32_t>(v));

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "scene/atomic_file.h"
-#include "scene/image_store.h"
+#include "scene/srgb.h"
 #include "scene/mesh.h"
 
 namespace utx::scene {

@@ -1,6 +1,7 @@
 #include "scene/scene_json.h"
 
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -19,12 +20,18 @@ std::string path_for_json(const std::filesystem::path& path, const std::filesyst
 }
 
 SceneDescription read_scene_json(const std::filesystem::path& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw SceneError("scene '" + file.string() + "': cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene_json(text.str(), file);
+}
+
+SceneDescription parse_scene_json(std::string_view text, const std::filesystem::path& file) {
   nlohmann::json json;
   try {
-    json = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+    json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number too large for a double
     throw SceneError("scene '" + file.string() + "': invalid JSON (" + e.what() + ")");
   }
   const std::filesystem::path folder = file.parent_path();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace utx::scene {
@@ -22,6 +23,8 @@ struct SceneDescription {
 
 // Throws SceneError naming the file and the key.
 SceneDescription read_scene_json(const std::filesystem::path& file);
+// The same on the file's content (tests, fuzzing); `file` names it and locates relative paths.
+SceneDescription parse_scene_json(std::string_view text, const std::filesystem::path& file);
 // Paths are written relative to the file's folder when possible. Atomic.
 void write_scene_json(const SceneDescription& description, const std::filesystem::path& file);
 

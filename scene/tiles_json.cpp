@@ -1,6 +1,7 @@
 #include "scene/tiles_json.h"
 
 #include <fstream>
+#include <sstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -23,15 +24,22 @@ bool read_point(const nlohmann::json& j, Eigen::Vector3d& out) {
 }  // namespace
 
 std::vector<Tile> read_tiles_json(const std::filesystem::path& file, std::vector<std::string>& problems) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) {
     problems.push_back(file.string() + ": cannot open the tiles file");
     return {};
   }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_tiles_json(text.str(), file, problems);
+}
+
+std::vector<Tile> parse_tiles_json(std::string_view text, const std::filesystem::path& file,
+                                   std::vector<std::string>& problems) {
   nlohmann::json json;
   try {
-    json = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+    json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number too large for a double
     problems.push_back(file.string() + ": invalid JSON (" + e.what() + ")");
     return {};
   }

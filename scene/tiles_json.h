@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene/scene.h"
@@ -15,6 +16,9 @@ namespace utx::scene {
 // SceneError naming the file and the tile for every problem.
 std::vector<Tile> read_tiles_json(const std::filesystem::path& file);
 std::vector<Tile> read_tiles_json(const std::filesystem::path& file, std::vector<std::string>& problems);
+// The same on the file's content (tests, fuzzing); `file` names it and locates the meshes.
+std::vector<Tile> parse_tiles_json(std::string_view text, const std::filesystem::path& file,
+                                   std::vector<std::string>& problems);
 
 // Mesh paths are written relative to the file's folder when possible. Atomic.
 void write_tiles_json(const std::vector<Tile>& tiles, const std::filesystem::path& file);

@@ -142,6 +142,34 @@ TEST(ColmapErrors, TruncatedBinaryFileIsReported) {
   EXPECT_THROW(read_colmap_model(dir / "bin", dir / "images"), SceneError);
 }
 
+TEST(ColmapErrors, BinaryCountsBeyondTheFileSizeAreReportedBeforeReading) {
+  TempDir dir;
+  const std::uint64_t cameras = std::uint64_t{1} << 40, images = 4000000000;
+  std::filesystem::create_directories(dir / "bin");
+  std::ofstream(dir / "bin" / "cameras.bin", std::ios::binary).write(reinterpret_cast<const char*>(&cameras), 8);
+  std::ofstream(dir / "bin" / "images.bin", std::ios::binary).write(reinterpret_cast<const char*>(&images), 8);
+  try {
+    read_colmap_model(dir / "bin", dir / "images");
+    FAIL() << "expected SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cameras.bin: the file declares 1099511627776 cameras of at least 48 bytes each, "
+                                    "but only 0 bytes follow the count"));
+    EXPECT_THAT(e.what(), HasSubstr("images.bin: the file declares 4000000000 images of at least 73 bytes each"));
+  }
+}
+
+TEST(ColmapErrors, ImageSizeBeyondAnIntIsReported) {
+  TempDir dir;
+  dir.write("model/cameras.txt", "1 PINHOLE 4294967936 480 500 500 320 240\n");
+  dir.write("model/images.txt", "");
+  try {
+    read_colmap_model(dir / "model", dir / "images");
+    FAIL() << "expected SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cameras.txt:1: camera 1 has image size 4294967936x480"));
+  }
+}
+
 void write_grey_image(const std::filesystem::path& path, int w, int h) {
   write_image(path, w, h, 3, std::vector<float>(static_cast<std::size_t>(w) * h * 3, 0.5f), Encoding::Srgb8);
 }

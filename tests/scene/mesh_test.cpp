@@ -160,6 +160,50 @@ TEST(MeshErrors, TruncatedBinaryFile) {
   }
 }
 
+TEST(MeshErrors, HeaderCountBeyondTheFileSizeIsAnErrorNotAnAllocation) {
+  TempDir dir;
+  // 4e9 vertices of 12 bytes would be 48 GB; the file has 4 bytes of body.
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";
+  const auto path = dir.write("claims.ply", header + std::string(4, '\0'));
+  const std::string size = std::to_string(std::filesystem::file_size(path));
+  try {
+    load_mesh(path);
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("claims.ply"));
+    EXPECT_THAT(e.what(), HasSubstr("4000000000 'vertex' elements of at least 12 byte(s) each"));
+    EXPECT_THAT(e.what(), HasSubstr("the file is " + size + " bytes long (4 after the header)"));
+  }
+}
+
+TEST(MeshErrors, AsciiFaceCountBeyondTheFileSizeIsAnError) {
+  TempDir dir;
+  std::string text = kAsciiQuad;
+  text.replace(text.find("element face 2"), 14, "element face 3000000000");
+  try {
+    load_mesh(dir.write("faces.ply", text));
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("faces.ply"));
+    EXPECT_THAT(e.what(), HasSubstr("3000000000 'face' elements"));
+  }
+}
+
+TEST(MeshErrors, ElementCountMustBeAnInteger) {
+  TempDir dir;
+  std::string text = kAsciiQuad;
+  text.replace(text.find("element vertex 5"), 16, "element vertex 4e9");  // once read as 4
+  try {
+    load_mesh(dir.write("float_count.ply", text));
+    FAIL() << "expected MeshError";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("float_count.ply"));
+    EXPECT_THAT(e.what(), HasSubstr("header line 4: malformed element line 'element vertex 4e9'"));
+  }
+}
+
 TEST(MeshErrors, AsciiLineWithMissingValueNamesTheLine) {
   TempDir dir;
   std::string text = kAsciiQuad;

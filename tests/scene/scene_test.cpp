@@ -112,6 +112,29 @@ TEST(LoadSceneErrors, BadJsonFilesNameTheKey) {
   EXPECT_THROW(load_scene(dir / "nowhere"), SceneError);
 }
 
+// Found by fuzz_scene_json / fuzz_tiles_json: nlohmann reports a number beyond a double with an
+// out_of_range exception, not a parse_error, and it used to escape as an abort.
+TEST(LoadSceneErrors, NumberTooLargeForADoubleIsInvalidJson) {
+  TempDir dir;
+  write_valid_scene(dir);
+  dir.write("tiles.json", R"({"tiles": [{"id": "0_0", "mesh": "tiles/t.ply", "box": {"min": [0, 0, 0], "max": [1, 1, 1e999]}}]})");
+  try {
+    load_scene(dir.path());
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("tiles.json: invalid JSON"));
+    EXPECT_THAT(e.what(), HasSubstr("1e999"));
+  }
+  dir.write("scene.json", R"({"cameras": {"format": "colmap", "path": "colmap"}, "images": "images", "tiles": 1e999})");
+  try {
+    load_scene(dir.path());
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("scene.json': invalid JSON"));
+    EXPECT_THAT(e.what(), HasSubstr("1e999"));
+  }
+}
+
 // The real drone scene: 18 photos, PINHOLE, ENU metres, cameras 33-45 m above the ground.
 TEST(BrightonBeach, CamerasFlyAboveTheMeshAndSeeItsCentre) {
   const std::filesystem::path root = std::filesystem::path(UTEXGEN_TEST_DATA_DIR) / "brighton_beach_1000";
