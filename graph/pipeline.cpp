@@ -118,6 +118,10 @@ void parse_node(const std::string& name, const json& value, const std::string& p
         diagnostics.error(at, "'" + key + "' must be a string");
         continue;
       }
+      if (key == "type" && item.get_ref<const std::string&>().empty()) {
+        diagnostics.error(at, "'type' must be a non-empty string");
+        continue;
+      }
       if (key == "type") node.type = item.get<std::string>();
       if (key == "impl") node.impl = item.get<std::string>();
     } else if (key == "params") {

@@ -41,6 +41,10 @@ class Validator {
     }
     std::vector<std::string> order = dependency_order(nodes);
     if (diag_.size() != errors_before) return std::nullopt;
+    // A node without a type was reported while parsing, so no new problem appeared here; it still
+    // leaves nothing to execute.
+    for (const auto& [name, node] : nodes)
+      if (node.descriptor == nullptr) return std::nullopt;
     Pipeline pipeline;
     pipeline.name = doc_.name;
     pipeline.on_error = doc_.on_error;

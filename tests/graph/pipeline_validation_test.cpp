@@ -196,6 +196,20 @@ TEST_F(PipelineValidation, StructuralMistakes) {
   EXPECT_THAT(message_at(d, "/nodes/s"), HasSubstr("must be an object"));
 }
 
+// Found by fuzz_pipeline: a node whose type was missing (reported while parsing) reached
+// validate_pipeline, which returned a Pipeline with a null descriptor; an empty type was not
+// reported at all.
+TEST_F(PipelineValidation, NodeWithoutATypeNeverYieldsAPipeline) {
+  Diagnostics parse_problems;
+  const PipelineDocument doc = parse_pipeline_text(R"({"nodes": {"base": {"tyle": "Base"}}})", ".", parse_problems);
+  ASSERT_EQ(parse_problems.size(), 2u) << parse_problems.format("p");  // the unknown key, the missing type
+  Diagnostics validation;
+  EXPECT_FALSE(validate_pipeline(doc, registry, test_sources(), {}, validation).has_value());
+
+  const auto d = validation_problems(registry, R"({"nodes": {"a": {"type": ""}}})");
+  EXPECT_THAT(message_at(d, "/nodes/a/type"), HasSubstr("'type' must be a non-empty string"));
+}
+
 TEST_F(PipelineValidation, OverridesAreAppliedAndValidatedWithTheirOwnLocation) {
   const Pipeline p = load_test_pipeline(registry, kValid, {"read.offset=7", "read.label=hello"});
   EXPECT_EQ(p.find("read")->params.get_int("offset"), 7);

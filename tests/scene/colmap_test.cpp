@@ -129,7 +129,8 @@ TEST(ColmapErrors, TruncatedBinaryFileIsReported) {
   dir.write("model/images.txt", kImages);
   write_colmap_binary(read_colmap_model(dir / "model", dir / "images"), dir / "bin");
   const auto size = std::filesystem::file_size(dir / "bin" / "images.bin");
-  std::filesystem::resize_file(dir / "bin" / "images.bin", size - 20);
+  // Cut into the last image's 2D-point count: the image count itself still fits the file.
+  std::filesystem::resize_file(dir / "bin" / "images.bin", size - 5);
   try {
     read_colmap_model(dir / "bin", dir / "images");
     FAIL() << "expected SceneError";
