@@ -14,28 +14,32 @@ namespace {
 
 using nlohmann::json;
 
-// nlohmann keeps the last of duplicate keys silently; its parser callback sees every key, so we
-// track the open containers and report repeats. A container's JSON pointer is only built when a
-// repeat inside it is reported: building it for every container would cost the depth times the
-// key lengths per container.
-class DuplicateKeyFinder {
+// nlohmann keeps the last of duplicate keys silently, so a SAX pass over the text sees every key
+// first and reports repeats. (Its parser callback would too, but nlohmann then scans the parent
+// container at the end of every child, which is quadratic in the number of nodes.) A container's
+// JSON pointer is only built when a repeat inside it is reported: building it for every container
+// would cost the depth times the key lengths per container.
+class DuplicateKeyFinder final : public nlohmann::json_sax<json> {
  public:
   explicit DuplicateKeyFinder(Diagnostics& diagnostics) : diagnostics_(diagnostics) {}
 
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start: open(true); break;
-      case json::parse_event_t::array_start: open(false); break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        element_done();
-        break;
-      case json::parse_event_t::key: on_key(parsed.get<std::string>()); break;
-      case json::parse_event_t::value: element_done(); break;
-    }
+  bool null() override { return element_done(); }
+  bool boolean(bool) override { return element_done(); }
+  bool number_integer(number_integer_t) override { return element_done(); }
+  bool number_unsigned(number_unsigned_t) override { return element_done(); }
+  bool number_float(number_float_t, const string_t&) override { return element_done(); }
+  bool string(string_t&) override { return element_done(); }
+  bool binary(binary_t&) override { return element_done(); }
+  bool start_object(std::size_t) override { return open(true); }
+  bool start_array(std::size_t) override { return open(false); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& key) override {
+    on_key(key);
     return true;
   }
+  // The syntax error is reported by the parse that builds the document.
+  bool parse_error(std::size_t, const std::string&, const json::exception&) override { return false; }
 
  private:
   struct Frame {
@@ -47,7 +51,7 @@ class DuplicateKeyFinder {
     std::size_t next_index = 0;
   };
 
-  void open(bool is_object) {
+  bool open(bool is_object) {
     Frame frame;
     frame.is_object = is_object;
     if (!frames_.empty()) {
@@ -57,14 +61,20 @@ class DuplicateKeyFinder {
       frame.pointer = "";
     }
     frames_.push_back(std::move(frame));
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return element_done();
   }
   const std::string& pointer_of(std::size_t index) {
     Frame& frame = frames_[index];
     if (!frame.pointer) frame.pointer = pointer_append(pointer_of(index - 1), frame.token);
     return *frame.pointer;
   }
-  void element_done() {
+  bool element_done() {
     if (!frames_.empty() && !frames_.back().is_object) ++frames_.back().next_index;
+    return true;
   }
   void on_key(const std::string& key) {
     Frame& frame = frames_.back();
@@ -167,10 +177,11 @@ PipelineDocument parse_pipeline_text(std::string_view text, const std::filesyste
   PipelineDocument doc;
   doc.base_dir = base_dir;
   if (!check_json_limits(text, kPipelineLimits, diagnostics)) return doc;
+  DuplicateKeyFinder duplicates(diagnostics);
+  json::sax_parse(text.begin(), text.end(), &duplicates);
   json root;
   try {
-    DuplicateKeyFinder duplicates(diagnostics);
-    root = json::parse(text.begin(), text.end(), std::ref(duplicates));
+    root = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     diagnostics.error(format_position(position_of_byte(text, e.byte)), "invalid JSON: " + parse_error_reason(e));
     return doc;
