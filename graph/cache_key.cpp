@@ -45,7 +45,11 @@ std::map<std::string, std::uint64_t> node_cache_keys(const Pipeline& pipeline) {
 
 std::uint64_t pipeline_fingerprint(const Pipeline& pipeline) {
   Fnv1a64 h;
-  for (const auto& [name, key] : node_cache_keys(pipeline)) h.field(name).field(to_hex(key));
+  for (const auto& [name, key] : node_cache_keys(pipeline)) {
+    const PipelineNode* node = pipeline.find(name);
+    if (node != nullptr && node->scope() == Scope::AfterTiles) continue;
+    h.field(name).field(to_hex(key));
+  }
   return h.value();
 }
 

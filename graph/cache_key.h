@@ -29,7 +29,9 @@ std::string to_hex(std::uint64_t key);  // 16 lower-case hex digits
 // Keyed by node instance name.
 std::map<std::string, std::uint64_t> node_cache_keys(const Pipeline& pipeline);
 
-// One key for the whole pipeline (all node keys, in name order).
+// One key for what the tiles' results depend on: the keys of the global and per-tile nodes, in
+// name order. After-tiles nodes are left out: they read the tiles' results, and changing one
+// must not make every tile run again.
 std::uint64_t pipeline_fingerprint(const Pipeline& pipeline);
 
 }  // namespace utx::graph

@@ -26,6 +26,7 @@ std::string node_label(const PipelineNode& node) {
   const NodeDescriptor& d = *node.descriptor;
   std::string label = node.name + "\n" + d.type + "/" + d.impl;
   if (d.scope == Scope::Global) label += "\n(global, once per run)";
+  if (d.scope == Scope::AfterTiles) label += "\n(after the tiles, once per run)";
   for (const auto& spec : d.params) {
     const auto& value = node.params.json().at(spec.name);
     if (value != spec.default_value) label += "\n" + spec.name + " = " + value.dump();
@@ -51,7 +52,7 @@ std::string to_dot(const Pipeline& pipeline) {
         << quoted(source.name + "\n" + source.type + (global ? " (global source)" : " (per-tile source)")) << "];\n";
   }
   for (const auto& node : pipeline.nodes) {
-    const bool global = node.scope() == Scope::Global;
+    const bool global = node.scope() != Scope::PerTile;
     out << "  " << quoted(node.name) << " [shape=" << (global ? "box3d" : "box")
         << ", style=" << (global ? "\"filled,bold\", fillcolor=\"#cfe2ff\"" : "rounded") << ", label=" << quoted(node_label(node))
         << "];\n";

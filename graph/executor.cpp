@@ -302,11 +302,10 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
       }
     }
 
-  // Global nodes, once, in dependency order.
+  // Global and after-tiles nodes run once each, in dependency order; false when the run must end.
   std::map<std::string, Packet> shared = global_sources;
-  for (const auto& node : pipeline_.nodes) {
-    if (node.scope() != Scope::Global) continue;
-    if (options.cancel != nullptr && options.cancel->load()) return finish();
+  const auto run_once = [&](const PipelineNode& node) {
+    if (options.cancel != nullptr && options.cancel->load()) return false;
     std::map<std::string, Packet> inputs;
     for (const auto& [port, c] : node.inputs)
       inputs[port] = shared.at(c.from_source ? c.node : output_key(c.node, c.port));
@@ -315,13 +314,30 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
     const NodeRunStatus status = invoke(node, *instances[node.name], {}, std::move(inputs), options, run, outputs);
     report.global_nodes.push_back(run);
     if (status != NodeRunStatus::Ok) {
-      if (status == NodeRunStatus::Failed) report.failure = "global node '" + node.name + "' failed: " + run.error;
-      return finish();
+      if (status == NodeRunStatus::Failed)
+        report.failure = (node.scope() == Scope::Global ? "global node '" : "after-tiles node '") + node.name +
+                         "' failed: " + run.error;
+      return false;
     }
     for (auto& [port, packet] : outputs) {
       global_outputs_[output_key(node.name, port)] = packet;
       shared[output_key(node.name, port)] = std::move(packet);
     }
+    return true;
+  };
+
+  // Without tiles, only the global nodes an after-tiles node depends on are worth running.
+  std::set<std::string> needed_without_tiles;
+  for (auto it = pipeline_.nodes.rbegin(); it != pipeline_.nodes.rend(); ++it)
+    if (it->scope() == Scope::AfterTiles || needed_without_tiles.contains(it->name)) {
+      needed_without_tiles.insert(it->name);
+      for (const auto& [port, c] : it->inputs)
+        if (!c.from_source) needed_without_tiles.insert(c.node);
+    }
+  for (const auto& node : pipeline_.nodes) {
+    if (node.scope() != Scope::Global) continue;
+    if (tiles.tile_ids.empty() && !needed_without_tiles.contains(node.name)) continue;
+    if (!run_once(node)) return finish();
   }
 
   RunState state;
@@ -399,6 +415,9 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
   source.activate();
   g.wait_for_all();
   report.stopped_on_error = state.stop.load();
+  if (!report.stopped_on_error)
+    for (const auto& node : pipeline_.nodes)
+      if (node.scope() == Scope::AfterTiles && !run_once(node)) break;
   return finish();
 }
 

@@ -7,6 +7,9 @@
 //      max_tiles_in_flight tiles between entering and finishing) -> one function_node per per-tile
 //      node (its declared concurrency) -> key-matching joins on the tile where a node has several
 //      per-tile predecessors -> a completion node that reports the tile and frees a limiter slot.
+//   4. After-tiles nodes run once, in dependency order, when every tile has finished (also when
+//      some failed; not after a cancel or an "on_error": "stop" stop). With no tiles at all, only
+//      the global nodes they depend on run.
 //
 // A node that throws fails its tile only: that tile's downstream nodes are skipped, the other
 // tiles go on; with "on_error": "stop" no new tile starts after the first failure. When the

@@ -29,8 +29,10 @@ struct PortSpec {
 };
 
 // Global nodes run once per run, before any tile; their outputs are shared read-only with every
-// tile. PerTile nodes run once per tile.
-enum class Scope { Global, PerTile };
+// tile. PerTile nodes run once per tile. AfterTiles nodes run once per run after every tile has
+// finished, fed by run sources and global or after-tiles outputs only: what the tiles produced
+// they read from the output folder, where tiles a rerun skipped left their results too.
+enum class Scope { Global, PerTile, AfterTiles };
 
 class Node;
 

@@ -14,7 +14,14 @@ std::string number(double v) {
 
 std::string concurrency_text(int c) { return c == kUnlimited ? "unlimited" : std::to_string(c) + " tile(s) at once"; }
 
-std::string scope_text(Scope s) { return s == Scope::Global ? "global (once per run)" : "per tile"; }
+std::string scope_text(Scope s) {
+  switch (s) {
+    case Scope::Global: return "global (once per run)";
+    case Scope::AfterTiles: return "after the tiles (once per run)";
+    case Scope::PerTile: break;
+  }
+  return "per tile";
+}
 
 // Markdown table cells must not contain '|'.
 std::string cell(std::string text) {

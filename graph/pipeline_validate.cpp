@@ -155,6 +155,12 @@ class Validator {
         if (d != nullptr && d->scope == Scope::Global && scope == Scope::PerTile)
           diag_.error(at, "global node '" + name + "' is fed by the per-tile output '" + text +
                               "' (global nodes run once, before any tile)");
+        if (d != nullptr && d->scope == Scope::AfterTiles && scope == Scope::PerTile)
+          diag_.error(at, "after-tiles node '" + name + "' is fed by the per-tile '" + text +
+                              "' (it runs once, after the tiles: it reads their results from the output folder)");
+        if (d != nullptr && d->scope != Scope::AfterTiles && scope == Scope::AfterTiles)
+          diag_.error(at, "node '" + name + "' is fed by '" + text +
+                              "', which runs after the tiles (only after-tiles nodes may read it)");
       }
       inputs[port] = connection->first;
     }

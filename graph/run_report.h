@@ -36,7 +36,7 @@ struct TileReport {
 
 struct RunReport {
   std::string pipeline;
-  std::vector<NodeRun> global_nodes;
+  std::vector<NodeRun> global_nodes;  // global nodes, then after-tiles nodes, in the order they ran
   std::vector<TileReport> tiles;
   std::string failure;           // a run-level failure (node creation, a global node)
   bool cancelled = false;        // the cancel flag was raised

@@ -53,7 +53,10 @@ int cmd_nodes(const GraphOptions& options) {
       for (const auto* d : registry.impls(type)) {
         const std::string first_sentence = d->doc.substr(0, d->doc.find(". ") == std::string::npos ? d->doc.size() : d->doc.find(". ") + 1);
         std::cout << type << "/" << d->impl << (d->default_impl ? " (default)" : "")
-                  << (d->scope == graph::Scope::Global ? " [global]" : "") << "\n    " << first_sentence << "\n";
+                  << (d->scope == graph::Scope::Global       ? " [global]"
+                      : d->scope == graph::Scope::AfterTiles ? " [after tiles]"
+                                                             : "")
+                  << "\n    " << first_sentence << "\n";
       }
     return 0;
   }

@@ -333,3 +333,115 @@ TEST(Executor, NodeThatForgetsAnOutputFailsItsTile) {
 
 }  // namespace
 }  // namespace utx::graph::test
+
+namespace utx::graph::test {
+namespace {
+
+// An after-tiles node type: reads a global Int, records how many tiles had finished when it ran.
+void add_after_tiles_node(Registry& registry, std::atomic<int>* tiles_done_when_run, std::atomic<int>* runs) {
+  NodeDescriptor d;
+  d.type = "Summary";
+  d.impl = "count";
+  d.default_impl = true;
+  d.doc = "framework test node";
+  d.scope = Scope::AfterTiles;
+  d.inputs = {PortSpec::of<IntValue>("base", "a global value")};
+  d.outputs = {PortSpec::of<IntValue>("summary", "the base, again")};
+  struct Summary : Node {
+    std::atomic<int>* seen;
+    std::atomic<int>* runs;
+    Summary(std::atomic<int>* s, std::atomic<int>* r) : seen(s), runs(r) {}
+    void process(NodeContext& ctx) const override {
+      runs->fetch_add(1);
+      seen->store(seen->load() + 1000);  // marks that it ran; the tiles' count stays below
+      ctx.out("summary", IntValue{ctx.in<IntValue>("base").value});
+    }
+  };
+  d.create = [tiles_done_when_run, runs](const Params&) {
+    return std::make_unique<Summary>(tiles_done_when_run, runs);
+  };
+  registry.add(std::move(d));
+}
+
+const char* kAfterTilesPipeline = R"({"nodes": {
+  "base": {"type": "Base", "params": {"factor": 3}, "inputs": {"config": "scene"}},
+  "unused_by_summary": {"type": "Base", "inputs": {"config": "scene"}},
+  "read": {"type": "Read", "inputs": {"tile": "tile"}},
+  "sum":  {"type": "Add", "inputs": {"a": "read.value", "b": "unused_by_summary.base"}},
+  "summary": {"type": "Summary", "inputs": {"base": "base.base"}}
+}})";
+
+TEST(Executor, AfterTilesNodeRunsOnceWhenEveryTileHasFinished) {
+  Registry registry;
+  register_test_nodes(registry);
+  std::atomic<int> marks{0}, runs{0};
+  add_after_tiles_node(registry, &marks, &runs);
+  const Pipeline p = load_test_pipeline(registry, kAfterTilesPipeline);
+  ExecutorOptions options;
+  std::atomic<int> tiles_after_summary{0};
+  options.on_tile_done = [&](const TileOutcome&) {
+    if (marks.load() >= 1000) tiles_after_summary.fetch_add(1);
+    marks.fetch_add(1);
+  };
+  Executor executor(p);
+  const RunReport report = executor.run({{"scene", Packet::make(TestConfig{10})}}, numbered_tiles(6), options);
+  ASSERT_TRUE(report.ok()) << report.summary();
+  EXPECT_EQ(runs.load(), 1);
+  EXPECT_EQ(tiles_after_summary.load(), 0);
+  EXPECT_EQ(marks.load(), 1006);
+  ASSERT_EQ(report.global_nodes.size(), 3u);
+  EXPECT_EQ(report.global_nodes.back().node, "summary");
+  EXPECT_EQ(executor.global_outputs().at("summary.summary").get<IntValue>().value, 30);
+}
+
+TEST(Executor, WithoutTilesOnlyTheGlobalsAnAfterTilesNodeNeedsRun) {
+  Registry registry;
+  register_test_nodes(registry);
+  std::atomic<int> marks{0}, runs{0};
+  add_after_tiles_node(registry, &marks, &runs);
+  const Pipeline p = load_test_pipeline(registry, kAfterTilesPipeline);
+  Executor executor(p);
+  const RunReport report = executor.run({{"scene", Packet::make(TestConfig{10})}}, numbered_tiles(0));
+  ASSERT_TRUE(report.failure.empty()) << report.failure;
+  EXPECT_EQ(runs.load(), 1);
+  std::vector<std::string> ran;
+  for (const auto& n : report.global_nodes) ran.push_back(n.node);
+  EXPECT_EQ(ran, (std::vector<std::string>{"base", "summary"}));
+}
+
+TEST(Executor, AfterTilesNodeDoesNotRunAfterAStopOnError) {
+  Registry registry;
+  register_test_nodes(registry);
+  std::atomic<int> marks{0}, runs{0};
+  add_after_tiles_node(registry, &marks, &runs);
+  const Pipeline p = load_test_pipeline(registry, R"({"on_error": "stop", "nodes": {
+    "base": {"type": "Base", "inputs": {"config": "scene"}},
+    "read": {"type": "Read", "params": {"fail_tiles": ["t0"]}, "inputs": {"tile": "tile"}},
+    "summary": {"type": "Summary", "inputs": {"base": "base.base"}}}})");
+  Executor executor(p);
+  ExecutorOptions options;
+  options.max_tiles_in_flight = 1;
+  const RunReport report = executor.run({{"scene", Packet::make(TestConfig{1})}}, numbered_tiles(3), options);
+  EXPECT_TRUE(report.stopped_on_error);
+  EXPECT_EQ(runs.load(), 0);
+}
+
+TEST(PipelineValidation, AfterTilesOutputsAndInputsKeepToTheirScope) {
+  Registry registry;
+  register_test_nodes(registry);
+  std::atomic<int> marks{0}, runs{0};
+  add_after_tiles_node(registry, &marks, &runs);
+  const Diagnostics fed_by_tile = validation_problems(registry, R"({"nodes": {
+    "read": {"type": "Read", "inputs": {"tile": "tile"}},
+    "summary": {"type": "Summary", "inputs": {"base": "read.value"}}}})");
+  EXPECT_THAT(fed_by_tile.format("p.json"), HasSubstr("after-tiles node 'summary' is fed by the per-tile 'read.value'"));
+  const Diagnostics feeds_a_tile = validation_problems(registry, R"({"nodes": {
+    "base": {"type": "Base", "inputs": {"config": "scene"}},
+    "summary": {"type": "Summary", "inputs": {"base": "base.base"}},
+    "read": {"type": "Read", "inputs": {"tile": "tile"}},
+    "sum": {"type": "Add", "inputs": {"a": "read.value", "b": "summary.summary"}}}})");
+  EXPECT_THAT(feeds_a_tile.format("p.json"), HasSubstr("node 'sum' is fed by 'summary.summary', which runs after the tiles"));
+}
+
+}  // namespace
+}  // namespace utx::graph::test
