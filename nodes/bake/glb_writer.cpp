@@ -57,8 +57,9 @@ std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path) {
 }
 
 struct PrimitiveArrays {
-  std::vector<Eigen::Vector3f> positions, normals;
+  std::vector<Eigen::Vector3f> positions, normals;  // glTF frame (+Y up)
   std::vector<Eigen::Vector2f> texcoords;
+  std::vector<float> views;  // per vertex: index of the photo that textures it, -1 for untextured faces
   std::vector<std::uint32_t> indices;
 };
 
@@ -75,8 +76,9 @@ PrimitiveArrays build_primitive(const TileLayout& layout, const MaterialGroup& g
       for (auto v : mesh.faces[f]) {
         if (remap[v] == UINT32_MAX) {
           remap[v] = static_cast<std::uint32_t>(arrays.positions.size());
-          arrays.positions.push_back(mesh.vertices[v]);
-          arrays.normals.push_back(normals[v]);
+          arrays.positions.push_back(scene_to_gltf(mesh.vertices[v]));
+          arrays.normals.push_back(scene_to_gltf(normals[v]));
+          arrays.views.push_back(-1.0f);
         }
         arrays.indices.push_back(remap[v]);
       }
@@ -89,8 +91,9 @@ PrimitiveArrays build_primitive(const TileLayout& layout, const MaterialGroup& g
     if (chart.page != group.page) continue;
     first_vertex[c] = static_cast<std::uint32_t>(arrays.positions.size());
     for (std::uint32_t k = 0; k < chart.vertices.size(); ++k) {
-      arrays.positions.push_back(mesh.vertices[chart.vertices[k]]);
-      arrays.normals.push_back(normals[chart.vertices[k]]);
+      arrays.positions.push_back(scene_to_gltf(mesh.vertices[chart.vertices[k]]));
+      arrays.normals.push_back(scene_to_gltf(normals[chart.vertices[k]]));
+      arrays.views.push_back(static_cast<float>(chart.view));
       const Eigen::Vector2d t = layout.page_texel(chart, k);
       arrays.texcoords.emplace_back(static_cast<float>(t.x() / page.width), static_cast<float>(t.y() / page.height));
     }
@@ -138,7 +141,9 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
     const int index = add_accessor(
         accessors, bin.add_view(a.indices.data(), a.indices.size() * 4, kElementArrayBuffer, views), kUnsignedInt,
         a.indices.size(), "SCALAR");
-    nlohmann::json attributes = {{"POSITION", position}, {"NORMAL", normal}};
+    const int view = add_accessor(accessors, bin.add_view(a.views.data(), a.views.size() * 4, kArrayBuffer, views),
+                                  kFloat, a.views.size(), "SCALAR");
+    nlohmann::json attributes = {{"POSITION", position}, {"NORMAL", normal}, {kViewAttribute, view}};
     nlohmann::json material = {{"name", group.page < 0 ? "untextured" : "page" + std::to_string(group.page)}};
     if (group.page >= 0) {
       attributes["TEXCOORD_0"] = add_accessor(

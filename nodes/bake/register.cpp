@@ -46,7 +46,7 @@ void register_bake(graph::Registry& registry) {
   graph::NodeDescriptor d;
   d.type = "Bake";
   d.impl = "atlas";
-  d.version = 1;
+  d.version = 2;  // 2: .glb written +Y up, with _VIEW
   d.default_impl = true;
   d.doc =
       "Cuts every texture patch into charts laid out by its projection into its own photo (split where the "

@@ -1,5 +1,6 @@
 // The .glb parses back with tinygltf (an independent reader) and agrees with the OBJ: the same
-// faces in the same order, texture coordinates with v flipped, PNG pages embedded.
+// faces in the same order, +Y up where the scene (and the OBJ) is +Z up, texture coordinates with
+// v flipped, PNG pages embedded, and the photo of every vertex in _VIEW.
 
 #include <cstring>
 
@@ -98,6 +99,16 @@ TEST(BakeGlb, ParsesBackAndMatchesTheObj) {
     const auto positions = read_accessor<float>(model, prim.attributes.at("POSITION"), 3);
     const auto normals = read_accessor<float>(model, prim.attributes.at("NORMAL"), 3);
     EXPECT_EQ(normals.size(), positions.size());
+    // The plane lies at scene z = 3 facing +z: in glTF it is at height y = 3 facing +y.
+    for (std::size_t v = 0; v < positions.size() / 3; ++v) {
+      EXPECT_FLOAT_EQ(positions[v * 3 + 1], 3.0f);
+      EXPECT_NEAR(normals[v * 3 + 0], 0.0f, 1e-6);
+      EXPECT_NEAR(normals[v * 3 + 1], 1.0f, 1e-6);
+      EXPECT_NEAR(normals[v * 3 + 2], 0.0f, 1e-6);
+    }
+    ASSERT_TRUE(prim.attributes.count("_VIEW"));
+    const auto views = read_accessor<float>(model, prim.attributes.at("_VIEW"), 1);
+    EXPECT_EQ(views.size(), positions.size() / 3);
     const auto indices = read_accessor<std::uint32_t>(model, prim.indices, 1);
     ASSERT_EQ(indices.size() % 3, 0u);
     const bool textured = prim.attributes.count("TEXCOORD_0") > 0;
@@ -116,8 +127,13 @@ TEST(BakeGlb, ParsesBackAndMatchesTheObj) {
       ASSERT_LT(indices[k] * 3, positions.size());
       ASSERT_LT(obj_face, obj.faces.size());
       const int corner = static_cast<int>(k % 3);
-      const Eigen::Vector3f p(positions[indices[k] * 3], positions[indices[k] * 3 + 1], positions[indices[k] * 3 + 2]);
+      // glTF (x, y, z) is the scene's (x, -z, y).
+      const Eigen::Vector3f p(positions[indices[k] * 3], -positions[indices[k] * 3 + 2], positions[indices[k] * 3 + 1]);
       EXPECT_EQ(p, obj.positions[obj.faces[obj_face][corner]]) << "face " << obj_face;
+      Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+      for (int c = 0; c < 3; ++c) centroid += obj.positions[obj.faces[obj_face][c]] / 3.0f;
+      const float expected_view = textured ? (centroid.x() < 0.1f ? 0.0f : 1.0f) : -1.0f;
+      EXPECT_EQ(views[indices[k]], expected_view) << "face " << obj_face;
       EXPECT_EQ(textured, obj.face_uv[obj_face][0] >= 0);
       if (textured) {
         const Eigen::Vector2f obj_uv = obj.texcoords[static_cast<std::size_t>(obj.face_uv[obj_face][corner])];
