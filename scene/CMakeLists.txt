@@ -13,6 +13,7 @@ add_library(utexgen_scene STATIC
   ply_reader.cpp
   ply_writer.cpp
   raycaster.cpp
+  georeference.cpp
   scene.cpp
   scene_json.cpp
   texrecon_cam.cpp

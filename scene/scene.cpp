@@ -86,6 +86,7 @@ Scene load_scene(const std::filesystem::path& path) {
 
   Scene scene;
   scene.root = file.parent_path();
+  scene.georeference = d.georeference;
   std::vector<std::string> problems;
   if (d.camera_format == CameraFormat::Colmap) {
     scene.views = read_colmap_model(d.cameras, d.images, problems);

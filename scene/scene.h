@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "scene/camera.h"
+#include "scene/georeference.h"
 #include "scene/mesh.h"
 
 namespace utx::scene {
@@ -29,6 +30,7 @@ struct Scene {
   std::filesystem::path root;        // folder of scene.json
   std::vector<View> views;
   std::vector<Tile> tiles;
+  std::optional<Georeference> georeference;  // scene.json's; absent: the frame is not placed on the Earth
 
   std::optional<std::size_t> find_view(const std::string& name) const;
   Box3 bounds() const;               // union of tile boxes

@@ -59,6 +59,27 @@ SceneDescription read_scene_json(const std::filesystem::path& file) {
     if (!tiles->is_string()) fail("\"tiles\" must be a string");
     else d.tiles = folder / tiles->get<std::string>();
   }
+  const auto georeference = json.find("georeference");
+  if (georeference != json.end()) {
+    Georeference g;
+    bool complete = georeference->is_object();
+    if (!complete) fail("\"georeference\" must be an object {\"lat\": degrees, \"lon\": degrees, \"height\": metres}");
+    const auto number = [&](const char* key, const char* range, double lo, double hi, double& value) {
+      if (!georeference->is_object()) return;
+      const auto it = georeference->find(key);
+      if (it == georeference->end() || !it->is_number()) {
+        fail(std::string("\"georeference.") + key + "\" must be a number");
+        complete = false;
+      } else if (value = it->get<double>(); !(value >= lo && value <= hi)) {
+        fail(std::string("\"georeference.") + key + "\" is " + it->dump() + ", outside " + range);
+        complete = false;
+      }
+    };
+    number("lat", "[-90, 90] degrees", -90, 90, g.lat);
+    number("lon", "[-180, 180] degrees", -180, 180, g.lon);
+    number("height", "[-100000, 100000] metres", -1e5, 1e5, g.height);
+    if (complete) d.georeference = g;
+  }
   if (!problems.empty()) {
     std::string message = "scene '" + file.string() + "' is invalid:";
     for (const std::string& p : problems) message += "\n  " + p;
@@ -74,6 +95,8 @@ void write_scene_json(const SceneDescription& d, const std::filesystem::path& fi
                      {"path", path_for_json(d.cameras, folder)}};
   if (!d.images.empty()) json["images"] = path_for_json(d.images, folder);
   if (d.tiles) json["tiles"] = path_for_json(*d.tiles, folder);
+  if (d.georeference)
+    json["georeference"] = {{"lat", d.georeference->lat}, {"lon", d.georeference->lon}, {"height", d.georeference->height}};
   const std::string text = json.dump(2) + "\n";
   if (!folder.empty()) std::filesystem::create_directories(folder);
   write_file_atomically(file, [&](std::ostream& out) { out << text; });

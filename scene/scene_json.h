@@ -1,6 +1,7 @@
 #pragma once
 // The native scene description, scene.json:
-//   {"cameras": {"format": "colmap", "path": "colmap"}, "images": "images", "tiles": "tiles.json"}
+//   {"cameras": {"format": "colmap", "path": "colmap"}, "images": "images", "tiles": "tiles.json",
+//    "georeference": {"lat": 50.82, "lon": -0.14, "height": 12.0}}
 // "format" is "colmap" (text or binary model folder) or "cam" (MVS-Texturing folder of images and
 // .cam files; "images" may then be omitted). "tiles" is optional. Paths are relative to the file.
 
@@ -8,6 +9,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "scene/georeference.h"
 
 namespace utx::scene {
 
@@ -18,6 +21,7 @@ struct SceneDescription {
   std::filesystem::path cameras;               // resolved against the file's folder
   std::filesystem::path images;                // resolved; empty for "cam" without "images"
   std::optional<std::filesystem::path> tiles;  // resolved
+  std::optional<Georeference> georeference;    // origin of the local ENU frame, when given
 };
 
 // Throws SceneError naming the file and the key.

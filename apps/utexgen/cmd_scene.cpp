@@ -31,6 +31,7 @@ struct TileArgs {
   std::string mesh, grid, scene, images, out;
   double overlap = 0.01;
   double max_gsd_ratio = 3.0;
+  std::vector<double> georeference;  // lat, lon, height; empty: the --scene's own, if any
 };
 
 // --scene may name a scene.json, a folder holding one, a COLMAP model folder or a .cam folder.
@@ -88,6 +89,18 @@ int run_tile(const TileArgs& args) {
     std::cerr << "tile: --max-gsd-ratio must be at least 1\n";
     return 2;
   }
+  if (!args.georeference.empty()) {
+    const double lat = args.georeference[0], lon = args.georeference[1], height = args.georeference[2];
+    if (!(lat >= -90 && lat <= 90) || !(lon >= -180 && lon <= 180) || !(height >= -1e5 && height <= 1e5)) {
+      std::cerr << "tile: --georeference needs latitude in [-90, 90], longitude in [-180, 180] and height in "
+                   "[-100000, 100000] metres\n";
+      return 2;
+    }
+    if (args.scene.empty()) {
+      std::cerr << "tile: --georeference goes into scene.json, which only --scene makes\n";
+      return 2;
+    }
+  }
   // Everything is read and checked before the first file is written.
   scene::TriangleMesh mesh;
   scene::MeshReport report;
@@ -97,6 +110,8 @@ int run_tile(const TileArgs& args) {
     mesh = scene::load_mesh(args.mesh, &report);
     if (!args.scene.empty()) {
       description = describe_camera_source(args.scene, args.images);
+      if (!args.georeference.empty())
+        description->georeference = scene::Georeference{args.georeference[0], args.georeference[1], args.georeference[2]};
       views = load_views(*description);
     }
   } catch (const std::exception& e) {
@@ -215,6 +230,11 @@ void add_scene_commands(CLI::App& app, CommandStatus& status) {
   cmd->add_option("--max-gsd-ratio", tile->max_gsd_ratio,
                   "drop cameras whose ground sampling distance at a tile exceeds this multiple of the best one")
       ->capture_default_str();
+  cmd->add_option("--georeference", tile->georeference,
+                  "LAT,LON,HEIGHT: origin of the mesh's east-north-up frame on WGS84 (degrees, metres), written to "
+                  "scene.json (default: the --scene's own)")
+      ->expected(3)
+      ->delimiter(',');
   cmd->add_option("--out", tile->out, "output folder (tiles/, tiles.json, scene.json)")->required();
   cmd->callback([tile, &status] { status.exit_code = run_tile(*tile); });
 

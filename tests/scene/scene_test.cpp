@@ -61,6 +61,40 @@ TEST(LoadScene, SceneAndTilesJsonRoundTrip) {
   EXPECT_EQ(again.views.size(), 2u);
 }
 
+TEST(LoadScene, GeoreferenceIsReadAndWrittenBack) {
+  TempDir dir;
+  write_valid_scene(dir);
+  EXPECT_FALSE(load_scene(dir.path()).georeference.has_value());
+  dir.write("scene.json", R"({"cameras": {"format": "colmap", "path": "colmap"}, "images": "images", "tiles": "tiles.json",
+                              "georeference": {"lat": 50.8225, "lon": -0.1372, "height": 12.5}})");
+  const Scene scene = load_scene(dir.path());
+  ASSERT_TRUE(scene.georeference.has_value());
+  EXPECT_EQ(scene.georeference->lat, 50.8225);
+  EXPECT_EQ(scene.georeference->lon, -0.1372);
+  EXPECT_EQ(scene.georeference->height, 12.5);
+  SceneDescription d = read_scene_json(dir / "scene.json");
+  write_scene_json(d, dir / "copy" / "scene.json");
+  const SceneDescription again = read_scene_json(dir / "copy" / "scene.json");
+  ASSERT_TRUE(again.georeference.has_value());
+  EXPECT_EQ(again.georeference->lon, -0.1372);
+}
+
+TEST(LoadSceneErrors, BadGeoreferenceNamesTheKey) {
+  TempDir dir;
+  write_valid_scene(dir);
+  dir.write("scene.json", R"({"cameras": {"format": "colmap", "path": "colmap"}, "images": "images",
+                              "georeference": {"lat": 95, "lon": "east", "height": 0}})");
+  try {
+    load_scene(dir.path());
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("\"georeference.lat\" is 95, outside [-90, 90] degrees"));
+    EXPECT_THAT(e.what(), HasSubstr("\"georeference.lon\" must be a number"));
+  }
+  dir.write("scene.json", R"({"cameras": {"format": "colmap", "path": "colmap"}, "images": "images", "georeference": [1, 2]})");
+  EXPECT_THROW(load_scene(dir.path()), SceneError);
+}
+
 TEST(LoadSceneErrors, EveryProblemIsReportedAtOnce) {
   TempDir dir;
   write_valid_scene(dir);
