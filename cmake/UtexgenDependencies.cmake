@@ -5,6 +5,8 @@ find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)          # Tileset reads the tiles' .glb back; tests read every .glb
+find_package(meshoptimizer CONFIG REQUIRED)     # Tileset's levels of detail
 
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)
 # Debian's OIIO target names /usr/include/opencv4, absent without OpenCV's dev files; OIIO's
@@ -27,7 +29,6 @@ unset(BUILD_SHARED_LIBS CACHE)
 
 if(UTEXGEN_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
-  find_package(TinyGLTF CONFIG REQUIRED)  # tests read Bake's .glb back with it
   include(GoogleTest)
 endif()
 if(UTEXGEN_BUILD_BENCH)

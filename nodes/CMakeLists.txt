@@ -15,6 +15,7 @@ add_subdirectory(mvc_interpolate)
 add_subdirectory(photo_consistency)
 add_subdirectory(graph_cut_select)
 add_subdirectory(bake)
+add_subdirectory(tileset)
 # --- end node folders ---
 
 # All built-in implementations, registered by one explicit call (nodes/builtin.h).
@@ -31,5 +32,6 @@ target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
   utexgen_node_photo_consistency
   utexgen_node_graph_cut_select
   utexgen_node_bake
+  utexgen_node_tileset
   # --- end node libraries ---
 )

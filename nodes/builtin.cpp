@@ -10,6 +10,7 @@
 #include "nodes/graph_cut_select/register.h"
 #include "nodes/photo_consistency/register.h"
 #include "nodes/bake/register.h"
+#include "nodes/tileset/register.h"
 // --- end node registration headers ---
 
 namespace utx::nodes {
@@ -25,6 +26,7 @@ void register_builtin_nodes(graph::Registry& registry) {
   register_photo_consistency(registry);
   register_graph_cut_select(registry);
   register_bake(registry);
+  register_tileset(registry);
   // --- end node registration calls ---
   (void)registry;
 }

@@ -12,6 +12,7 @@ add_executable(utexgen
   cmd_scene.cpp grid_arg.cpp
   cmd_graph.cpp
   cmd_eval.cpp
+  cmd_view.cpp static_server.cpp
   # --- end command sources ---
 )
 target_include_directories(utexgen PRIVATE ${PROJECT_SOURCE_DIR})

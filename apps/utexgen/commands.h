@@ -19,5 +19,6 @@ void add_scene_commands(CLI::App& app, CommandStatus& status);  // tile, info
 void add_synth_command(CLI::App& app, CommandStatus& status);   // synth
 void add_eval_command(CLI::App& app, CommandStatus& status);    // eval
 void add_report_command(CLI::App& app, CommandStatus& status);  // report
+void add_view_command(CLI::App& app, CommandStatus& status);    // view
 
 }  // namespace utx::app

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   utx::app::add_scene_commands(app, status);
   utx::app::add_graph_commands(app, status);
   utx::app::add_eval_command(app, status);
+  utx::app::add_view_command(app, status);
   // --- end command groups ---
 
   try {

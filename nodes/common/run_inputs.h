@@ -18,6 +18,7 @@ struct SceneContext {
   std::shared_ptr<const scene::Scene> scene;
   std::shared_ptr<const scene::ImageStore> images;
   std::filesystem::path global_dir;  // where global products (depth maps, SceneIndex) are kept: OUT/global
+  std::filesystem::path out_dir;     // OUT: tiles are in OUT/tiles/<id>/, after-tiles nodes write beside them
 };
 
 struct TileInput {

@@ -1,0 +1,25 @@
+# Tileset: the run's 3D Tiles 1.1 tileset with levels of detail, and its browser viewer.
+set(UTEXGEN_THREEJS_DIR "/usr/share/javascript/three" CACHE PATH "three.js as Debian's libjs-three installs it")
+
+# The viewer's page and script are built in (raw string literals), so the program needs no data folder.
+set(_viewer_dir ${PROJECT_SOURCE_DIR}/viewer)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_viewer_dir}/index.html ${_viewer_dir}/tileset_viewer.js)
+file(READ ${_viewer_dir}/index.html VIEWER_INDEX_HTML)
+file(READ ${_viewer_dir}/tileset_viewer.js VIEWER_SCRIPT)
+configure_file(viewer_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp @ONLY)
+
+add_library(utexgen_node_tileset STATIC
+  build_tileset.cpp
+  lod_mesh.cpp
+  page_resample.cpp
+  register.cpp
+  simplify.cpp
+  viewer_files.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
+)
+target_include_directories(utexgen_node_tileset PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(utexgen_node_tileset PRIVATE UTEXGEN_THREEJS_DIR="${UTEXGEN_THREEJS_DIR}")
+target_link_libraries(utexgen_node_tileset
+  PUBLIC utexgen_node_types utexgen_graph
+  PRIVATE utexgen_scene meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO TBB::tbb
+          nlohmann_json::nlohmann_json)

@@ -1,0 +1,58 @@
+#pragma once
+// The run's 3D Tiles 1.1 tileset (docs/tileset.md): per tile a pyramid of levels of detail, a
+// quadtree of merged levels above the tiles, OUT/3dtiles/tileset.json, and a build record
+// (OUT/3dtiles/build.json) that lets a rerun rebuild only the levels whose inputs changed.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace utx::nodes::tileset {
+
+struct TilesetOptions {
+  double keep = 0.25;      // faces of a coarser level, as a fraction of the finer one's
+  int min_faces = 2048;    // a tile's pyramid ends at a level this small
+  int min_page_side = 16;  // atlas pages are never halved below this many texels a side
+  // Why these are rejected, or empty.
+  std::string check() const;
+};
+
+struct TilesetTile {
+  std::string id;
+  std::filesystem::path glb;  // the tile's full-resolution .glb (level 0)
+};
+
+struct TilesetInput {
+  std::vector<TilesetTile> tiles;
+  std::filesystem::path out_dir;                 // OUT/3dtiles
+  std::optional<Eigen::Matrix4d> root_transform;  // ENU -> ECEF when the scene is georeferenced
+};
+
+struct TilesetHooks {
+  std::function<void(double, const std::string&)> progress;
+  std::function<void()> check_cancelled;
+};
+
+struct TilesetResult {
+  std::filesystem::path tileset_json;
+  std::size_t tiles = 0;
+  std::size_t nodes = 0;           // tiles of the tileset (each with one content)
+  std::size_t depth = 0;           // levels from the root to the deepest full-resolution content
+  std::size_t built = 0;           // content files written by this run
+  std::size_t reused = 0;          // content files verified and kept from an earlier run
+  std::size_t level0_faces = 0;    // faces of all full-resolution contents: the run's faces
+  std::uint64_t level0_bytes = 0;  // bytes of the full-resolution .glb files
+  std::uint64_t coarse_bytes = 0;  // bytes of the coarser levels written under OUT/3dtiles
+  std::uint64_t root_bytes = 0;    // bytes of the root's content: what a viewer loads first
+};
+
+// Throws std::runtime_error naming the file and the problem; nothing is renamed into place for
+// a content that failed, and tileset.json is written last.
+TilesetResult build_tileset(const TilesetInput& input, const TilesetOptions& options, const TilesetHooks& hooks = {});
+
+}  // namespace utx::nodes::tileset

@@ -1,0 +1,40 @@
+#pragma once
+// One level of detail of one or more tiles, as the tileset's GLB files hold it: primitives in the
+// glTF frame (+Y up, docs/tileset.md), each with its atlas page still PNG-encoded. Read back with
+// tinygltf (the per-tile .glb Bake wrote, or a coarser level written here) and written as binary
+// glTF 2.0 without extensions: one glTF node and mesh per source tile, named by its id, so a
+// viewer can tell the tiles of a merged level apart.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace utx::nodes::tileset {
+
+struct LodPrimitive {
+  std::string tile;  // id of the tile the faces come from
+  std::vector<Eigen::Vector3f> positions, normals;
+  std::vector<Eigen::Vector2f> texcoords;  // empty: untextured (grey)
+  std::vector<float> views;                // the _VIEW attribute; -1 where untextured
+  std::vector<std::uint32_t> indices;      // triangles
+  int page = -1;                           // index into LodMesh::pages, -1 untextured
+
+  std::size_t faces() const { return indices.size() / 3; }
+};
+
+struct LodMesh {
+  std::vector<LodPrimitive> primitives;
+  std::vector<std::vector<std::uint8_t>> pages;  // PNG files
+
+  std::size_t faces() const;
+};
+
+// Throws std::runtime_error naming the file and what is wrong with it.
+LodMesh read_lod_glb(const std::filesystem::path& path);
+// Atomic (temporary file, then rename). Returns the bytes written.
+std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& path);
+
+}  // namespace utx::nodes::tileset

@@ -1,0 +1,107 @@
+#include "nodes/tileset/register.h"
+
+#include <chrono>
+
+#include "nodes/common/run_inputs.h"
+#include "nodes/tileset/build_tileset.h"
+#include "nodes/tileset/tileset_result.h"
+#include "nodes/tileset/viewer_files.h"
+#include "scene/georeference.h"
+
+namespace utx::nodes {
+namespace {
+
+class QuadtreeLodTileset : public graph::Node {
+ public:
+  QuadtreeLodTileset(tileset::TilesetOptions options, bool viewer, double viewer_error)
+      : options_(options), viewer_(viewer), viewer_error_(viewer_error) {
+    if (const auto problem = options_.check(); !problem.empty()) throw std::invalid_argument(problem);
+  }
+
+  void process(graph::NodeContext& ctx) const override {
+    const auto start = std::chrono::steady_clock::now();
+    const SceneContext& sc = ctx.in<SceneContext>("scene");
+    if (sc.out_dir.empty()) throw std::invalid_argument("the scene packet names no output folder");
+    tileset::TilesetInput input;
+    input.out_dir = sc.out_dir / "3dtiles";
+    for (const auto& tile : sc.scene->tiles) {
+      const auto glb = sc.out_dir / "tiles" / tile.id / (tile.id + ".glb");
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(glb, ec)) input.tiles.push_back({tile.id, glb});
+      else ctx.warn("tile " + tile.id + " has no " + glb.filename().string() +
+                    " (it failed, was never run, or Bake.write_glb is off): left out of the tileset");
+    }
+    if (input.tiles.empty())
+      throw std::runtime_error("no tile of the scene has a .glb in " + (sc.out_dir / "tiles").string() +
+                               ": nothing to build a tileset from");
+    if (sc.scene->georeference) input.root_transform = scene::enu_to_ecef(*sc.scene->georeference);
+    tileset::TilesetHooks hooks;
+    hooks.progress = [&](double f, const std::string& m) { ctx.progress(f, m); };
+    hooks.check_cancelled = [&] { ctx.check_cancelled(); };
+    tileset::TilesetResult result = tileset::build_tileset(input, options_, hooks);
+    if (viewer_) {
+      const std::string missing = tileset::write_viewer(sc.out_dir / "viewer", viewer_error_);
+      if (!missing.empty()) ctx.warn(missing);
+    }
+    ctx.stat("tileset_tiles", static_cast<double>(result.tiles));
+    ctx.stat("tileset_nodes", static_cast<double>(result.nodes));
+    ctx.stat("tileset_depth", static_cast<double>(result.depth));
+    ctx.stat("tileset_built", static_cast<double>(result.built));
+    ctx.stat("tileset_reused", static_cast<double>(result.reused));
+    ctx.stat("tileset_level0_faces", static_cast<double>(result.level0_faces));
+    ctx.stat("tileset_level0_bytes", static_cast<double>(result.level0_bytes));
+    ctx.stat("tileset_coarse_bytes", static_cast<double>(result.coarse_bytes));
+    ctx.stat("tileset_root_bytes", static_cast<double>(result.root_bytes));
+    ctx.stat("tileset_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    ctx.out("tileset", std::move(result));
+  }
+
+ private:
+  tileset::TilesetOptions options_;
+  bool viewer_;
+  double viewer_error_;
+};
+
+}  // namespace
+
+void register_tileset(graph::Registry& registry) {
+  using graph::ParamSpec;
+  using graph::PortSpec;
+  graph::NodeDescriptor d;
+  d.type = "Tileset";
+  d.impl = "quadtree_lod";
+  d.version = 1;
+  d.default_impl = true;
+  d.doc =
+      "After the tiles: writes OUT/3dtiles/tileset.json, a 3D Tiles 1.1 tileset of the tiles' .glb files. Each tile "
+      "gets a pyramid of levels of detail (each about `keep` of the finer level's faces, simplified with "
+      "meshoptimizer with the borders of every tile and page locked, so neighbours meet at every level; atlas pages "
+      "halved per level); above the tiles a quadtree of nodes merges the coarsest levels of their children, one "
+      "level coarser again. Bounding boxes per node, geometric errors from the measured simplification error and "
+      "texel size, refine REPLACE, the root transform from the scene's georeference (ENU to ECEF) or none. A rerun "
+      "rebuilds only the levels whose source .glb changed. Also writes the browser viewer to OUT/viewer/.";
+  d.scope = graph::Scope::AfterTiles;
+  d.concurrency = 1;
+  d.inputs = {PortSpec::of<SceneContext>("scene", "the scene: its tiles, georeference and output folder")};
+  d.outputs = {PortSpec::of<tileset::TilesetResult>("tileset", "where tileset.json is; nodes, depth, bytes")};
+  d.params = {
+      ParamSpec::real("keep", 0.25, 0.05, 0.9, "faces of each coarser level, as a fraction of the finer level's"),
+      ParamSpec::integer("min_faces", 2048, 16, 100000000, "a tile's pyramid ends at a level with at most this many faces"),
+      ParamSpec::integer("min_page_side", 16, 1, 16384, "atlas pages are never halved below this many texels a side"),
+      ParamSpec::boolean("viewer", true, "also write the three.js viewer to OUT/viewer/ (utexgen view OUT serves it)"),
+      ParamSpec::real("viewer_max_error", 16.0, 0.5, 1000.0,
+                      "the viewer refines a node while its screen-space error exceeds this many pixels"),
+  };
+  d.params[3].affects_result = false;
+  d.params[4].affects_result = false;
+  d.create = [](const graph::Params& p) -> std::unique_ptr<graph::Node> {
+    tileset::TilesetOptions options;
+    options.keep = p.get_float("keep");
+    options.min_faces = static_cast<int>(p.get_int("min_faces"));
+    options.min_page_side = static_cast<int>(p.get_int("min_page_side"));
+    return std::make_unique<QuadtreeLodTileset>(options, p.get_bool("viewer"), p.get_float("viewer_max_error"));
+  };
+  registry.add(std::move(d));
+}
+
+}  // namespace utx::nodes

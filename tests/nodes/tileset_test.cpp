@@ -1,0 +1,345 @@
+// The tileset: 3D Tiles 1.1 structure (every content parses with tinygltf, boxes contain their
+// children, errors fall with depth, the finest level holds exactly the input faces), no cracks
+// (tiles that share a border still share it at every level), +Y up contents, pages halved per
+// level, reruns that rebuild only what changed, and the same files whatever the thread count.
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+#include <tiny_gltf.h>
+
+#include "nodes/tileset/build_tileset.h"
+#include "nodes/tileset/lod_mesh.h"
+#include "nodes/tileset/page_resample.h"
+#include "nodes/tileset/simplify.h"
+#include "scene/georeference.h"
+#include "scene/image_write.h"
+
+namespace utx::nodes::tileset {
+namespace {
+
+namespace fs = std::filesystem;
+using Key = std::array<float, 3>;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(UTEXGEN_BINARY_DIR) / "test_output" / "tileset" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::uint8_t> file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+double height(double x, double y) { return 0.4 * std::sin(3.0 * x) * std::cos(2.0 * y) + 0.1 * x; }
+
+// A tile as Bake writes it: the scene cell [x0, x0 + 1] x [y0, y0 + 1] as an n x n grid of a
+// height field (scene z up), in glTF's +Y-up frame, one textured page of 64 x 64 texels.
+// Neighbouring cells compute the same positions on their shared edge.
+LodMesh grid_tile(const std::string& id, double x0, double y0, int n, const fs::path& dir) {
+  LodPrimitive p;
+  p.tile = id;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double x = x0 + static_cast<double>(i) / n, y = y0 + static_cast<double>(j) / n;
+      p.positions.emplace_back(static_cast<float>(x), static_cast<float>(height(x, y)), static_cast<float>(-y));
+      p.normals.emplace_back(0.0f, 1.0f, 0.0f);
+      p.texcoords.emplace_back(static_cast<float>(i) / n, 1.0f - static_cast<float>(j) / n);
+      p.views.push_back(static_cast<float>((i / 8 + j / 8) % 3));
+    }
+  const auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      for (auto v : {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)}) p.indices.push_back(v);
+  p.page = 0;
+  std::vector<std::uint8_t> texels(64 * 64 * 3);
+  for (std::size_t k = 0; k < texels.size(); ++k) texels[k] = static_cast<std::uint8_t>((k * 37 + id.size() * 11) % 251);
+  const fs::path png = dir / (id + "_page.png");
+  scene::write_srgb8_image(png, 64, 64, 3, texels);
+  LodMesh mesh;
+  mesh.primitives.push_back(std::move(p));
+  mesh.pages.push_back(file_bytes(png));
+  return mesh;
+}
+
+struct Scene2x2 {
+  fs::path out;
+  TilesetInput input;
+};
+
+// Four tiles meeting at (1, 1), 48 x 48 quads each, written under OUT/tiles/<id>/<id>.glb.
+Scene2x2 make_scene(const std::string& name) {
+  Scene2x2 s;
+  s.out = fresh_dir(name);
+  for (int ty = 0; ty < 2; ++ty)
+    for (int tx = 0; tx < 2; ++tx) {
+      const std::string id = std::to_string(tx) + "_" + std::to_string(ty);
+      const fs::path dir = s.out / "tiles" / id;
+      fs::create_directories(dir);
+      write_lod_glb(grid_tile(id, tx, ty, 48, dir), dir / (id + ".glb"));
+      s.input.tiles.push_back({id, dir / (id + ".glb")});
+    }
+  s.input.out_dir = s.out / "3dtiles";
+  return s;
+}
+
+TilesetOptions small_options() {
+  TilesetOptions o;
+  o.min_faces = 400;
+  o.min_page_side = 4;
+  return o;
+}
+
+tinygltf::Model load_model(const fs::path& path) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(
+      [](tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size,
+         void*) {
+        image->image.assign(bytes, bytes + size);
+        return true;
+      },
+      nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  EXPECT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, path.string())) << path << ": " << err;
+  return model;
+}
+
+struct BoxBounds {
+  Eigen::Vector3d lo, hi;
+};
+BoxBounds bounds_of(const nlohmann::json& node) {
+  const auto& b = node.at("boundingVolume").at("box");
+  const Eigen::Vector3d c(b[0], b[1], b[2]);
+  const Eigen::Vector3d h(std::abs(b[3].get<double>()) + std::abs(b[6].get<double>()) + std::abs(b[9].get<double>()),
+                          std::abs(b[4].get<double>()) + std::abs(b[7].get<double>()) + std::abs(b[10].get<double>()),
+                          std::abs(b[5].get<double>()) + std::abs(b[8].get<double>()) + std::abs(b[11].get<double>()));
+  return {c - h, c + h};
+}
+
+// Walks the tree: checks per node, collects leaf faces and the contents' files.
+struct Walk {
+  fs::path base;
+  std::size_t leaf_faces = 0;
+  std::size_t nodes = 0;
+  std::size_t depth = 0;
+  std::vector<std::pair<fs::path, std::size_t>> contents;  // file, depth
+
+  void visit(const nlohmann::json& node, std::size_t d) {
+    ++nodes;
+    depth = std::max(depth, d);
+    EXPECT_EQ(node.at("refine"), "REPLACE");
+    const fs::path file = base / node.at("content").at("uri").get<std::string>();
+    ASSERT_TRUE(fs::exists(file)) << file;
+    contents.emplace_back(file, d);
+    const tinygltf::Model model = load_model(file);
+    EXPECT_EQ(model.asset.version, "2.0");
+    EXPECT_TRUE(model.extensionsRequired.empty());
+    EXPECT_TRUE(model.extensionsUsed.empty());
+    const BoxBounds box = bounds_of(node);
+    std::size_t faces = 0;
+    for (const auto& mesh : model.meshes)
+      for (const auto& prim : mesh.primitives) {
+        faces += model.accessors.at(static_cast<std::size_t>(prim.indices)).count / 3;
+        // glTF min/max are in the +Y-up frame: scene (x, y, z) = glTF (x, -z, y).
+        const auto& pos = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
+        const Eigen::Vector3d lo(pos.minValues[0], -pos.maxValues[2], pos.minValues[1]);
+        const Eigen::Vector3d hi(pos.maxValues[0], -pos.minValues[2], pos.maxValues[1]);
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_GE(lo[k], box.lo[k] - 1e-5) << file;
+          EXPECT_LE(hi[k], box.hi[k] + 1e-5) << file;
+        }
+      }
+    const double error = node.at("geometricError");
+    if (!node.contains("children")) {
+      EXPECT_EQ(error, 0.0) << file;
+      leaf_faces += faces;
+      return;
+    }
+    EXPECT_GT(error, 0.0) << file;
+    for (const auto& child : node.at("children")) {
+      const BoxBounds inner = bounds_of(child);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_LE(box.lo[k], inner.lo[k] + 1e-9);
+        EXPECT_GE(box.hi[k], inner.hi[k] - 1e-9);
+      }
+      EXPECT_LE(child.at("geometricError").get<double>(), error);
+      visit(child, d + 1);
+    }
+  }
+};
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(Tileset, StructureIsA3dTiles11TreeOverTheInputFaces) {
+  const Scene2x2 s = make_scene("structure");
+  const TilesetResult result = build_tileset(s.input, small_options());
+  const nlohmann::json tileset = read_json(result.tileset_json);
+  EXPECT_EQ(tileset.at("asset").at("version"), "1.1");
+  EXPECT_FALSE(tileset.at("root").contains("transform"));  // no georeference: identity
+  EXPECT_GE(tileset.at("geometricError").get<double>(), tileset.at("root").at("geometricError").get<double>());
+  Walk walk{s.input.out_dir};
+  walk.visit(tileset.at("root"), 0);
+  EXPECT_EQ(walk.leaf_faces, 4u * 48 * 48 * 2);
+  EXPECT_EQ(result.level0_faces, 4u * 48 * 48 * 2);
+  // 4608 faces -> about 1152 -> 288 (<= 400: the pyramid ends) per tile, then one merged root.
+  EXPECT_EQ(walk.depth, 3u);
+  EXPECT_EQ(walk.nodes, 4u * 3 + 1);
+  EXPECT_EQ(result.nodes, walk.nodes);
+  const LodMesh root = read_lod_glb(walk.contents.front().first);
+  std::set<std::string> tiles;
+  for (const auto& p : root.primitives) tiles.insert(p.tile);
+  EXPECT_EQ(tiles, (std::set<std::string>{"0_0", "0_1", "1_0", "1_1"}));
+  EXPECT_LT(root.faces(), 4u * 48 * 48 * 2 / 16);
+}
+
+std::set<Key> keys_of(const std::vector<Eigen::Vector3f>& points) {
+  std::set<Key> out;
+  for (const auto& p : points) out.insert({p.x(), p.y(), p.z()});
+  return out;
+}
+
+std::set<Key> borders(const LodMesh& mesh, const std::string& tile) {
+  std::set<Key> out;
+  for (const auto& p : mesh.primitives)
+    if (p.tile == tile)
+      for (const auto& k : keys_of(border_positions(p))) out.insert(k);
+  return out;
+}
+
+TEST(Tileset, NeighboursStillShareTheirBorderAtEveryLevel) {
+  const Scene2x2 s = make_scene("cracks");
+  build_tileset(s.input, small_options());
+  // The points of the shared edge x = 1 between tiles 0_0 and 1_0 (glTF: x = 1, z in [-1, 0]).
+  std::set<Key> shared;
+  const LodMesh left0 = read_lod_glb(s.input.tiles[0].glb);
+  for (const auto& k : borders(left0, "0_0"))
+    if (k[0] == 1.0f) shared.insert(k);
+  ASSERT_EQ(shared.size(), 49u);
+  const std::set<Key> border0 = borders(left0, "0_0");
+  for (int level = 1; level <= 2; ++level) {
+    const std::string file = "L" + std::to_string(level) + ".glb";
+    const LodMesh left = read_lod_glb(s.input.out_dir / "tiles" / "0_0" / file);
+    const LodMesh right = read_lod_glb(s.input.out_dir / "tiles" / "1_0" / file);
+    EXPECT_LT(left.faces(), left0.faces());
+    const std::set<Key> l = borders(left, "0_0"), r = borders(right, "1_0");
+    EXPECT_EQ(l, border0) << "level " << level << ": the tile's border moved";
+    for (const auto& k : shared) {
+      EXPECT_TRUE(l.count(k)) << "level " << level;
+      EXPECT_TRUE(r.count(k)) << "level " << level;
+    }
+  }
+  const LodMesh root = read_lod_glb(s.input.out_dir / "merged" / "r.glb");
+  for (const auto& k : shared) {
+    EXPECT_TRUE(borders(root, "0_0").count(k));
+    EXPECT_TRUE(borders(root, "1_0").count(k));
+  }
+}
+
+TEST(Tileset, ContentsAreYUpAndPagesHalvePerLevel) {
+  const Scene2x2 s = make_scene("yup");
+  build_tileset(s.input, small_options());
+  const LodMesh l1 = read_lod_glb(s.input.out_dir / "tiles" / "1_1" / "L1.glb");
+  ASSERT_EQ(l1.pages.size(), 1u);
+  EXPECT_EQ(png_size(l1.pages[0]).width, 32);
+  EXPECT_EQ(png_size(l1.pages[0]).height, 32);
+  // Every vertex of tile 1_1 lies over scene cell [1, 2] x [1, 2]: glTF x in [1, 2], z in [-2, -1], y its height.
+  for (const auto& p : l1.primitives)
+    for (const auto& v : p.positions) {
+      EXPECT_GE(v.x(), 1.0f);
+      EXPECT_LE(v.x(), 2.0f);
+      EXPECT_GE(v.z(), -2.0f);
+      EXPECT_LE(v.z(), -1.0f);
+      EXPECT_NEAR(v.y(), height(v.x(), -v.z()), 1e-5);
+    }
+}
+
+TEST(Tileset, RerunRebuildsOnlyWhatChanged) {
+  Scene2x2 s = make_scene("rerun");
+  const TilesetResult first = build_tileset(s.input, small_options());
+  EXPECT_EQ(first.reused, 0u);
+  EXPECT_EQ(first.built, 4u * 2 + 1);
+  const auto root_before = file_bytes(s.input.out_dir / "merged" / "r.glb");
+  const TilesetResult again = build_tileset(s.input, small_options());
+  EXPECT_EQ(again.built, 0u);
+  EXPECT_EQ(again.reused, 4u * 2 + 1);
+  // One tile rebaked with different content: its levels and the root are rebuilt, nothing else.
+  const fs::path dir = s.out / "tiles" / "1_0";
+  write_lod_glb(grid_tile("1_0-changed", 1, 0, 40, dir), s.input.tiles[1].glb);
+  const auto other_before = file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb");
+  const TilesetResult changed = build_tileset(s.input, small_options());
+  EXPECT_EQ(changed.built, 2u + 1);
+  EXPECT_EQ(changed.reused, 3u * 2);
+  EXPECT_NE(file_bytes(s.input.out_dir / "merged" / "r.glb"), root_before);
+  EXPECT_EQ(file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb"), other_before);
+  // A damaged content is noticed and rebuilt, not reused: that tile's chain is built again, to the
+  // same bytes, so the root above it (keyed by what it was built from) stays.
+  const fs::path damaged = s.input.out_dir / "tiles" / "0_0" / "L2.glb";
+  const auto intact = file_bytes(damaged);
+  {
+    std::ofstream damage(damaged, std::ios::binary | std::ios::app);
+    damage << "x";
+  }
+  const TilesetResult repaired = build_tileset(s.input, small_options());
+  EXPECT_EQ(repaired.built, 2u);
+  EXPECT_EQ(file_bytes(damaged), intact);
+  EXPECT_EQ(file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb"), other_before);
+}
+
+TEST(Tileset, SameFilesWithOneAndTwoThreads) {
+  std::map<std::string, std::vector<std::uint8_t>> results[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    const Scene2x2 s = make_scene("threads" + std::to_string(threads));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    arena.execute([&] { build_tileset(s.input, small_options()); });
+    for (const auto& entry : fs::recursive_directory_iterator(s.input.out_dir))
+      if (entry.is_regular_file())
+        results[threads - 1][fs::relative(entry.path(), s.input.out_dir).generic_string()] = file_bytes(entry.path());
+  }
+  ASSERT_EQ(results[0].size(), results[1].size());
+  for (const auto& [name, bytes] : results[0]) EXPECT_EQ(bytes, results[1].at(name)) << name;
+}
+
+TEST(Tileset, GeoreferencedRootTransformIsEnuToEcef) {
+  Scene2x2 s = make_scene("georef");
+  s.input.root_transform = scene::enu_to_ecef({50.0, 10.0, 100.0});
+  const nlohmann::json tileset = read_json(build_tileset(s.input, small_options()).tileset_json);
+  const auto& m = tileset.at("root").at("transform");
+  ASSERT_EQ(m.size(), 16u);
+  // Column-major: the translation is the ECEF position of 50 N 10 E, 100 m above the ellipsoid,
+  // evaluated separately from the WGS84 formulas (a = 6378137, 1/f = 298.257223563).
+  EXPECT_NEAR(m[12].get<double>(), 4045519.7076, 1e-3);
+  EXPECT_NEAR(m[13].get<double>(), 713334.2754, 1e-3);
+  EXPECT_NEAR(m[14].get<double>(), 4862865.6422, 1e-3);
+  // Up (third column) points along the ellipsoid normal.
+  EXPECT_NEAR(m[10].get<double>(), std::sin(50.0 * M_PI / 180.0), 1e-12);
+  EXPECT_EQ(m[15].get<double>(), 1.0);
+}
+
+TEST(Tileset, UnreadableTileGlbIsAnErrorNamingTheFile) {
+  Scene2x2 s = make_scene("broken");
+  { std::ofstream(s.input.tiles[2].glb, std::ios::trunc) << "not a glb"; }
+  try {
+    build_tileset(s.input, small_options());
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(s.input.tiles[2].glb.string()));
+  }
+  EXPECT_FALSE(fs::exists(s.input.out_dir / "tileset.json"));
+}
+
+}  // namespace
+}  // namespace utx::nodes::tileset
