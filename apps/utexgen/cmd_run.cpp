@@ -135,7 +135,7 @@ int run_pipeline(const RunOptions& options) {
   }
 
   auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
-  nodes::SceneContext scene_context{scene, images, out / "global"};
+  nodes::SceneContext scene_context{scene, images, out / "global", out};
 
   std::unique_ptr<graph::ProgressSink> progress;
   const bool terminal = isatty(STDERR_FILENO) != 0;
@@ -176,9 +176,14 @@ int run_pipeline(const RunOptions& options) {
   };
 
   graph::RunReport report;
-  if (to_run.empty()) {
+  // After-tiles nodes (the tileset) run even when every tile is unchanged: they keep their own
+  // records of what is up to date.
+  const bool after_tiles = std::any_of(pipeline->nodes.begin(), pipeline->nodes.end(),
+                                       [](const graph::PipelineNode& n) { return n.scope() == graph::Scope::AfterTiles; });
+  if (to_run.empty() && !after_tiles) {
     std::cerr << "utexgen run: all " << skipped.size() << " tile(s) unchanged since the last run; nothing to do\n";
   } else {
+    if (to_run.empty()) std::cerr << "utexgen run: all " << skipped.size() << " tile(s) unchanged since the last run\n";
     graph::Executor executor(*pipeline);
     report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
   }
@@ -191,7 +196,7 @@ int run_pipeline(const RunOptions& options) {
   std::cerr << "results: " << (out / "tiles").string() << "\nrun record: " << (out / "run.json").string() << "\n";
   if (options.report) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
   if (report.cancelled) return 130;
-  return (to_run.empty() || report.ok()) ? 0 : 1;
+  return report.ok() ? 0 : 1;
 }
 
 }  // namespace
