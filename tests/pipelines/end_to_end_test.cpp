@@ -2,16 +2,22 @@
 // synthetic survey, and tile -> run -> eval --holdout on the real brighton_beach_1000 scene.
 // Thresholds are quality bars, not golden bytes.
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <OpenImageIO/imageio.h>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -156,3 +162,191 @@ TEST(BrightonBeach, DefaultScoresAboveTileLocalOnHeldOutPhotos) {
 }
 
 }  // namespace
+
+namespace {
+
+// Faces of every primitive of a .glb, from its JSON chunk (accessor counts of the indices).
+std::size_t glb_faces(const fs::path& glb) {
+  std::ifstream in(glb, std::ios::binary);
+  char header[20];
+  in.read(header, 20);
+  std::uint32_t json_length = 0;
+  std::memcpy(&json_length, header + 12, 4);
+  std::string text(json_length, '\0');
+  in.read(text.data(), json_length);
+  const json gltf = json::parse(text);
+  std::size_t faces = 0;
+  for (const auto& mesh : gltf["meshes"])
+    for (const auto& prim : mesh["primitives"]) faces += gltf["accessors"][prim["indices"].get<int>()]["count"].get<std::size_t>() / 3;
+  return faces;
+}
+
+void leaves(const json& node, std::vector<std::string>& uris) {
+  if (!node.contains("children")) uris.push_back(node["content"]["uri"]);
+  else
+    for (const auto& child : node["children"]) leaves(child, uris);
+}
+
+}  // namespace
+
+TEST_F(TinySurvey, RunWritesATilesetOverExactlyTheRunsFacesAndItsViewer) {
+  const fs::path out = root() / "tileset";
+  const std::string base = "run " + (kSource / "pipelines" / "ci.json").string() + " --scene " +
+                           (root() / "scene").string() + " --out " + out.string() + " --progress none --no-report";
+  ASSERT_EQ(utexgen(base, root() / "tileset1.log"), 0) << read_text(root() / "tileset1.log");
+  const json tileset = read_json(out / "3dtiles" / "tileset.json");
+  EXPECT_EQ(tileset["asset"]["version"], "1.1");
+  std::vector<std::string> uris;
+  leaves(tileset["root"], uris);
+  const json run = read_json(out / "run.json");
+  std::size_t run_faces = 0, tileset_faces = 0;
+  for (const auto& tile : run["tiles"]) {
+    for (const auto& node : tile["nodes"])
+      if (node["node"] == "bake") run_faces += node["stats"]["bake_faces"].get<std::size_t>();
+  }
+  ASSERT_EQ(uris.size(), run["tiles"].size());
+  for (const auto& uri : uris) tileset_faces += glb_faces(out / "3dtiles" / uri);
+  EXPECT_EQ(tileset_faces, run_faces);
+  for (const char* file : {"index.html", "tileset_viewer.js", "three.min.js", "GLTFLoader.js", "OrbitControls.js"})
+    EXPECT_TRUE(fs::exists(out / "viewer" / file)) << file;
+
+  // Every tile unchanged: the tiles are skipped and the tileset's contents reused, none rewritten.
+  const auto root_write = fs::last_write_time(out / "3dtiles" / "merged" / "r.glb");
+  ASSERT_EQ(utexgen(base, root() / "tileset2.log"), 0) << read_text(root() / "tileset2.log");
+  EXPECT_EQ(fs::last_write_time(out / "3dtiles" / "merged" / "r.glb"), root_write);
+  const json second = read_json(out / "run.json");
+  bool found = false;
+  for (const auto& node : second["global_nodes"])
+    if (node["node"] == "tileset") {
+      found = true;
+      EXPECT_EQ(node["stats"]["tileset_built"].get<double>(), 0.0);
+      EXPECT_GT(node["stats"]["tileset_reused"].get<double>(), 0.0);
+    }
+  EXPECT_TRUE(found);
+}
+
+namespace {
+
+bool have_program(const std::string& name) { return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0; }
+
+// The viewer's palette (viewer/tileset_viewer.js), as sRGB bytes.
+const std::array<std::array<int, 3>, 12> kPalette = {{{0xe6, 0x19, 0x4b}, {0x3c, 0xb4, 0x4b}, {0xff, 0xe1, 0x19},
+                                                      {0x43, 0x63, 0xd8}, {0xf5, 0x82, 0x31}, {0x91, 0x1e, 0xb4},
+                                                      {0x46, 0xf0, 0xf0}, {0xf0, 0x32, 0xe6}, {0xbc, 0xf6, 0x0c},
+                                                      {0xfa, 0xbe, 0xbe}, {0x00, 0x80, 0x80}, {0xe6, 0xbe, 0xff}}};
+const std::array<int, 3> kBackground = {0x1e, 0x26, 0x30};
+
+int colour_distance(const std::array<int, 3>& a, const std::array<int, 3>& b) {
+  return std::max({std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2])});
+}
+
+// A served viewer: `utexgen view OUT --port 0` in the background, stopped by the destructor.
+class ViewServer {
+ public:
+  explicit ViewServer(const fs::path& out, const fs::path& dir) : url_file_(dir / "view_url.txt"), pid_file_(dir / "view.pid") {
+    fs::remove(url_file_);
+    const std::string command = kBinary.string() + " view " + out.string() + " --port 0 >" + url_file_.string() + " 2>" +
+                                (dir / "view.log").string() + " & echo $! >" + pid_file_.string();
+    EXPECT_EQ(std::system(command.c_str()), 0);
+    // The address is printed once the socket listens; give it up to 20 s to start.
+    for (int i = 0; i < 1000 && url_.empty(); ++i) {
+      const std::string text = read_text(url_file_);
+      if (text.find('\n') != std::string::npos) url_ = text.substr(0, text.find('\n'));
+      else std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  ~ViewServer() {
+    const std::string pid = read_text(pid_file_);
+    if (!pid.empty()) std::system(("kill " + pid.substr(0, pid.find('\n')) + " 2>/dev/null").c_str());
+  }
+  const std::string& url() const { return url_; }
+
+ private:
+  fs::path url_file_, pid_file_;
+  std::string url_;
+};
+
+std::string chromium(const fs::path& dir, const std::string& name, const std::string& mode, const std::string& url) {
+  const fs::path profile = dir / ("profile_" + name);
+  fs::remove_all(profile);
+  const std::string command =
+      "chromium --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader --disable-background-networking "
+      "--disable-component-update --disable-sync --no-first-run --disable-default-apps --enable-logging=stderr --v=0 "
+      "--user-data-dir=" + profile.string() + " --window-size=640,480 --virtual-time-budget=60000 " + mode + " '" + url +
+      "' >" + (dir / (name + ".out")).string() + " 2>" + (dir / (name + ".err")).string();
+  EXPECT_EQ(std::system(command.c_str()), 0) << read_text(dir / (name + ".err"));
+  return read_text(dir / (name + ".err"));
+}
+
+}  // namespace
+
+TEST_F(TinySurvey, ViewerDrawsTheTilesInAHeadlessBrowser) {
+  if (!have_program("chromium")) GTEST_SKIP() << "chromium is not installed: the browser test is skipped";
+  const fs::path out = root() / "browser";
+  ASSERT_EQ(utexgen("run " + (kSource / "pipelines" / "ci.json").string() + " --scene " + (root() / "scene").string() +
+                        " --out " + out.string() + " --progress none --no-report",
+                    root() / "browser_run.log"),
+            0)
+      << read_text(root() / "browser_run.log");
+  ViewServer server(out, root());
+  ASSERT_FALSE(server.url().empty()) << read_text(root() / "view.log");
+
+  // Headless virtual time does not wait for the page's fetch() and image decoding, so a capture
+  // can come before the content has arrived: each capture is retried a few times until the page
+  // says it is ready. An error stops at once.
+  std::string dom, dom_log, status;
+  const std::string status_tag = "<span id=\"status\">";
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    dom_log = chromium(root(), "dom", "--dump-dom", server.url() + "?colour=tile");
+    dom = read_text(root() / "dom.out");
+    const auto at = dom.find(status_tag);
+    status = at == std::string::npos ? "" : dom.substr(at + status_tag.size(), dom.find('<', at + status_tag.size()) - at - status_tag.size());
+    if (status.starts_with("ready:") || status.starts_with("error")) break;
+  }
+  EXPECT_TRUE(status.starts_with("ready:")) << status << "\n" << dom.substr(0, 2000);
+  EXPECT_EQ(dom_log.find("utexgen viewer:"), std::string::npos) << dom_log;  // the page's console.error lines
+  EXPECT_EQ(dom_log.find("Uncaught"), std::string::npos) << dom_log;
+
+  // Coloured by tile: the middle of the frame shows the scene in the tile colours, and the status
+  // light (top left) is not red.
+  const fs::path shot = root() / "tiles.png";
+  std::vector<unsigned char> pixels;
+  OIIO::ImageSpec spec;
+  std::size_t error_light = 0, drawn = 0, in_palette = 0, middle = 0;
+  std::string shot_log;
+  for (int attempt = 0; attempt < 4 && error_light == 0 && drawn == 0; ++attempt) {
+    fs::remove(shot);
+    shot_log = chromium(root(), "shot", "--screenshot=" + shot.string(), server.url() + "?colour=tile");
+    auto image = OIIO::ImageInput::open(shot.string());
+    ASSERT_TRUE(image) << "no screenshot: " << shot_log;
+    spec = image->spec();
+    pixels.assign(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels, 0);
+    ASSERT_TRUE(image->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, pixels.data()));
+    const auto pixel = [&](int x, int y) {
+      const std::size_t at = (static_cast<std::size_t>(y) * spec.width + x) * spec.nchannels;
+      return std::array<int, 3>{pixels[at], pixels[at + 1], pixels[at + 2]};
+    };
+    error_light = drawn = in_palette = middle = 0;
+    for (int y = 0; y < spec.height; ++y)
+      for (int x = 0; x < spec.width; ++x) {
+        const auto c = pixel(x, y);
+        if (y < 80 && x < 300) {  // the panel
+          error_light += colour_distance(c, {0xe0, 0x00, 0x00}) <= 3 ? 1 : 0;
+          continue;
+        }
+        if (colour_distance(c, kBackground) <= 3) continue;
+        ++drawn;
+        bool tile_colour = false;
+        for (const auto& p : kPalette) tile_colour = tile_colour || colour_distance(c, p) <= 3;
+        in_palette += tile_colour ? 1 : 0;
+        const bool centre = std::abs(x - spec.width / 2) < spec.width / 8 && std::abs(y - spec.height / 2) < spec.height / 8;
+        middle += centre && tile_colour ? 1 : 0;
+      }
+  }
+  EXPECT_EQ(error_light, 0u) << "the page shows an error";
+  EXPECT_EQ(shot_log.find("Uncaught"), std::string::npos) << shot_log;
+  const std::size_t total = static_cast<std::size_t>(spec.width) * spec.height;
+  EXPECT_GT(drawn, total / 5) << "the scene covers too little of the frame";
+  EXPECT_GT(in_palette, drawn * 9 / 10) << "drawn pixels are not the tile colours";
+  EXPECT_GT(middle, total / 16 * 8 / 10) << "the middle of the frame is not the scene";
+}
