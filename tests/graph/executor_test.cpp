@@ -426,7 +426,7 @@ TEST(Executor, AfterTilesNodeDoesNotRunAfterAStopOnError) {
   EXPECT_EQ(runs.load(), 0);
 }
 
-TEST(PipelineValidation, AfterTilesOutputsAndInputsKeepToTheirScope) {
+TEST(AfterTilesValidation, OutputsAndInputsKeepToTheirScope) {
   Registry registry;
   register_test_nodes(registry);
   std::atomic<int> marks{0}, runs{0};
