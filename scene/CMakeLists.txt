@@ -26,6 +26,7 @@ add_library(utexgen_scene STATIC
   strip_cache.cpp
   image_write.cpp
   raycaster.cpp
+  georeference.cpp
   scene.cpp
   texrecon_cam.cpp
   tiling.cpp

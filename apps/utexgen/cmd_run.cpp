@@ -230,7 +230,7 @@ int run_pipeline(const RunOptions& options) {
     }
 
     auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
-    nodes::SceneContext scene_context{scene, images, out / "global"};
+    nodes::SceneContext scene_context{scene, images, out / "global", out};
 
     std::unique_ptr<graph::ProgressSink> progress;
     const bool terminal = isatty(STDERR_FILENO) != 0;
@@ -275,9 +275,13 @@ int run_pipeline(const RunOptions& options) {
     };
 
     graph::RunReport report;
-    if (to_run.empty() && broken.empty()) {
+    // After-tiles nodes (the tileset) run even when every tile is unchanged: they keep their own
+    // records of what is up to date.
+    const bool after_tiles = std::any_of(pipeline->nodes.begin(), pipeline->nodes.end(),
+                                         [](const graph::PipelineNode& n) { return n.scope() == graph::Scope::AfterTiles; });
+    if (to_run.empty() && broken.empty() && !after_tiles) {
       std::cerr << "utexgen run: all " << skipped.size() << " tile(s) unchanged since the last run; nothing to do\n";
-    } else if (!to_run.empty()) {
+    } else if (!to_run.empty() || after_tiles) {
       graph::Executor executor(*pipeline);
       report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
     }
@@ -299,7 +303,7 @@ int run_pipeline(const RunOptions& options) {
     if (options.report && report_written) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
     if (report.cancelled || g_interrupted.load()) return 130;
     if (!report_written) return 1;
-    return report.ok() || report.tiles.empty() ? 0 : 1;
+    return report.ok() ? 0 : 1;
   } catch (const OutputFolderError& e) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
