@@ -68,7 +68,7 @@ double texel_footprint(const LodMesh& mesh) {
   double area = 0, texels = 0;
   for (const auto& p : mesh.primitives) {
     if (p.page < 0) continue;
-    const PageSize size = png_size(mesh.pages.at(static_cast<std::size_t>(p.page)));
+    const PageSize size = page_size(mesh.pages.at(static_cast<std::size_t>(p.page)));
     for (std::size_t f = 0; f + 2 < p.indices.size(); f += 3) {
       const auto& a = p.positions[p.indices[f]];
       const auto& b = p.positions[p.indices[f + 1]];
@@ -145,7 +145,7 @@ class Builder {
       : input_(input), options_(options), hooks_(hooks) {
     graph::Fnv1a64 h;
     h.field(std::to_string(kBuildVersion)).field(number_text(options.keep)).field(std::to_string(options.min_faces));
-    h.field(std::to_string(options.min_page_side));
+    h.field(std::to_string(options.min_page_side)).field(std::to_string(options.jpeg_quality));
     options_key_ = h.value();
     read_record();
   }
@@ -218,7 +218,9 @@ class Builder {
   SimplifyResult coarser(const LodMesh& mesh) const {
     SimplifyResult r = simplify_level(mesh, options_.keep);
     tbb::parallel_for(std::size_t{0}, r.mesh.pages.size(),
-                      [&](std::size_t i) { r.mesh.pages[i] = halve_png(r.mesh.pages[i], options_.min_page_side); });
+                      [&](std::size_t i) {
+      r.mesh.pages[i] = halve_page(r.mesh.pages[i], options_.min_page_side, options_.jpeg_quality);
+    });
     return r;
   }
 
@@ -455,6 +457,7 @@ std::string TilesetOptions::check() const {
   if (!(keep > 0 && keep < 1)) return "keep must lie in (0, 1), got " + number_text(keep);
   if (min_faces < 1) return "min_faces must be at least 1";
   if (min_page_side < 1) return "min_page_side must be at least 1";
+  if (jpeg_quality < 0 || jpeg_quality > 100) return "jpeg_quality must lie in [0, 100]";
   return {};
 }
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "nodes/tileset/page_resample.h"
 #include "scene/atomic_file.h"
 
 namespace utx::nodes::tileset {
@@ -192,7 +193,7 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
       auto [t, fresh] = texture_of_page.emplace(p.page, static_cast<int>(textures.size()));
       if (fresh) {
         const auto& png = mesh.pages.at(static_cast<std::size_t>(p.page));
-        images.push_back({{"bufferView", bin.add_view(png.data(), png.size(), 0, views)}, {"mimeType", "image/png"}});
+        images.push_back({{"bufferView", bin.add_view(png.data(), png.size(), 0, views)}, {"mimeType", page_mime_type(png)}});
         textures.push_back({{"sampler", 0}, {"source", images.size() - 1}});
       }
       material = {{"pbrMetallicRoughness",

@@ -27,7 +27,7 @@ struct LodPrimitive {
 
 struct LodMesh {
   std::vector<LodPrimitive> primitives;
-  std::vector<std::vector<std::uint8_t>> pages;  // PNG files
+  std::vector<std::vector<std::uint8_t>> pages;  // PNG or JPEG files
 
   std::size_t faces() const;
 };

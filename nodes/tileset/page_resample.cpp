@@ -9,35 +9,66 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 namespace utx::nodes::tileset {
+namespace {
 
-PageSize png_size(const std::vector<std::uint8_t>& png) {
-  // The IHDR chunk follows the 8-byte signature: length, "IHDR", width, height (big-endian).
-  if (png.size() < 24 || std::memcmp(png.data(), "\x89PNG\r\n\x1a\n", 8) != 0 || std::memcmp(png.data() + 12, "IHDR", 4) != 0)
-    throw std::runtime_error("an atlas page that is not a PNG");
-  const auto be32 = [&](std::size_t at) {
-    return static_cast<int>((std::uint32_t{png[at]} << 24) | (std::uint32_t{png[at + 1]} << 16) |
-                            (std::uint32_t{png[at + 2]} << 8) | std::uint32_t{png[at + 3]});
-  };
-  return {be32(16), be32(20)};
+bool is_png(const std::vector<std::uint8_t>& b) { return b.size() >= 8 && std::memcmp(b.data(), "\x89PNG\r\n\x1a\n", 8) == 0; }
+bool is_jpeg(const std::vector<std::uint8_t>& b) { return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF; }
+
+// OIIO picks the reader by the name's extension.
+const char* name_for(const std::vector<std::uint8_t>& page) { return page_mime_type(page) == "image/png" ? "page.png" : "page.jpg"; }
+
+}  // namespace
+
+std::string page_mime_type(const std::vector<std::uint8_t>& page) {
+  if (is_png(page)) return "image/png";
+  if (is_jpeg(page)) return "image/jpeg";
+  throw std::runtime_error("an atlas page that is neither PNG nor JPEG");
 }
 
-std::vector<std::uint8_t> halve_png(const std::vector<std::uint8_t>& png, int min_side) {
-  const PageSize size = png_size(png);
+PageSize page_size(const std::vector<std::uint8_t>& page) {
+  if (is_png(page) && page.size() >= 24 && std::memcmp(page.data() + 12, "IHDR", 4) == 0) {
+    // The IHDR chunk follows the 8-byte signature: length, "IHDR", width, height (big-endian).
+    const auto be32 = [&](std::size_t at) {
+      return static_cast<int>((std::uint32_t{page[at]} << 24) | (std::uint32_t{page[at + 1]} << 16) |
+                              (std::uint32_t{page[at + 2]} << 8) | std::uint32_t{page[at + 3]});
+    };
+    return {be32(16), be32(20)};
+  }
+  if (is_jpeg(page)) {
+    // Markers from the start: the first start-of-frame (SOFn other than DHT, JPG, DAC) holds
+    // precision, height and width (big-endian).
+    std::size_t at = 2;
+    while (at + 9 < page.size()) {
+      if (page[at] != 0xFF) break;
+      const std::uint8_t marker = page[at + 1];
+      const std::size_t length = (std::size_t{page[at + 2]} << 8) | page[at + 3];
+      if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC)
+        return {static_cast<int>((page[at + 7] << 8) | page[at + 8]), static_cast<int>((page[at + 5] << 8) | page[at + 6])};
+      at += 2 + length;
+    }
+  }
+  throw std::runtime_error("an atlas page whose size cannot be read");
+}
+
+std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality) {
+  const PageSize size = page_size(page);
   const int width = std::min(size.width, std::max(min_side, (size.width + 1) / 2));
   const int height = std::min(size.height, std::max(min_side, (size.height + 1) / 2));
-  if (width == size.width && height == size.height) return png;
-  OIIO::Filesystem::IOMemReader reader(png.data(), png.size());
-  OIIO::ImageBuf source("page.png", 0, 0, nullptr, nullptr, &reader);
+  const bool jpeg = jpeg_quality > 0;
+  if (width == size.width && height == size.height && (page_mime_type(page) == "image/jpeg") == jpeg) return page;
+  OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(page.data()), page.size());
+  OIIO::ImageBuf source(name_for(page), 0, 0, nullptr, nullptr, &reader);
   if (!source.read(0, 0, true, OIIO::TypeDesc::UINT8))
     throw std::runtime_error("cannot decode an atlas page: " + source.geterror());
-  const int channels = source.nchannels();
+  const int channels = std::min(source.nchannels(), 3);  // pages are opaque: no alpha in glTF's opaque mode
   OIIO::ImageBuf halved = OIIO::ImageBufAlgo::resize(source, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, channels));
   if (halved.has_error()) throw std::runtime_error("cannot resize an atlas page: " + halved.geterror());
   std::vector<unsigned char> encoded;
   OIIO::Filesystem::IOVecOutput writer(encoded);
   halved.set_write_format(OIIO::TypeDesc::UINT8);
   halved.set_write_ioproxy(&writer);
-  if (!halved.write("page.png", OIIO::TypeDesc::UINT8, "png"))
+  if (jpeg) halved.specmod().attribute("Compression", "jpeg:" + std::to_string(std::min(jpeg_quality, 100)));
+  if (!halved.write(jpeg ? "page.jpg" : "page.png", OIIO::TypeDesc::UINT8, jpeg ? "jpeg" : "png"))
     throw std::runtime_error("cannot encode an atlas page: " + halved.geterror());
   return {encoded.begin(), encoded.end()};
 }

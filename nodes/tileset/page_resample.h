@@ -1,9 +1,11 @@
 #pragma once
-// Atlas pages of a coarser level: the finer level's PNG halved in each direction (OpenImageIO's
-// resize, its default filter for shrinking), in memory. Texture coordinates stay valid, since
-// they are relative to the page.
+// Atlas pages of a coarser level: the finer level's page halved in each direction (OpenImageIO's
+// resize, its default filter for shrinking), in memory, written as JPEG (glTF 2.0 core takes
+// image/png and image/jpeg) or PNG. Texture coordinates stay valid, since they are relative to
+// the page.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace utx::nodes::tileset {
@@ -12,10 +14,13 @@ struct PageSize {
   int width = 0, height = 0;
 };
 
-// Throws std::runtime_error when the bytes are not a PNG.
-PageSize png_size(const std::vector<std::uint8_t>& png);
+// "image/png" or "image/jpeg" from the file's signature; throws std::runtime_error for anything else.
+std::string page_mime_type(const std::vector<std::uint8_t>& page);
+// Throws std::runtime_error when the bytes are not a readable PNG or JPEG.
+PageSize page_size(const std::vector<std::uint8_t>& page);
 
-// The page at ceil(width / 2) x ceil(height / 2), never below `min_side` (nor above the input).
-std::vector<std::uint8_t> halve_png(const std::vector<std::uint8_t>& png, int min_side);
+// The page at ceil(width / 2) x ceil(height / 2), never below `min_side` (nor above the input);
+// JPEG at `jpeg_quality` (1-100), PNG when it is 0.
+std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality);
 
 }  // namespace utx::nodes::tileset

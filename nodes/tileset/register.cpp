@@ -76,7 +76,7 @@ void register_tileset(graph::Registry& registry) {
       "After the tiles: writes OUT/3dtiles/tileset.json, a 3D Tiles 1.1 tileset of the tiles' .glb files. Each tile "
       "gets a pyramid of levels of detail (each about `keep` of the finer level's faces, simplified with "
       "meshoptimizer with the borders of every tile and page locked, so neighbours meet at every level; atlas pages "
-      "halved per level); above the tiles a quadtree of nodes merges the coarsest levels of their children, one "
+      "halved per level, JPEG); above the tiles a quadtree of nodes merges the coarsest levels of their children, one "
       "level coarser again. Bounding boxes per node, geometric errors from the measured simplification error and "
       "texel size, refine REPLACE, the root transform from the scene's georeference (ENU to ECEF) or none. A rerun "
       "rebuilds only the levels whose source .glb changed. Also writes the browser viewer to OUT/viewer/.";
@@ -88,17 +88,20 @@ void register_tileset(graph::Registry& registry) {
       ParamSpec::real("keep", 0.25, 0.05, 0.9, "faces of each coarser level, as a fraction of the finer level's"),
       ParamSpec::integer("min_faces", 2048, 16, 100000000, "a tile's pyramid ends at a level with at most this many faces"),
       ParamSpec::integer("min_page_side", 16, 1, 16384, "atlas pages are never halved below this many texels a side"),
+      ParamSpec::integer("jpeg_quality", 90, 0, 100,
+                         "coarser levels' atlas pages as JPEG at this quality (0: PNG, as level 0)"),
       ParamSpec::boolean("viewer", true, "also write the three.js viewer to OUT/viewer/ (utexgen view OUT serves it)"),
       ParamSpec::real("viewer_max_error", 16.0, 0.5, 1000.0,
                       "the viewer refines a node while its screen-space error exceeds this many pixels"),
   };
-  d.params[3].affects_result = false;
   d.params[4].affects_result = false;
+  d.params[5].affects_result = false;
   d.create = [](const graph::Params& p) -> std::unique_ptr<graph::Node> {
     tileset::TilesetOptions options;
     options.keep = p.get_float("keep");
     options.min_faces = static_cast<int>(p.get_int("min_faces"));
     options.min_page_side = static_cast<int>(p.get_int("min_page_side"));
+    options.jpeg_quality = static_cast<int>(p.get_int("jpeg_quality"));
     return std::make_unique<QuadtreeLodTileset>(options, p.get_bool("viewer"), p.get_float("viewer_max_error"));
   };
   registry.add(std::move(d));

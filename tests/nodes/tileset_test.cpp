@@ -253,8 +253,9 @@ TEST(Tileset, ContentsAreYUpAndPagesHalvePerLevel) {
   build_tileset(s.input, small_options());
   const LodMesh l1 = read_lod_glb(s.input.out_dir / "tiles" / "1_1" / "L1.glb");
   ASSERT_EQ(l1.pages.size(), 1u);
-  EXPECT_EQ(png_size(l1.pages[0]).width, 32);
-  EXPECT_EQ(png_size(l1.pages[0]).height, 32);
+  EXPECT_EQ(page_size(l1.pages[0]).width, 32);
+  EXPECT_EQ(page_size(l1.pages[0]).height, 32);
+  EXPECT_EQ(page_mime_type(l1.pages[0]), "image/jpeg");
   // Every vertex of tile 1_1 lies over scene cell [1, 2] x [1, 2]: glTF x in [1, 2], z in [-2, -1], y its height.
   for (const auto& p : l1.primitives)
     for (const auto& v : p.positions) {
