@@ -7,6 +7,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
 
 namespace utx::nodes::tileset {
 namespace {
@@ -56,15 +57,22 @@ std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int 
   const int height = std::min(size.height, std::max(min_side, (size.height + 1) / 2));
   const bool jpeg = jpeg_quality > 0;
   if (width == size.width && height == size.height && (page_mime_type(page) == "image/jpeg") == jpeg) return page;
+  // Decoded through an ImageInput of our own: an ImageBuf opened by name would go through OIIO's
+  // shared ImageCache, where every page is "page.png" and pages of other threads would collide.
   OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(page.data()), page.size());
-  OIIO::ImageBuf source(name_for(page), 0, 0, nullptr, nullptr, &reader);
-  if (!source.read(0, 0, true, OIIO::TypeDesc::UINT8))
-    throw std::runtime_error("cannot decode an atlas page: " + source.geterror());
+  auto input = OIIO::ImageInput::open(name_for(page), nullptr, &reader);
+  if (!input) throw std::runtime_error("cannot decode an atlas page: " + OIIO::geterror());
+  OIIO::ImageSpec spec = input->spec();
+  spec.set_format(OIIO::TypeDesc::UINT8);
+  OIIO::ImageBuf source(spec);
+  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, source.localpixels()))
+    throw std::runtime_error("cannot decode an atlas page: " + input->geterror());
+  input->close();
   const int channels = std::min(source.nchannels(), 3);  // pages are opaque: no alpha in glTF's opaque mode
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput writer(encoded);  // outlives the buffer that writes through it
   OIIO::ImageBuf halved = OIIO::ImageBufAlgo::resize(source, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, channels));
   if (halved.has_error()) throw std::runtime_error("cannot resize an atlas page: " + halved.geterror());
-  std::vector<unsigned char> encoded;
-  OIIO::Filesystem::IOVecOutput writer(encoded);
   halved.set_write_format(OIIO::TypeDesc::UINT8);
   halved.set_write_ioproxy(&writer);
   if (jpeg) halved.specmod().attribute("Compression", "jpeg:" + std::to_string(std::min(jpeg_quality, 100)));
