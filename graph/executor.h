@@ -67,7 +67,8 @@ struct ExecutorOptions {
   const std::atomic<bool>* cancel = nullptr;   // raised by e.g. a SIGINT handler
   ProgressSink* progress = nullptr;
   // Called once per finished tile, never twice at the same time (calls are serialised), from
-  // whichever thread finished the tile. An exception it throws fails that tile's report entry.
+  // whichever thread finished the tile. An exception it throws fails that tile's report entry
+  // (after the node's error, if a node had failed the tile already).
   std::function<void(const TileOutcome&)> on_tile_done;
 };
 

@@ -59,9 +59,10 @@ std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manife
       info.scale = Eigen::Vector2d(v.at("scale").at(0).get<double>(), v.at("scale").at(1).get<double>());
       // Written after every map was complete and synced: a map of another size is damaged (or was
       // replaced by hand), and the whole set is rendered again.
+      if (!v.contains("bytes")) return std::nullopt;  // written before sizes were recorded: stale
       std::error_code ec;
       const auto bytes = std::filesystem::file_size(info.path, ec);
-      if (ec || !v.contains("bytes") || v.at("bytes").get<std::uint64_t>() != bytes) {
+      if (ec || v.at("bytes").get<std::uint64_t>() != bytes) {
         if (problem)
           *problem = info.path.string() + (ec ? " is missing" : " is " + std::to_string(bytes) + " bytes, not the " +
                                                                   std::to_string(v.value("bytes", std::uint64_t{0})) +
