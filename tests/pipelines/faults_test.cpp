@@ -189,12 +189,12 @@ TEST_F(Faults, NumberTooLargeForADoubleInAPipelineIsAnError) {
   const fs::path out = fresh("huge_number");
   const Outcome r = run_utexgen({{"run", pipeline.string(), "--scene", scene().string(), "--out", out.string()}, root() / "huge.log"});
   EXPECT_EQ(r.exit_code, 2) << r.log;
-  EXPECT_THAT(r.log, HasSubstr(pipeline.string() + ": error: invalid JSON: [json.exception.out_of_range.406] number overflow"));
-  EXPECT_THAT(r.log, HasSubstr("1e999"));
+  EXPECT_THAT(r.log, HasSubstr(pipeline.string() + ": error: invalid JSON: "));
+  EXPECT_THAT(r.log, HasSubstr("number overflow parsing '1e999'"));
   EXPECT_FALSE(fs::exists(out));
   const Outcome v = run_utexgen({{"validate", pipeline.string()}, root() / "huge_validate.log"});
   EXPECT_EQ(v.exit_code, 2) << v.log;
-  EXPECT_THAT(v.log, HasSubstr("1e999"));
+  EXPECT_THAT(v.log, HasSubstr("number overflow parsing '1e999'"));
 }
 
 // --- items 2, 3, 9: a file-size limit at each kind of write, then a clean rerun -----------------
