@@ -19,7 +19,7 @@
 namespace utx::nodes::bake {
 
 // The side of the triangle's legs in texels.
-inline constexpr int kFillChartLegTexels = 4;
+inline constexpr int kFillChartLegTexels = 2;
 
 // A chart with view -1 holding one face; vertices, corners and texel_uv as for photo charts.
 Chart make_fill_chart(const scene::TriangleMesh& mesh, std::uint32_t face, int padding);
