@@ -25,6 +25,9 @@ class Diagnostics {
     if (items_.size() < kMaxKept) items_.push_back({std::move(location), std::move(message)});
     else ++not_kept_;
   }
+  // True once further problems are only counted: callers whose locations are costly to build
+  // (deep inside a document) may then pass empty strings.
+  bool full() const { return items_.size() >= kMaxKept; }
   bool empty() const { return items_.empty(); }
   std::size_t size() const { return items_.size() + not_kept_; }  // every problem found, kept or not
   const std::vector<Diagnostic>& items() const { return items_; }  // the first kMaxKept

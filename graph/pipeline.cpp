@@ -80,6 +80,10 @@ class DuplicateKeyFinder final : public nlohmann::json_sax<json> {
     Frame& frame = frames_.back();
     frame.last_key = key;
     if (frame.keys.insert(key).second) return;
+    if (diagnostics_.full()) {  // counted, not kept: a pointer as long as the depth is not worth building
+      diagnostics_.error({}, {});
+      return;
+    }
     const std::string& pointer = pointer_of(frames_.size() - 1);
     if (pointer == "/nodes")
       diagnostics_.error(pointer_append(pointer, key), "duplicate node name '" + key + "'");

@@ -106,6 +106,15 @@ TEST_F(PipelineLimits, DuplicateKeysDeepInsideAreLocated) {
   EXPECT_EQ(d.items()[0].message, "duplicate key 'a'");
 }
 
+TEST_F(PipelineLimits, DuplicatesBeyondTheCapAreCountedToo) {
+  std::string repeats;
+  for (int i = 0; i < 1500; ++i) repeats += ", \"offset\": 1";
+  const Diagnostics d = validation_problems(registry, read_node_with_label("\"x\"" + repeats));
+  EXPECT_EQ(d.size(), 1499u) << d.format("p");  // the first "offset" is no repeat
+  ASSERT_EQ(d.items().size(), Diagnostics::kMaxKept);
+  EXPECT_EQ(d.items().back().location, "/nodes/read/params/offset");
+}
+
 TEST(SuggestionBudget, SuggestsUntilASearchCostsMoreThanIsLeft) {
   SuggestionBudget budget(100);
   EXPECT_EQ(budget.did_you_mean("scael", {"scale"}), " (did you mean 'scale'?)");  // 36 steps
