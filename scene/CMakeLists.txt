@@ -17,6 +17,9 @@ target_include_directories(utexgen_scene_formats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_scene_formats
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
+if(UTEXGEN_FUZZ)
+  return()  # the fuzz targets need the formats only
+endif()
 
 # The scene layer: views, photos (OIIO ImageCache), ray casting, scene loading, tiling.
 # Heavy headers (OIIO, Embree) stay inside the .cpp files listed here.
