@@ -2,6 +2,7 @@
 // with bounded tiles in flight, progress, per-tile outputs in OUT/tiles/<id>/, OUT/run.json, an
 // HTML report in OUT/report/, and reruns that skip tiles whose inputs have not changed.
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
