@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "nodes/common/glb_container.h"
 #include "scene/image_store.h"
 
 namespace utx::nodes::bake {
@@ -20,24 +21,6 @@ constexpr int kElementArrayBuffer = 34963;
 constexpr int kLinear = 9729;
 constexpr int kLinearMipmapLinear = 9987;
 constexpr int kClampToEdge = 33071;
-
-class BinaryChunk {
- public:
-  // Appends bytes as a new buffer view (4-byte aligned) and returns its index.
-  int add_view(const void* data, std::size_t size, int target, nlohmann::json& views) {
-    while (bytes_.size() % 4 != 0) bytes_.push_back(0);
-    nlohmann::json view = {{"buffer", 0}, {"byteOffset", bytes_.size()}, {"byteLength", size}};
-    if (target != 0) view["target"] = target;
-    const auto* p = static_cast<const std::uint8_t*>(data);
-    bytes_.insert(bytes_.end(), p, p + size);
-    views.push_back(std::move(view));
-    return static_cast<int>(views.size()) - 1;
-  }
-  std::vector<std::uint8_t>& bytes() { return bytes_; }
-
- private:
-  std::vector<std::uint8_t> bytes_;
-};
 
 std::vector<Eigen::Vector3f> vertex_normals(const scene::TriangleMesh& mesh) {
   std::vector<Eigen::Vector3f> normals;
@@ -121,7 +104,7 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
   nlohmann::json views = nlohmann::json::array(), accessors = nlohmann::json::array();
   nlohmann::json materials = nlohmann::json::array(), primitives = nlohmann::json::array();
   nlohmann::json images = nlohmann::json::array(), textures = nlohmann::json::array();
-  BinaryChunk bin;
+  GlbBinaryChunk bin;
 
   const std::vector<Eigen::Vector3f> normals = vertex_normals(*layout.mesh);
   for (const MaterialGroup& group : layout.groups) {
@@ -162,7 +145,7 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
     materials.push_back(std::move(material));
     primitives.push_back({{"attributes", attributes}, {"indices", index}, {"material", materials.size() - 1}, {"mode", 4}});
   }
-  while (bin.bytes().size() % 4 != 0) bin.bytes().push_back(0);
+  bin.pad();
 
   gltf["meshes"] = nlohmann::json::array({{{"name", layout.tile_id}, {"primitives", primitives}}});
   gltf["materials"] = materials;
@@ -176,25 +159,8 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
   gltf["bufferViews"] = views;
   gltf["buffers"] = nlohmann::json::array({{{"byteLength", bin.bytes().size()}}});
 
-  std::string json_text = gltf.dump();
-  while (json_text.size() % 4 != 0) json_text.push_back(' ');
-  const auto put_u32 = [](std::ofstream& out, std::uint32_t v) {
-    const unsigned char b[4] = {static_cast<unsigned char>(v), static_cast<unsigned char>(v >> 8),
-                                static_cast<unsigned char>(v >> 16), static_cast<unsigned char>(v >> 24)};
-    out.write(reinterpret_cast<const char*>(b), 4);
-  };
-  const std::uint64_t total = 12 + 8 + json_text.size() + 8 + bin.bytes().size();
-  if (total > UINT32_MAX) throw std::runtime_error(path.string() + ": tile exceeds the 4 GiB limit of a .glb file");
   std::ofstream out(path, std::ios::binary);
-  put_u32(out, 0x46546C67);  // "glTF"
-  put_u32(out, 2);
-  put_u32(out, static_cast<std::uint32_t>(total));
-  put_u32(out, static_cast<std::uint32_t>(json_text.size()));
-  put_u32(out, 0x4E4F534A);  // "JSON"
-  out.write(json_text.data(), static_cast<std::streamsize>(json_text.size()));
-  put_u32(out, static_cast<std::uint32_t>(bin.bytes().size()));
-  put_u32(out, 0x004E4942);  // "BIN\0"
-  out.write(reinterpret_cast<const char*>(bin.bytes().data()), static_cast<std::streamsize>(bin.bytes().size()));
+  write_glb_container(out, gltf.dump(), bin, path.string());
   out.close();
   if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "nodes/common/glb_container.h"
 #include "nodes/tileset/page_resample.h"
 #include "scene/atomic_file.h"
 
@@ -70,23 +71,6 @@ std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index,
   }
   return out;
 }
-
-class BinaryChunk {
- public:
-  int add_view(const void* data, std::size_t size, int target, nlohmann::json& views) {
-    while (bytes_.size() % 4 != 0) bytes_.push_back(0);
-    nlohmann::json view = {{"buffer", 0}, {"byteOffset", bytes_.size()}, {"byteLength", size}};
-    if (target != 0) view["target"] = target;
-    const auto* p = static_cast<const std::uint8_t*>(data);
-    bytes_.insert(bytes_.end(), p, p + size);
-    views.push_back(std::move(view));
-    return static_cast<int>(views.size()) - 1;
-  }
-  std::vector<std::uint8_t>& bytes() { return bytes_; }
-
- private:
-  std::vector<std::uint8_t> bytes_;
-};
 
 int add_accessor(nlohmann::json& accessors, int view, int component, std::size_t count, const char* type) {
   accessors.push_back({{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}});
@@ -161,7 +145,7 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
   nlohmann::json views = nlohmann::json::array(), accessors = nlohmann::json::array();
   nlohmann::json materials = nlohmann::json::array(), images = nlohmann::json::array();
   nlohmann::json textures = nlohmann::json::array();
-  BinaryChunk bin;
+  GlbBinaryChunk bin;
   std::map<int, int> texture_of_page;
   std::map<std::string, std::size_t> mesh_of_tile;
   for (const LodPrimitive& p : mesh.primitives) {
@@ -209,7 +193,7 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
         {{"attributes", attributes}, {"indices", index}, {"material", materials.size() - 1}, {"mode", 4}});
   }
   if (meshes.empty()) throw std::runtime_error(path.string() + ": nothing to write (no faces)");
-  while (bin.bytes().size() % 4 != 0) bin.bytes().push_back(0);
+  bin.pad();
   nlohmann::json scene_nodes = nlohmann::json::array();
   for (std::size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);
   gltf["scenes"] = nlohmann::json::array({{{"nodes", scene_nodes}}});
@@ -225,26 +209,8 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
   gltf["accessors"] = accessors;
   gltf["bufferViews"] = views;
   gltf["buffers"] = nlohmann::json::array({{{"byteLength", bin.bytes().size()}}});
-  std::string json_text = gltf.dump();
-  while (json_text.size() % 4 != 0) json_text.push_back(' ');
-  const std::uint64_t total = 12 + 8 + json_text.size() + 8 + bin.bytes().size();
-  if (total > UINT32_MAX) throw std::runtime_error(path.string() + ": exceeds the 4 GiB limit of a .glb file");
-  scene::write_file_atomically(path, [&](std::ostream& out) {
-    const auto put_u32 = [&](std::uint32_t v) {
-      const unsigned char b[4] = {static_cast<unsigned char>(v), static_cast<unsigned char>(v >> 8),
-                                  static_cast<unsigned char>(v >> 16), static_cast<unsigned char>(v >> 24)};
-      out.write(reinterpret_cast<const char*>(b), 4);
-    };
-    put_u32(0x46546C67);  // "glTF"
-    put_u32(2);
-    put_u32(static_cast<std::uint32_t>(total));
-    put_u32(static_cast<std::uint32_t>(json_text.size()));
-    put_u32(0x4E4F534A);  // "JSON"
-    out.write(json_text.data(), static_cast<std::streamsize>(json_text.size()));
-    put_u32(static_cast<std::uint32_t>(bin.bytes().size()));
-    put_u32(0x004E4942);  // "BIN\0"
-    out.write(reinterpret_cast<const char*>(bin.bytes().data()), static_cast<std::streamsize>(bin.bytes().size()));
-  });
+  std::uint64_t total = 0;
+  scene::write_file_atomically(path, [&](std::ostream& out) { total = write_glb_container(out, gltf.dump(), bin, path.string()); });
   return total;
 }
 
