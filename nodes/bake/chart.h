@@ -17,7 +17,7 @@
 namespace utx::nodes::bake {
 
 struct Chart {
-  std::int32_t view = -1;
+  std::int32_t view = -1;                      // -1: one face filled without a photo (fill_chart.h)
   std::uint32_t patch = 0;                     // index into TexturePatches::patches
   std::vector<std::uint32_t> faces;            // tile faces, ascending
   std::vector<std::uint32_t> vertices;         // tile vertices used, ascending
