@@ -14,13 +14,7 @@
 namespace utx::nodes::bake {
 namespace {
 
-constexpr int kFloat = 5126;
-constexpr int kUnsignedInt = 5125;
-constexpr int kArrayBuffer = 34962;
-constexpr int kElementArrayBuffer = 34963;
-constexpr int kLinear = 9729;
-constexpr int kLinearMipmapLinear = 9987;
-constexpr int kClampToEdge = 33071;
+using namespace gltf_codes;
 
 std::vector<Eigen::Vector3f> vertex_normals(const scene::TriangleMesh& mesh) {
   std::vector<Eigen::Vector3f> normals;
@@ -88,11 +82,6 @@ PrimitiveArrays build_primitive(const TileLayout& layout, const MaterialGroup& g
   return arrays;
 }
 
-int add_accessor(nlohmann::json& accessors, int view, int component, std::size_t count, const char* type) {
-  accessors.push_back({{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}});
-  return static_cast<int>(accessors.size()) - 1;
-}
-
 }  // namespace
 
 void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, const std::filesystem::path& path) {
@@ -114,22 +103,22 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
-    const int position = add_accessor(
+    const int position = add_gltf_accessor(
         accessors, bin.add_view(a.positions.data(), a.positions.size() * 12, kArrayBuffer, views), kFloat,
         a.positions.size(), "VEC3");
     accessors[position]["min"] = {lo.x(), lo.y(), lo.z()};
     accessors[position]["max"] = {hi.x(), hi.y(), hi.z()};
-    const int normal = add_accessor(accessors, bin.add_view(a.normals.data(), a.normals.size() * 12, kArrayBuffer, views),
+    const int normal = add_gltf_accessor(accessors, bin.add_view(a.normals.data(), a.normals.size() * 12, kArrayBuffer, views),
                                     kFloat, a.normals.size(), "VEC3");
-    const int index = add_accessor(
+    const int index = add_gltf_accessor(
         accessors, bin.add_view(a.indices.data(), a.indices.size() * 4, kElementArrayBuffer, views), kUnsignedInt,
         a.indices.size(), "SCALAR");
-    const int view = add_accessor(accessors, bin.add_view(a.views.data(), a.views.size() * 4, kArrayBuffer, views),
+    const int view = add_gltf_accessor(accessors, bin.add_view(a.views.data(), a.views.size() * 4, kArrayBuffer, views),
                                   kFloat, a.views.size(), "SCALAR");
     nlohmann::json attributes = {{"POSITION", position}, {"NORMAL", normal}, {kViewAttribute, view}};
     nlohmann::json material = {{"name", group.page < 0 ? "untextured" : "page" + std::to_string(group.page)}};
     if (group.page >= 0) {
-      attributes["TEXCOORD_0"] = add_accessor(
+      attributes["TEXCOORD_0"] = add_gltf_accessor(
           accessors, bin.add_view(a.texcoords.data(), a.texcoords.size() * 8, kArrayBuffer, views), kFloat,
           a.texcoords.size(), "VEC2");
       const std::vector<std::uint8_t> png = read_bytes(page_dir / layout.page_file(group.page));

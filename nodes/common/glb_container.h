@@ -13,6 +13,23 @@
 
 namespace utx::nodes {
 
+// glTF 2.0's component types, buffer-view targets and sampler codes.
+namespace gltf_codes {
+constexpr int kFloat = 5126;
+constexpr int kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+constexpr int kLinear = 9729;
+constexpr int kLinearMipmapLinear = 9987;
+constexpr int kClampToEdge = 33071;
+}  // namespace gltf_codes
+
+// Appends an accessor over a whole buffer view and returns its index.
+inline int add_gltf_accessor(nlohmann::json& accessors, int view, int component, std::size_t count, const char* type) {
+  accessors.push_back({{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}});
+  return static_cast<int>(accessors.size()) - 1;
+}
+
 // The binary chunk, assembled one buffer view at a time.
 class GlbBinaryChunk {
  public:

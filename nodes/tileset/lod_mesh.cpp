@@ -15,13 +15,7 @@
 namespace utx::nodes::tileset {
 namespace {
 
-constexpr int kFloat = 5126;
-constexpr int kUnsignedInt = 5125;
-constexpr int kArrayBuffer = 34962;
-constexpr int kElementArrayBuffer = 34963;
-constexpr int kLinear = 9729;
-constexpr int kLinearMipmapLinear = 9987;
-constexpr int kClampToEdge = 33071;
+using namespace gltf_codes;
 // Linear value of Bake's sRGB mid-grey for untextured faces (nodes/bake/tile_layout.h).
 constexpr double kUntexturedLinear = 0.21404114048223255;
 
@@ -70,11 +64,6 @@ std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index,
     else std::memcpy(&out[i], p + 4 * i, 4);
   }
   return out;
-}
-
-int add_accessor(nlohmann::json& accessors, int view, int component, std::size_t count, const char* type) {
-  accessors.push_back({{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}});
-  return static_cast<int>(accessors.size()) - 1;
 }
 
 }  // namespace
@@ -161,19 +150,19 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
       hi = hi.cwiseMax(v);
     }
     const std::size_t n = p.positions.size();
-    const int position = add_accessor(accessors, bin.add_view(p.positions.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3");
+    const int position = add_gltf_accessor(accessors, bin.add_view(p.positions.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3");
     accessors[position]["min"] = {lo.x(), lo.y(), lo.z()};
     accessors[position]["max"] = {hi.x(), hi.y(), hi.z()};
     nlohmann::json attributes = {
         {"POSITION", position},
-        {"NORMAL", add_accessor(accessors, bin.add_view(p.normals.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3")},
-        {"_VIEW", add_accessor(accessors, bin.add_view(p.views.data(), n * 4, kArrayBuffer, views), kFloat, n, "SCALAR")}};
-    const int index = add_accessor(accessors, bin.add_view(p.indices.data(), p.indices.size() * 4, kElementArrayBuffer, views),
+        {"NORMAL", add_gltf_accessor(accessors, bin.add_view(p.normals.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3")},
+        {"_VIEW", add_gltf_accessor(accessors, bin.add_view(p.views.data(), n * 4, kArrayBuffer, views), kFloat, n, "SCALAR")}};
+    const int index = add_gltf_accessor(accessors, bin.add_view(p.indices.data(), p.indices.size() * 4, kElementArrayBuffer, views),
                                    kUnsignedInt, p.indices.size(), "SCALAR");
     nlohmann::json material;
     if (p.page >= 0) {
       attributes["TEXCOORD_0"] =
-          add_accessor(accessors, bin.add_view(p.texcoords.data(), n * 8, kArrayBuffer, views), kFloat, n, "VEC2");
+          add_gltf_accessor(accessors, bin.add_view(p.texcoords.data(), n * 8, kArrayBuffer, views), kFloat, n, "VEC2");
       auto [t, fresh] = texture_of_page.emplace(p.page, static_cast<int>(textures.size()));
       if (fresh) {
         const auto& png = mesh.pages.at(static_cast<std::size_t>(p.page));
