@@ -273,16 +273,16 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     files.push_back(tile.id + ".glb");
     write_glb(layout, staging.dir(), staging.dir() / files.back());
   }
-  const std::string marker = tile.id + ".faces.json";
-  write_faces_sidecar(layout, views, result, {patches.model, face_adjustments(mesh, patches)}, staging.dir() / marker);
-  staging.commit(files, marker, &is_bake_output, tile.id);
+  files.push_back(tile.id + ".faces.json");
+  write_faces_sidecar(layout, views, result, {patches.model, face_adjustments(mesh, patches)}, staging.dir() / files.back());
+  staging.commit(files, &is_bake_output, tile.id);
   result.write_seconds += seconds_since(write_start);
 
   const std::filesystem::path dir = tile.output_dir;
   result.obj_path = dir / (tile.id + ".obj");
   result.mtl_path = dir / (tile.id + ".mtl");
   if (options.write_glb) result.glb_path = dir / (tile.id + ".glb");
-  result.faces_json_path = dir / marker;
+  result.faces_json_path = dir / (tile.id + ".faces.json");
   for (std::size_t p = 0; p < layout.pages.size(); ++p) result.page_paths.push_back(dir / layout.page_file(static_cast<int>(p)));
   result.total_seconds = seconds_since(start);
   progress(1.0, "written");

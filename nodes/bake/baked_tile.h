@@ -13,7 +13,7 @@ struct BakedTile {
   std::filesystem::path obj_path;
   std::filesystem::path mtl_path;
   std::filesystem::path glb_path;         // empty when glTF output was switched off
-  std::filesystem::path faces_json_path;  // the per-face sidecar, written last (commit marker)
+  std::filesystem::path faces_json_path;  // the per-face sidecar
   std::vector<std::filesystem::path> page_paths;
 
   std::size_t faces = 0;

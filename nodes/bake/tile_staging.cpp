@@ -1,6 +1,11 @@
 #include "nodes/bake/tile_staging.h"
 
+#include <fcntl.h>
+#include <stdio.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <atomic>
@@ -44,8 +49,34 @@ TileStaging::~TileStaging() {
   std::filesystem::remove_all(staging_, ec);
 }
 
-void TileStaging::commit(const std::vector<std::string>& files, const std::string& marker,
-                         bool (*stale)(const std::string&, const std::string&), const std::string& tile_id) {
+namespace {
+
+std::filesystem::path retired_folder_name(const std::filesystem::path& output) {
+  return output.parent_path() / ("." + output.filename().string() + ".bake-" + std::to_string(::getpid()) + "-" +
+                                 std::to_string(staging_counter.fetch_add(1)));
+}
+
+// Puts `incoming` where `current` is; afterwards `incoming` names the old folder.
+void swap_folders(const std::filesystem::path& incoming, const std::filesystem::path& current) {
+#ifdef RENAME_EXCHANGE
+  if (::renameat2(AT_FDCWD, incoming.c_str(), AT_FDCWD, current.c_str(), RENAME_EXCHANGE) == 0) return;
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
+    throw std::runtime_error(current.string() + ": cannot replace the tile folder: " + std::strerror(errno));
+#endif
+  const std::filesystem::path retired = retired_folder_name(current);
+  std::error_code ec;
+  std::filesystem::rename(current, retired, ec);
+  if (ec) throw std::runtime_error(current.string() + ": cannot move the old tile folder aside: " + ec.message());
+  std::filesystem::rename(incoming, current, ec);
+  if (ec) throw std::runtime_error(current.string() + ": cannot publish the tile folder: " + ec.message());
+  std::filesystem::rename(retired, incoming, ec);
+  if (ec) std::filesystem::remove_all(retired, ec);
+}
+
+}  // namespace
+
+void TileStaging::commit(const std::vector<std::string>& files, bool (*stale)(const std::string&, const std::string&),
+                         const std::string& tile_id) {
   std::error_code ec;
   if (!std::filesystem::exists(output_)) {
     std::filesystem::rename(staging_, output_, ec);
@@ -53,22 +84,18 @@ void TileStaging::commit(const std::vector<std::string>& files, const std::strin
       committed_ = true;
       return;
     }
-    // Someone created the folder meanwhile: publish file by file.
+    // Someone created the folder meanwhile: replace it like a rerun does.
   }
-  std::filesystem::create_directories(output_, ec);
-  if (ec) throw std::runtime_error(output_.string() + ": cannot create the tile folder: " + ec.message());
-  std::filesystem::remove(output_ / marker, ec);
-  for (const auto& name : files) {
-    std::filesystem::rename(staging_ / name, output_ / name, ec);
-    if (ec) throw std::runtime_error((output_ / name).string() + ": cannot publish the file: " + ec.message());
-  }
-  for (const auto& entry : std::filesystem::directory_iterator(output_)) {
+  for (const auto& entry : std::filesystem::directory_iterator(output_, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name != marker && std::find(files.begin(), files.end(), name) == files.end() && stale(name, tile_id))
-      std::filesystem::remove(entry.path(), ec);
+    if (std::find(files.begin(), files.end(), name) != files.end() || stale(name, tile_id)) continue;
+    if (std::filesystem::exists(staging_ / name)) continue;
+    std::filesystem::create_hard_link(entry.path(), staging_ / name, ec);
+    if (ec) std::filesystem::copy(entry.path(), staging_ / name, std::filesystem::copy_options::recursive, ec);
+    if (ec) throw std::runtime_error(entry.path().string() + ": cannot carry the file into the new tile folder: " + ec.message());
   }
-  std::filesystem::rename(staging_ / marker, output_ / marker, ec);
-  if (ec) throw std::runtime_error((output_ / marker).string() + ": cannot publish the file: " + ec.message());
+  if (ec) throw std::runtime_error(output_.string() + ": cannot list the tile folder: " + ec.message());
+  swap_folders(staging_, output_);
   committed_ = true;
   std::filesystem::remove_all(staging_, ec);
 }
