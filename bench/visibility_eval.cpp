@@ -78,7 +78,7 @@ struct IndexAccuracy {
 IndexAccuracy measure_index_accuracy(const scene::Scene& scene, const scene::SceneIndex& index) {
   scene::RayCaster exact;
   std::vector<scene::TriangleMesh> meshes;
-  for (const scene::Tile& tile : scene.tiles) meshes.push_back(scene::load_mesh(tile.mesh_path));
+  for (const scene::Tile& tile : scene.tiles) meshes.push_back(scene.load_tile_mesh(tile));
   for (const scene::TriangleMesh& mesh : meshes) exact.add_mesh(mesh);
   exact.commit();
   const float voxel = static_cast<float>(index.voxel_size());
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
     nodes::TileInput tile;
     tile.id = tile_desc.id;
     tile.tile = &tile_desc;
-    tile.mesh = std::make_shared<const scene::TriangleMesh>(scene::load_mesh(tile_desc.mesh_path));
+    tile.mesh = std::make_shared<const scene::TriangleMesh>(scene->load_tile_mesh(tile_desc));
     for (std::size_t v : scene->tile_views(tile_desc)) tile.views.push_back(static_cast<std::uint32_t>(v));
     const scene::TriangleMesh& mesh = *tile.mesh;
     total_faces += mesh.num_faces();

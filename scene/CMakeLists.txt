@@ -30,6 +30,7 @@ add_library(utexgen_scene STATIC
   image_write.cpp
   raycaster.cpp
   georeference.cpp
+  local_origin.cpp
   scene.cpp
   texrecon_cam.cpp
   tiling.cpp

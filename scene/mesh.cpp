@@ -55,12 +55,16 @@ std::vector<std::string> MeshReport::warnings() const {
 }
 
 TriangleMesh load_mesh(const std::filesystem::path& path, MeshReport* report) {
+  return load_mesh(path, Eigen::Vector3d::Zero(), report);
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& path, const Eigen::Vector3d& origin, MeshReport* report) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (!std::filesystem::exists(path)) throw MeshError("mesh '" + path.string() + "': file does not exist");
   TriangleMesh mesh;
-  if (ext == ".ply") mesh = read_ply(path);
-  else if (ext == ".obj") mesh = read_obj(path);
+  if (ext == ".ply") mesh = read_ply(path, origin);
+  else if (ext == ".obj") mesh = read_obj(path, origin);
   else throw MeshError("mesh '" + path.string() + "': unsupported extension '" + ext + "' (expected .ply or .obj)");
   MeshReport local;
   clean_mesh(mesh, local);

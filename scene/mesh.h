@@ -65,9 +65,13 @@ class MeshError : public std::runtime_error {
 };
 
 // PLY (ASCII or binary) or OBJ, chosen by extension. Throws MeshError on NaN/inf coordinates,
-// out-of-range indices, unreadable or truncated files, an empty mesh.
+// out-of-range indices, unreadable or truncated files, an empty mesh. Coordinates are read in
+// double and stored relative to `origin` (the scene's local origin, Scene::origin).
 TriangleMesh load_mesh(const std::filesystem::path& path, MeshReport* report = nullptr);
-// Binary PLY; written atomically (temporary file, then rename).
-void save_ply(const TriangleMesh& mesh, const std::filesystem::path& path);
+TriangleMesh load_mesh(const std::filesystem::path& path, const Eigen::Vector3d& origin, MeshReport* report = nullptr);
+// Binary PLY; written atomically (temporary file, then rename). With a non-zero `origin` (the
+// frame the vertices are relative to) the coordinates are written as doubles, vertex + origin.
+void save_ply(const TriangleMesh& mesh, const std::filesystem::path& path,
+              const Eigen::Vector3d& origin = Eigen::Vector3d::Zero());
 
 }  // namespace utx::scene

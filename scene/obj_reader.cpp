@@ -27,13 +27,13 @@ bool parse_double(const std::string& token, double& out) {
 
 }  // namespace
 
-TriangleMesh read_obj(const std::filesystem::path& path) {
+TriangleMesh read_obj(const std::filesystem::path& path, const Eigen::Vector3d& origin) {
   std::ifstream in(path);
   if (!in) throw MeshError("mesh '" + path.string() + "': cannot open the file");
-  return parse_obj(in, path.string());
+  return parse_obj(in, path.string(), origin);
 }
 
-TriangleMesh parse_obj(std::istream& in, const std::string& name) {
+TriangleMesh parse_obj(std::istream& in, const std::string& name, const Eigen::Vector3d& origin) {
   TriangleMesh mesh;
   std::vector<Eigen::Vector3f> colours;
   std::vector<long long> polygon;
@@ -54,8 +54,10 @@ TriangleMesh parse_obj(std::istream& in, const std::string& name) {
         fail(name, line_number, "a vertex needs 3 coordinates (optionally w or r g b), found " + std::to_string(values.size()));
       const Eigen::Vector3d p(values[0], values[1], values[2]);
       if (!p.allFinite()) fail(name, line_number, "vertex " + std::to_string(mesh.vertices.size()) + " has a NaN or infinite coordinate");
-      const Eigen::Vector3f pf = p.cast<float>();
-      if (!pf.allFinite()) fail(name, line_number, "vertex " + std::to_string(mesh.vertices.size()) + " has a coordinate that does not fit a float");
+      const Eigen::Vector3f pf = (p - origin).cast<float>();
+      if (!pf.allFinite())
+        fail(name, line_number, "vertex " + std::to_string(mesh.vertices.size()) +
+                                    " has a coordinate that does not fit a float (even relative to the scene's local origin)");
       mesh.vertices.push_back(pf);
       if (values.size() == 6) {
         colours.emplace_back(srgb_to_linear(static_cast<float>(values[3])), srgb_to_linear(static_cast<float>(values[4])),

@@ -289,12 +289,12 @@ float colour_channel(double value, Scalar type) {
 
 }  // namespace
 
-TriangleMesh read_ply(const std::filesystem::path& path) {
+TriangleMesh read_ply(const std::filesystem::path& path, const Eigen::Vector3d& origin) {
   const MeshFileError err(path.string());
-  return parse_ply(read_whole_file(path, err), path.string());
+  return parse_ply(read_whole_file(path, err), path.string(), origin);
 }
 
-TriangleMesh parse_ply(std::string_view bytes, const std::string& name) {
+TriangleMesh parse_ply(std::string_view bytes, const std::string& name, const Eigen::Vector3d& origin) {
   const MeshFileError err(name);
   const Header header = parse_header(bytes, err);
   check_counts_fit_file(header, bytes.size(), err);
@@ -379,8 +379,8 @@ TriangleMesh parse_ply(std::string_view bytes, const std::string& name) {
       if (&e == vertex_element) {
         const Eigen::Vector3d p(values[ix], values[iy], values[iz]);
         if (!p.allFinite()) err.fail(where() + ": coordinate is NaN or infinite");
-        const Eigen::Vector3f pf = p.cast<float>();
-        if (!pf.allFinite()) err.fail(where() + ": coordinate does not fit a float");
+        const Eigen::Vector3f pf = (p - origin).cast<float>();
+        if (!pf.allFinite()) err.fail(where() + ": coordinate does not fit a float (even relative to the scene's local origin)");
         mesh.vertices.push_back(pf);
         if (has_colours) {
           const auto& props = e.properties;

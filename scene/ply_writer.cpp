@@ -26,19 +26,24 @@ std::uint8_t encode_colour(float linear) {
 
 }  // namespace
 
-void save_ply(const TriangleMesh& mesh, const std::filesystem::path& path) {
+void save_ply(const TriangleMesh& mesh, const std::filesystem::path& path, const Eigen::Vector3d& origin) {
+  // Float coordinates far from 0 are metres apart; away from the origin they are written in double.
+  const bool shifted = !origin.isZero(0);
   const bool colours = !mesh.vertex_colors.empty() && mesh.vertex_colors.size() == mesh.vertices.size();
   std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by utexgen\n";
   header += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
-  header += "property float x\nproperty float y\nproperty float z\n";
+  header += shifted ? "property double x\nproperty double y\nproperty double z\n" : "property float x\nproperty float y\nproperty float z\n";
   if (colours) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   header += "element face " + std::to_string(mesh.faces.size()) + "\n";
   header += "property list uchar int vertex_indices\nend_header\n";
 
   std::vector<char> body;
-  body.reserve(mesh.vertices.size() * (colours ? 15 : 12) + mesh.faces.size() * 13);
+  body.reserve(mesh.vertices.size() * ((shifted ? 24 : 12) + (colours ? 3 : 0)) + mesh.faces.size() * 13);
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    for (int k = 0; k < 3; ++k) append(body, mesh.vertices[i][k]);
+    for (int k = 0; k < 3; ++k) {
+      if (shifted) append(body, static_cast<double>(mesh.vertices[i][k]) + origin[k]);
+      else append(body, mesh.vertices[i][k]);
+    }
     if (colours)
       for (int k = 0; k < 3; ++k) append(body, encode_colour(mesh.vertex_colors[i][k]));
   }

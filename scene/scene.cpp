@@ -6,6 +6,7 @@
 
 #include "scene/colmap.h"
 #include "scene/image_store.h"
+#include "scene/local_origin.h"
 #include "scene/scene_json.h"
 #include "scene/texrecon_cam.h"
 #include "scene/tiles_json.h"
@@ -22,6 +23,10 @@ Box3 Scene::bounds() const {
   Box3 box;
   for (const Tile& t : tiles) box.extend(t.box);
   return box;
+}
+
+TriangleMesh Scene::load_tile_mesh(const Tile& tile, MeshReport* report) const {
+  return load_mesh(tile.mesh_path, origin, report);
 }
 
 std::vector<std::size_t> Scene::tile_views(const Tile& tile) const {
@@ -76,6 +81,24 @@ void check_tiles(const Scene& scene, const std::filesystem::path& tiles_file, st
   }
 }
 
+// x_cam = R x + t with x = x_local + origin: the local pose keeps R and takes t + R origin, in
+// double before any coordinate becomes a float.
+void move_to_local_frame(Scene& scene) {
+  Box3 extent = scene.bounds();
+  if (scene.tiles.empty())
+    for (const View& v : scene.views) extent.extend(v.camera.center());
+  scene.origin = choose_local_origin(extent);
+  if (scene.origin.isZero(0)) return;
+  for (View& v : scene.views) {
+    const Camera& c = v.camera;
+    v.camera = Camera(c.intrinsics(), c.rotation(), c.translation() + c.rotation() * scene.origin);
+  }
+  for (Tile& t : scene.tiles) {
+    t.box.min -= scene.origin;
+    t.box.max -= scene.origin;
+  }
+}
+
 }  // namespace
 
 Scene load_scene(const std::filesystem::path& path) {
@@ -105,6 +128,7 @@ Scene load_scene(const std::filesystem::path& path) {
     for (const std::string& p : problems) message += "\n  " + p;
     throw SceneError(message);
   }
+  move_to_local_frame(scene);
   return scene;
 }
 

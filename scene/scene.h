@@ -22,15 +22,22 @@ struct View {
 struct Tile {
   std::string id;                    // e.g. "0_0"
   std::filesystem::path mesh_path;
-  Box3 box;
+  Box3 box;                          // in the scene's local frame (tiles.json's box minus Scene::origin)
   std::vector<std::string> cameras;  // view names assigned to this tile; empty = all
 };
 
+// Everything in a loaded scene (camera poses, tile boxes, the meshes load_tile_mesh returns) is in
+// its local frame: the user's coordinates minus `origin` (scene/local_origin.h). Outputs in the
+// user's frame add `origin` back, in double.
 struct Scene {
   std::filesystem::path root;        // folder of scene.json
   std::vector<View> views;
   std::vector<Tile> tiles;
-  std::optional<Georeference> georeference;  // scene.json's; absent: the frame is not placed on the Earth
+  std::optional<Georeference> georeference;  // scene.json's, of the user's frame; absent: not placed on the Earth
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // of the local frame, in the user's frame
+
+  // The tile's mesh in the local frame (read in double, then moved by -origin). Throws MeshError.
+  TriangleMesh load_tile_mesh(const Tile& tile, MeshReport* report = nullptr) const;
 
   std::optional<std::size_t> find_view(const std::string& name) const;
   Box3 bounds() const;               // union of tile boxes
@@ -44,7 +51,8 @@ class SceneError : public std::runtime_error {
 };
 
 // `path` is a scene.json or a folder holding one. Checks that every image exists and has the size
-// of its camera; throws SceneError listing every problem found.
+// of its camera; throws SceneError listing every problem found. Chooses the local origin from the
+// tile boxes (the camera centres when there are no tiles) and moves cameras and boxes into it.
 Scene load_scene(const std::filesystem::path& path);
 
 }  // namespace utx::scene

@@ -100,7 +100,7 @@ std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std:
     stamps[i] = mesh_file_stamp(scene.tiles[i].mesh_path);
     if (!stamps[i].empty() && previous.is_object() && previous.value(key, std::string()) == stamps[i]) return;
     try {
-      (void)scene::load_mesh(scene.tiles[i].mesh_path);
+      (void)scene.load_tile_mesh(scene.tiles[i]);
     } catch (const std::exception& e) {
       problems[i] = e.what();
     }
@@ -269,7 +269,7 @@ int run_pipeline(const RunOptions& options) {
       nodes::TileInput input;
       input.id = id;
       input.tile = &tile;
-      input.mesh = std::make_shared<const scene::TriangleMesh>(scene::load_mesh(tile.mesh_path));
+      input.mesh = std::make_shared<const scene::TriangleMesh>(scene->load_tile_mesh(tile));
       for (std::size_t v : scene->tile_views(tile)) input.views.push_back(static_cast<std::uint32_t>(v));
       input.output_dir = out / "tiles" / id;
       return std::map<std::string, graph::Packet>{{"tile", graph::Packet::make(std::move(input))}};

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "apps/utexgen/option_checks.h"
 #include "apps/utexgen/grid_arg.h"
 #include "scene/colmap.h"
+#include "scene/local_origin.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
 #include "scene/scene_json.h"
@@ -107,8 +109,12 @@ int run_tile(const TileArgs& args) {
   scene::MeshReport report;
   std::optional<scene::SceneDescription> description;
   std::vector<scene::View> views;
+  // Far from 0 (UTM, ECEF) the cut works in a local frame, and the tiles are written in double.
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   try {
     mesh = scene::load_mesh(args.mesh, &report);
+    origin = scene::choose_local_origin(mesh.bounds());
+    if (!origin.isZero(0)) mesh = scene::load_mesh(args.mesh, origin, &report);
     if (!args.scene.empty()) {
       description = describe_camera_source(args.scene, args.images);
       if (!args.georeference.empty())
@@ -137,6 +143,8 @@ int run_tile(const TileArgs& args) {
       tile.id = cell.id;
       tile.mesh_path = out / "tiles" / ("tile_" + cell.id + ".ply");
       tile.box = part.bounds();
+      tile.box.min += origin;
+      tile.box.max += origin;
       std::string camera_note;
       if (description) {
         const scene::CameraAssignment a = scene::assign_cameras(tile.box, views, assign);
@@ -145,7 +153,7 @@ int run_tile(const TileArgs& args) {
         else camera_note = ", " + std::to_string(a.views.size()) + " cameras (best GSD " + std::to_string(a.best_gsd) + " m/px)";
       }
       fs::create_directories(tile.mesh_path.parent_path());
-      scene::save_ply(part, tile.mesh_path);
+      scene::save_ply(part, tile.mesh_path, origin);
       std::cout << "tile " << tile.id << ": " << part.num_faces() << " faces" << camera_note << '\n';
       tiles.push_back(std::move(tile));
     }
@@ -164,7 +172,11 @@ int run_tile(const TileArgs& args) {
   }
 }
 
-std::string format_box(const scene::Box3& b) {
+// `b` moved by `origin`: boxes are shown in the user's frame.
+std::string format_box(const scene::Box3& local, const Eigen::Vector3d& origin) {
+  scene::Box3 b = local;
+  b.min += origin;
+  b.max += origin;
   std::ostringstream s;
   s << std::fixed << std::setprecision(3) << "[" << b.min.x() << ", " << b.min.y() << ", " << b.min.z() << "] - [" << b.max.x()
     << ", " << b.max.y() << ", " << b.max.z() << "]";
@@ -188,21 +200,30 @@ int run_info(const std::string& scene_path, bool skip_meshes) {
   }
   for (const auto& [size, n] : sizes) std::cout << "  image size " << size << ": " << n << '\n';
   for (const auto& [model, n] : models) std::cout << "  camera model " << model << ": " << n << '\n';
+  if (!s.origin.isZero(0))
+    std::cout << "local origin: " << std::fixed << std::setprecision(3) << s.origin.x() << ", " << s.origin.y() << ", "
+              << s.origin.z() << std::defaultfloat << " (meshes are computed relative to it)\n";
   std::cout << "tiles: " << s.tiles.size() << '\n';
   int problems = 0;
   std::size_t total_faces = 0;
   for (const scene::Tile& t : s.tiles) {
     std::cout << "  " << t.id << ": " << (t.cameras.empty() ? std::string("all") : std::to_string(t.cameras.size()))
-              << " cameras, box " << format_box(t.box);
+              << " cameras, box " << format_box(t.box, s.origin);
     if (!skip_meshes) {
       try {
         scene::MeshReport report;
-        const scene::TriangleMesh mesh = scene::load_mesh(t.mesh_path, &report);
+        const scene::TriangleMesh mesh = s.load_tile_mesh(t, &report);
         total_faces += mesh.num_faces();
         std::cout << ", " << mesh.num_faces() << " faces, " << mesh.num_vertices() << " vertices";
         for (const std::string& w : report.warnings()) std::cout << "\n    warning: " << w;
-        if (!t.box.contains(mesh.bounds().min) || !t.box.contains(mesh.bounds().max)) {
-          std::cout << "\n    problem: mesh extends beyond the tile box (" << format_box(mesh.bounds()) << ")";
+        // The box is in double, the vertices were rounded to floats in the local frame.
+        scene::Box3 allowed = t.box;
+        const double rounding = std::numeric_limits<float>::epsilon() *
+                                std::max({1.0, allowed.min.cwiseAbs().maxCoeff(), allowed.max.cwiseAbs().maxCoeff()});
+        allowed.min.array() -= rounding;
+        allowed.max.array() += rounding;
+        if (!allowed.contains(mesh.bounds().min) || !allowed.contains(mesh.bounds().max)) {
+          std::cout << "\n    problem: mesh extends beyond the tile box (" << format_box(mesh.bounds(), s.origin) << ")";
           ++problems;
         }
       } catch (const std::exception& e) {
@@ -213,7 +234,7 @@ int run_info(const std::string& scene_path, bool skip_meshes) {
     std::cout << '\n';
   }
   if (!skip_meshes && !s.tiles.empty()) std::cout << "faces: " << total_faces << '\n';
-  if (!s.tiles.empty()) std::cout << "bounding box: " << format_box(s.bounds()) << '\n';
+  if (!s.tiles.empty()) std::cout << "bounding box: " << format_box(s.bounds(), s.origin) << '\n';
   std::cout << "problems: " << problems << '\n';
   return problems ? 2 : 0;
 }

@@ -54,6 +54,8 @@ bool RunReportWriter::finish(const graph::RunReport& report, bool write_report) 
   run["pipeline_file"] = pipeline_;
   run["scene"] = scene_path_;
   run["views"] = scene_.views.size();
+  // Everything was computed in the local frame: the user's coordinates minus this (docs/scene-format.md).
+  run["local_origin"] = {scene_.origin.x(), scene_.origin.y(), scene_.origin.z()};
   run["held_out_views"] = held_out_;
   run["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   run["peak_rss_mib"] = peak_rss_mib();

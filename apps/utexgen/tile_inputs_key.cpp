@@ -43,6 +43,12 @@ void add_file_content(graph::Fnv1a64& h, const std::filesystem::path& file) {
 
 std::uint64_t scene_inputs_key(const scene::Scene& scene) {
   graph::Fnv1a64 h;
+  // Outputs are written in the user's frame from the local one: both go into the key (a scene
+  // at origin 0 keeps the key it always had).
+  if (!scene.origin.isZero(0)) {
+    h.field("local origin");
+    for (int i = 0; i < 3; ++i) add_number(h, scene.origin(i));
+  }
   for (const auto& view : scene.views) {
     h.field(view.name);
     const auto& c = view.camera;

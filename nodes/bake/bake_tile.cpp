@@ -187,6 +187,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   TileLayout layout;
   layout.tile_id = tile.id;
   layout.mesh = &mesh;
+  layout.origin = scene.scene->origin;
   std::size_t unprojectable = 0;
   for (auto& pc : per_patch) {
     unprojectable += pc.unprojectable_faces.size();

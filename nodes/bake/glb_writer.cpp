@@ -89,7 +89,12 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
   gltf["asset"] = {{"version", "2.0"}, {"generator", "utexgen bake"}};
   gltf["scene"] = 0;
   gltf["scenes"] = nlohmann::json::array({{{"nodes", {0}}}});
-  gltf["nodes"] = nlohmann::json::array({{{"mesh", 0}, {"name", layout.tile_id}}});
+  nlohmann::json node = {{"mesh", 0}, {"name", layout.tile_id}};
+  if (!layout.origin.isZero(0)) {
+    const Eigen::Vector3d t = scene_to_gltf(layout.origin);
+    node["translation"] = {t.x(), t.y(), t.z()};
+  }
+  gltf["nodes"] = nlohmann::json::array({node});
   nlohmann::json views = nlohmann::json::array(), accessors = nlohmann::json::array();
   nlohmann::json materials = nlohmann::json::array(), primitives = nlohmann::json::array();
   nlohmann::json images = nlohmann::json::array(), textures = nlohmann::json::array();

@@ -7,8 +7,12 @@
 //
 // glTF is +Y up and the scene +Z up: positions and normals are written converted, (x, y, z) of the
 // scene as (x, z, -y), a rotation of -90 degrees about x, so that every glTF viewer shows the
-// ground horizontal and no node carries a transform. 3D Tiles' own convention (glTF content is
-// rotated +90 degrees about x into the tileset's z-up frame) turns it back into scene coordinates.
+// ground horizontal. 3D Tiles' own convention (glTF content is rotated +90 degrees about x into
+// the tileset's z-up frame) turns it back into scene coordinates.
+//
+// Positions are floats in the scene's local frame; a scene whose local origin is not 0 (UTM or
+// Earth-centred coordinates, scene/local_origin.h) gets it back as the node's translation, which
+// glTF keeps in double (JSON): the tile lands in the user's frame without losing precision.
 
 #include <filesystem>
 
@@ -20,6 +24,7 @@ namespace utx::nodes::bake {
 
 inline Eigen::Vector3f scene_to_gltf(const Eigen::Vector3f& p) { return {p.x(), p.z(), -p.y()}; }
 inline Eigen::Vector3f gltf_to_scene(const Eigen::Vector3f& p) { return {p.x(), -p.z(), p.y()}; }
+inline Eigen::Vector3d scene_to_gltf(const Eigen::Vector3d& p) { return {p.x(), p.z(), -p.y()}; }
 
 // Application-specific vertex attribute (glTF reserves a leading underscore for them): the index
 // in the scene's views of the photo that textures the vertex's faces, -1 where untextured, as a

@@ -25,6 +25,12 @@ class TextBuffer {
     text_.append(buffer, end);
     return *this;
   }
+  TextBuffer& fixed(double value, int decimals) {
+    char buffer[48];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals).ptr;
+    text_.append(buffer, end);
+    return *this;
+  }
   void reserve(std::size_t n) { text_.reserve(n); }
   const std::string& str() const { return text_; }
 
@@ -38,6 +44,8 @@ void save_text(const std::filesystem::path& path, const std::string& text) {
   out.close();
   if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
 }
+
+constexpr int kMicrometreDecimals = 6;
 
 std::string material_name(int page) { return page < 0 ? "untextured" : "page" + std::to_string(page); }
 
@@ -64,11 +72,15 @@ void write_obj(const TileLayout& layout, const std::filesystem::path& dir) {
   TextBuffer obj;
   obj.reserve(mesh.num_vertices() * 40 + mesh.num_faces() * 40);
   obj << "# utexgen textured tile " << layout.tile_id << "\nmtllib " << mtl_name << '\n';
+  const bool local_frame_is_users = layout.origin.isZero(0);
   for (const auto& v : mesh.vertices) {
-    obj << "v ";
-    obj.number(v.x()) << ' ';
-    obj.number(v.y()) << ' ';
-    obj.number(v.z()) << '\n';
+    obj << "v";
+    for (int a = 0; a < 3; ++a) {
+      obj << ' ';
+      if (local_frame_is_users) obj.number(v[a]);
+      else obj.fixed(static_cast<double>(v[a]) + layout.origin[a], kMicrometreDecimals);
+    }
+    obj << '\n';
   }
   // One texture coordinate per chart vertex, charts in order.
   std::vector<std::size_t> first_uv(layout.charts.size() + 1, 0);

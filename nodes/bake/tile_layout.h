@@ -27,7 +27,10 @@ struct MaterialGroup {
 
 struct TileLayout {
   std::string tile_id;
-  const scene::TriangleMesh* mesh = nullptr;
+  const scene::TriangleMesh* mesh = nullptr;  // in the scene's local frame
+  // The local frame's origin in the user's frame (scene::Scene::origin): the writers add it back,
+  // so every file is in the coordinates the user gave.
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   std::vector<Chart> charts;                // placed
   std::vector<RectSize> pages;
   std::vector<std::uint32_t> face_chart;    // per tile face: chart index or kNoChart

@@ -90,7 +90,7 @@ class DepthRenderNode : public graph::Node {
 
       for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
         ctx.check_cancelled();
-        const scene::TriangleMesh mesh = scene::load_mesh(scene.tiles[t].mesh_path);
+        const scene::TriangleMesh mesh = scene.load_tile_mesh(scene.tiles[t]);
         std::vector<std::size_t> drawn(last - first, 0);
         if (ray_cast_) {
           scene::RayCaster rays;  // one per tile, used for every camera of the batch, then dropped

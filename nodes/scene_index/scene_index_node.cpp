@@ -91,7 +91,7 @@ class SceneIndexNode : public graph::Node {
       scene::SceneIndex::Builder builder(voxel);
       for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
         ctx.check_cancelled();
-        builder.add_mesh(scene::load_mesh(scene.tiles[t].mesh_path));
+        builder.add_mesh(scene.load_tile_mesh(scene.tiles[t]));
         ctx.progress(double(t + 1) / scene.tiles.size(), "tile " + scene.tiles[t].id);
       }
       auto built = std::make_shared<scene::SceneIndex>(builder.finish());

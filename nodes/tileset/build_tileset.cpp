@@ -55,11 +55,15 @@ std::uint64_t file_hash(const std::filesystem::path& path, std::uint64_t* bytes 
   return h.value();
 }
 
-// Bounds in the tileset's frame (the scene's, z up) of glTF-frame (y up) positions.
+// Bounds in the tileset's frame (the scene's as the user gave it, z up) of glTF-frame (y up)
+// positions moved by their node translation.
 scene::Box3 scene_bounds(const LodMesh& mesh) {
   scene::Box3 box;
   for (const auto& p : mesh.primitives)
-    for (const auto& v : p.positions) box.extend(Eigen::Vector3d(v.x(), -v.z(), v.y()));
+    for (const auto& v : p.positions) {
+      const Eigen::Vector3d g = v.cast<double>() + mesh.translation;
+      box.extend(Eigen::Vector3d(g.x(), -g.z(), g.y()));
+    }
   return box;
 }
 
@@ -339,6 +343,10 @@ class Builder {
       double child_simplification = 0, child_error = 0;
       for (const auto& child : parent.children) {
         LodMesh part = read_lod_glb(input_.out_dir / child.content.uri);
+        // All tiles of a run share the scene's local origin.
+        if (&child == &parent.children.front()) together.translation = part.translation;
+        else if (part.translation != together.translation)
+          throw std::runtime_error(child.content.uri + ": its translation differs from its neighbours' (tiles of other runs?)");
         const int offset = static_cast<int>(together.pages.size());
         for (auto& page : part.pages) together.pages.push_back(std::move(page));
         for (auto& p : part.primitives) {

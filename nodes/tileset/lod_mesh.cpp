@@ -83,8 +83,17 @@ LodMesh read_lod_glb(const std::filesystem::path& path) {
     fail(path, "not a readable binary glTF file" + (err.empty() ? std::string() : " (" + err + ")"));
   LodMesh mesh;
   std::map<int, int> page_of_image;
+  bool first_node = true;
   for (const auto& node : model.nodes) {
     if (node.mesh < 0) continue;
+    if (!node.matrix.empty() || !node.rotation.empty() || !node.scale.empty())
+      fail(path, "node '" + node.name + "' has a rotation, scale or matrix (only a translation is supported)");
+    const Eigen::Vector3d translation =
+        node.translation.size() == 3 ? Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2])
+                                     : Eigen::Vector3d::Zero();
+    if (first_node) mesh.translation = translation;
+    else if (translation != mesh.translation) fail(path, "nodes with different translations");
+    first_node = false;
     const tinygltf::Mesh& gmesh = model.meshes.at(static_cast<std::size_t>(node.mesh));
     for (const auto& prim : gmesh.primitives) {
       if (prim.mode != TINYGLTF_MODE_TRIANGLES) fail(path, "mesh '" + gmesh.name + "': a primitive that is not triangles");
@@ -142,7 +151,10 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
     auto [slot, inserted] = mesh_of_tile.emplace(p.tile, meshes.size());
     if (inserted) {
       meshes.push_back({{"name", p.tile}, {"primitives", nlohmann::json::array()}});
-      nodes.push_back({{"name", p.tile}, {"mesh", slot->second}});
+      nlohmann::json node = {{"name", p.tile}, {"mesh", slot->second}};
+      if (!mesh.translation.isZero(0))
+        node["translation"] = {mesh.translation.x(), mesh.translation.y(), mesh.translation.z()};
+      nodes.push_back(std::move(node));
     }
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
     for (const auto& v : p.positions) {

@@ -28,11 +28,15 @@ struct LodPrimitive {
 struct LodMesh {
   std::vector<LodPrimitive> primitives;
   std::vector<std::vector<std::uint8_t>> pages;  // PNG or JPEG files
+  // Every node's translation, glTF frame, in double: the scene's local origin (Bake's per-tile GLB
+  // carries it), which puts the float positions into the user's frame. Zero for most scenes.
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
 
   std::size_t faces() const;
 };
 
-// Throws std::runtime_error naming the file and what is wrong with it.
+// Throws std::runtime_error naming the file and what is wrong with it (nodes of one file with
+// different translations among it).
 LodMesh read_lod_glb(const std::filesystem::path& path);
 // Atomic (temporary file, then rename). Returns the bytes written.
 std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& path);

@@ -67,6 +67,7 @@ SimplifyResult simplify_level(const LodMesh& mesh, double keep) {
   tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t i) { parts[i] = simplify_primitive(mesh.primitives[i], keep); });
   SimplifyResult result;
   result.mesh.pages = mesh.pages;
+  result.mesh.translation = mesh.translation;
   for (auto& part : parts) {
     result.error = std::max(result.error, part.error);
     if (!part.primitive.indices.empty()) result.mesh.primitives.push_back(std::move(part.primitive));

@@ -45,6 +45,8 @@ void add_cameras(Fingerprint& fp, const Scene& scene) {
 }
 
 void add_tile_meshes(Fingerprint& fp, const Scene& scene) {
+  // The products are in the local frame; a scene at origin 0 keeps the fingerprint it always had.
+  if (!scene.origin.isZero(0)) fp.add("local origin").add(scene.origin.x()).add(scene.origin.y()).add(scene.origin.z());
   fp.add(static_cast<std::int64_t>(scene.tiles.size()));
   for (const Tile& tile : scene.tiles) {
     fp.add(tile.id).add(tile.mesh_path.string());

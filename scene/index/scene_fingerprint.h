@@ -24,7 +24,7 @@ class Fingerprint {
 
 // Every camera (name, intrinsics, pose) in scene order.
 void add_cameras(Fingerprint& fp, const Scene& scene);
-// Every tile's id, box and mesh file (path, size, modification time). Throws SceneError naming a
+// The local origin (when not 0), every tile's id, box and mesh file (path, size, modification time). Throws SceneError naming a
 // mesh file that cannot be read.
 void add_tile_meshes(Fingerprint& fp, const Scene& scene);
 

@@ -115,7 +115,7 @@ TileInput TestScene::tile(const std::string& id) {
       TileInput in;
       in.id = id;
       in.tile = &t;
-      in.mesh = std::make_shared<const scene::TriangleMesh>(scene::load_mesh(t.mesh_path));
+      in.mesh = std::make_shared<const scene::TriangleMesh>(scene_->load_tile_mesh(t));
       for (std::size_t v = 0; v < scene_->views.size(); ++v) in.views.push_back(static_cast<std::uint32_t>(v));
       in.output_dir = dir_ / "tiles" / id;
       return in;
