@@ -9,12 +9,17 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <OpenImageIO/imageio.h>
@@ -165,8 +170,8 @@ TEST(BrightonBeach, DefaultScoresAboveTileLocalOnHeldOutPhotos) {
 
 namespace {
 
-// Faces of every primitive of a .glb, from its JSON chunk (accessor counts of the indices).
-std::size_t glb_faces(const fs::path& glb) {
+// The JSON chunk of a .glb.
+json glb_json(const fs::path& glb) {
   std::ifstream in(glb, std::ios::binary);
   char header[20];
   in.read(header, 20);
@@ -174,7 +179,12 @@ std::size_t glb_faces(const fs::path& glb) {
   std::memcpy(&json_length, header + 12, 4);
   std::string text(json_length, '\0');
   in.read(text.data(), json_length);
-  const json gltf = json::parse(text);
+  return json::parse(text);
+}
+
+// Faces of every primitive of a .glb, from its JSON chunk (accessor counts of the indices).
+std::size_t glb_faces(const fs::path& glb) {
+  const json gltf = glb_json(glb);
   std::size_t faces = 0;
   for (const auto& mesh : gltf["meshes"])
     for (const auto& prim : mesh["primitives"]) faces += gltf["accessors"][prim["indices"].get<int>()]["count"].get<std::size_t>() / 3;
@@ -188,6 +198,161 @@ void leaves(const json& node, std::vector<std::string>& uris) {
 }
 
 }  // namespace
+
+namespace {
+
+// A copy of the synthetic scene moved by `offset`, as a survey in projected (UTM) or Earth-centred
+// coordinates arrives: camera translations t - R offset (COLMAP text, the quaternions kept as
+// written), tile boxes moved, and the meshes rewritten with double coordinates (binary PLY for
+// the first tile, ASCII for the others). The photos are shared.
+void write_shifted_scene(const fs::path& from, const fs::path& to, const Eigen::Vector3d& offset) {
+  fs::remove_all(to);
+  fs::create_directories(to / "colmap");
+  fs::create_directories(to / "tiles");
+  fs::create_directory_symlink(fs::absolute(from / "images"), to / "images");
+  fs::copy_file(from / "scene.json", to / "scene.json");
+  fs::copy_file(from / "colmap" / "cameras.txt", to / "colmap" / "cameras.txt");
+  std::ifstream images(from / "colmap" / "images.txt");
+  std::ofstream shifted_images(to / "colmap" / "images.txt");
+  std::string line;
+  while (std::getline(images, line)) {
+    std::istringstream fields(line);
+    std::vector<std::string> f{std::istream_iterator<std::string>(fields), std::istream_iterator<std::string>()};
+    if (line.empty() || line[0] == '#' || f.size() != 10) {
+      shifted_images << line << '\n';
+      continue;
+    }
+    const Eigen::Quaterniond q(std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]));
+    const Eigen::Vector3d t(std::stod(f[5]), std::stod(f[6]), std::stod(f[7]));
+    const Eigen::Vector3d moved = t - q.normalized().toRotationMatrix() * offset;
+    std::ostringstream out;
+    out.precision(17);
+    out << f[0] << ' ' << f[1] << ' ' << f[2] << ' ' << f[3] << ' ' << f[4] << ' ' << moved.x() << ' ' << moved.y() << ' '
+        << moved.z() << ' ' << f[8] << ' ' << f[9];
+    shifted_images << out.str() << '\n';
+  }
+  json tiles = read_json(from / "tiles.json");
+  bool binary = true;
+  for (auto& tile : tiles["tiles"]) {
+    for (const char* corner : {"min", "max"})
+      for (int a = 0; a < 3; ++a) tile["box"][corner][a] = tile["box"][corner][a].get<double>() + offset[a];
+    // Synth writes binary little-endian PLY: float x y z, then faces as uchar count + int indices.
+    const std::string bytes = read_text(from / tile["mesh"].get<std::string>());
+    const std::string end = "end_header\n";
+    const std::size_t body = bytes.find(end) + end.size();
+    const std::string header = bytes.substr(0, body);
+    ASSERT_NE(header.find("property float x\nproperty float y\nproperty float z\nelement face"), std::string::npos) << header;
+    const std::size_t vertices = std::stoul(header.substr(header.find("element vertex ") + 15));
+    const std::size_t faces = std::stoul(header.substr(header.find("element face ") + 13));
+    std::ofstream ply(to / tile["mesh"].get<std::string>(), std::ios::binary);
+    ply << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\nelement vertex " << vertices
+        << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << faces
+        << "\nproperty list uchar int vertex_indices\nend_header\n";
+    ply.precision(17);
+    for (std::size_t v = 0; v < vertices; ++v) {
+      float p[3];
+      std::memcpy(p, bytes.data() + body + 12 * v, 12);
+      const double q[3] = {p[0] + offset.x(), p[1] + offset.y(), p[2] + offset.z()};
+      if (binary) ply.write(reinterpret_cast<const char*>(q), sizeof q);
+      else ply << q[0] << ' ' << q[1] << ' ' << q[2] << '\n';
+    }
+    const char* face_bytes = bytes.data() + body + 12 * vertices;
+    if (binary) {
+      ply.write(face_bytes, static_cast<std::streamsize>(13 * faces));
+    } else {
+      for (std::size_t f = 0; f < faces; ++f) {
+        std::int32_t index[3];
+        std::memcpy(index, face_bytes + 13 * f + 1, 12);
+        ply << "3 " << index[0] << ' ' << index[1] << ' ' << index[2] << '\n';
+      }
+    }
+    binary = false;
+  }
+  std::ofstream(to / "tiles.json") << tiles.dump(1);
+}
+
+std::vector<Eigen::Vector3d> obj_vertices(const fs::path& obj) {
+  std::vector<Eigen::Vector3d> out;
+  std::ifstream in(obj);
+  std::string tag;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("v ", 0) != 0) continue;
+    std::istringstream fields(line);
+    Eigen::Vector3d v;
+    fields >> tag >> v.x() >> v.y() >> v.z();
+    out.push_back(v);
+  }
+  return out;
+}
+
+// Per face of the tile mesh, the name of the photo that textures it ("" for none).
+std::map<std::size_t, std::string> face_photos(const fs::path& faces_json) {
+  const json j = read_json(faces_json);
+  std::map<std::size_t, std::string> out;
+  for (std::size_t i = 0; i < j["tile_face"].size(); ++i) {
+    const int view = j["face_view"][i].get<int>();
+    out[j["tile_face"][i].get<std::size_t>()] = view < 0 ? "" : j["views"][view].get<std::string>();
+  }
+  return out;
+}
+
+}  // namespace
+
+// Float meshes are 0.25-0.5 m apart at 4,000 km: a survey in UTM or ECEF coordinates must still
+// texture exactly as the same survey in a local frame, and come out in the coordinates it came in.
+TEST_F(TinySurvey, SceneFarFromTheOriginTexturesAsTheSameSceneAtTheOrigin) {
+  const std::string options = " --progress none --no-report";
+  const fs::path near = root() / "near_origin";
+  ASSERT_EQ(utexgen("run " + (kSource / "pipelines" / "ci.json").string() + " --scene " + (root() / "scene").string() +
+                        " --out " + near.string() + options,
+                    root() / "near_origin.log"),
+            0)
+      << read_text(root() / "near_origin.log");
+  ASSERT_EQ(read_json(near / "run.json")["local_origin"], json::array({0.0, 0.0, 0.0}));
+  const std::vector<std::pair<std::string, Eigen::Vector3d>> offsets = {{"utm", {500000, 4000000, 100}},
+                                                                        {"ecef", {4.0e6, 3.0e5, 4.9e6}}};
+  for (const auto& [name, offset] : offsets) {
+    SCOPED_TRACE(name);
+    const fs::path scene = root() / ("scene_" + name), out = root() / ("far_" + name);
+    write_shifted_scene(root() / "scene", scene, offset);
+    if (HasFatalFailure()) return;
+    EXPECT_EQ(utexgen("info --scene " + scene.string(), root() / (name + "_info.log")), 0) << read_text(root() / (name + "_info.log"));
+    ASSERT_EQ(utexgen("run " + (kSource / "pipelines" / "ci.json").string() + " --scene " + scene.string() + " --out " +
+                          out.string() + options,
+                      root() / (name + ".log")),
+              0)
+        << read_text(root() / (name + ".log"));
+    const json run = read_json(out / "run.json");
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(run["local_origin"][a].get<double>(), offset[a]);
+    for (const auto& tile : run["tiles"]) {
+      const std::string id = tile["tile"];
+      SCOPED_TRACE(id);
+      EXPECT_EQ(face_photos(out / "tiles" / id / (id + ".faces.json")), face_photos(near / "tiles" / id / (id + ".faces.json")));
+      std::size_t pages = 0;
+      for (const auto& entry : fs::directory_iterator(near / "tiles" / id)) {
+        if (entry.path().extension() != ".png") continue;
+        ++pages;
+        EXPECT_TRUE(read_text(entry.path()) == read_text(out / "tiles" / id / entry.path().filename()))
+            << entry.path().filename() << " differs";
+      }
+      EXPECT_GT(pages, 0u);
+      const std::vector<Eigen::Vector3d> expected = obj_vertices(near / "tiles" / id / (id + ".obj"));
+      const std::vector<Eigen::Vector3d> written = obj_vertices(out / "tiles" / id / (id + ".obj"));
+      ASSERT_EQ(written.size(), expected.size());
+      double worst = 0;
+      for (std::size_t v = 0; v < written.size(); ++v) worst = std::max(worst, (written[v] - offset - expected[v]).cwiseAbs().maxCoeff());
+      EXPECT_LT(worst, 1e-3);
+      // glTF is +Y up: the scene's (x, y, z) is (x, z, -y) there.
+      const json node = glb_json(out / "tiles" / id / (id + ".glb"))["nodes"][0];
+      ASSERT_TRUE(node.contains("translation"));
+      EXPECT_EQ(node["translation"], json::array({offset.x(), offset.z(), -offset.y()}));
+    }
+    // The tileset's boxes are in the user's frame, around the same contents as near the origin.
+    const json far_root = read_json(out / "3dtiles" / "tileset.json")["root"]["boundingVolume"]["box"];
+    const json near_root = read_json(near / "3dtiles" / "tileset.json")["root"]["boundingVolume"]["box"];
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(far_root[a].get<double>() - offset[a], near_root[a].get<double>(), 1e-3);
+  }
+}
 
 TEST_F(TinySurvey, RunWritesATilesetOverExactlyTheRunsFacesAndItsViewer) {
   const fs::path out = root() / "tileset";
