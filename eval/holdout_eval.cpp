@@ -29,7 +29,7 @@ json evaluate_holdout(const EvalOptions& options) {
   std::vector<TexturedMesh> meshes;
   UnseenTally unseen;
   for (const fs::path& obj : find_obj_files(options.result)) {
-    meshes.push_back(load_textured_obj(obj, images));
+    meshes.push_back(load_textured_obj(obj, images, scene.origin));
     mark_filled_faces(meshes.back());
     unseen.add_faces(meshes.back());
   }

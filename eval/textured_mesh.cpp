@@ -56,7 +56,7 @@ std::map<std::string, fs::path> read_mtl(const fs::path& mtl) {
 
 }  // namespace
 
-TexturedMesh load_textured_obj(const fs::path& obj, const scene::ImageStore& images) {
+TexturedMesh load_textured_obj(const fs::path& obj, const scene::ImageStore& images, const Eigen::Vector3d& origin) {
   std::ifstream in(obj);
   if (!in) throw ResultError(obj.string() + ": cannot open");
   TexturedMesh result;
@@ -71,9 +71,9 @@ TexturedMesh load_textured_obj(const fs::path& obj, const scene::ImageStore& ima
     std::string key;
     ss >> key;
     if (key == "v") {
-      Eigen::Vector3f p;
+      Eigen::Vector3d p;
       if (!(ss >> p.x() >> p.y() >> p.z()) || !p.allFinite()) throw ResultError(where(obj, number) + "bad vertex");
-      result.mesh.vertices.push_back(p);
+      result.mesh.vertices.push_back((p - origin).cast<float>());
     } else if (key == "vt") {
       Eigen::Vector2f t;
       if (!(ss >> t.x() >> t.y()) || !t.allFinite()) throw ResultError(where(obj, number) + "bad texture coordinate");

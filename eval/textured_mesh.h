@@ -42,7 +42,10 @@ struct TexturedMesh {
 };
 
 // Reads an OBJ with its MTL files and map_Kd textures (polygons are fanned into triangles).
-TexturedMesh load_textured_obj(const std::filesystem::path& obj, const scene::ImageStore& images);
+// Vertices are read in double and kept relative to `origin` (the scene's local origin: the OBJ is
+// in the user's frame, the scene's cameras in the local one).
+TexturedMesh load_textured_obj(const std::filesystem::path& obj, const scene::ImageStore& images,
+                               const Eigen::Vector3d& origin = Eigen::Vector3d::Zero());
 
 // A folder written by `utexgen run` (it holds run.json): the OBJ of every tile the run recorded
 // as done or skipped (RESULT/tiles/<id>/<id>.obj). Any other folder: every *.obj under it. Sorted.

@@ -1,4 +1,6 @@
 // `utexgen tile` and `utexgen info` as a user runs them: exit codes, messages, files written.
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -81,6 +83,60 @@ TEST(TileCommand, WritesTilesIndexAndSceneThatLoad) {
   EXPECT_THAT(info.output, HasSubstr("0_0: 2 cameras"));
   EXPECT_THAT(info.output, HasSubstr("8 faces"));
   EXPECT_THAT(info.output, HasSubstr("faces: 16"));
+}
+
+// The strip of write_inputs at UTM-sized coordinates (double PLY, cameras moved with it): the tiles
+// keep the millimetres that floats at 4,000 km cannot hold.
+TEST(TileCommand, FarMeshIsCutInALocalFrameAndWrittenInDouble) {
+  TempDir dir;
+  write_inputs(dir);
+  const double ox = 500000.0046, oy = 4000000.0046;
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 15\nproperty double x\nproperty double y\nproperty double z\n"
+                    "element face 16\nproperty list uchar int vertex_indices\nend_header\n";
+  char line[96];
+  for (int y = 0; y <= 2; ++y)
+    for (int x = 0; x <= 4; ++x) {
+      std::snprintf(line, sizeof line, "%.4f %.4f 0\n", x + ox, y + oy);
+      ply += line;
+    }
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) {
+      const int a = y * 5 + x;
+      ply += "3 " + std::to_string(a) + " " + std::to_string(a + 1) + " " + std::to_string(a + 6) + "\n";
+      ply += "3 " + std::to_string(a) + " " + std::to_string(a + 6) + " " + std::to_string(a + 5) + "\n";
+    }
+  dir.write("far.ply", ply);
+  // R = diag(1, -1, -1): t' = t - R (ox, oy, 0) = t + (-ox, oy, 0).
+  std::snprintf(line, sizeof line, "1 0 1 0 0 %.4f %.4f 3 1 left.png\n\n", -1 - ox, 1 + oy);
+  std::string images = line;
+  std::snprintf(line, sizeof line, "2 0 1 0 0 %.4f %.4f 3 1 right.png\n\n", -3 - ox, 1 + oy);
+  dir.write("model/images.txt", images + line);
+
+  const Result r = run_utexgen(dir, "tile --mesh " + (dir / "far.ply").string() + " --grid 2x1 --overlap 0 --scene " +
+                                        (dir / "model").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<Tile> user_frame = read_tiles_json(dir / "out" / "tiles.json");
+  ASSERT_EQ(user_frame.size(), 2u);
+  EXPECT_NEAR(user_frame[1].box.min.x(), 2 + ox, 1e-6);
+  EXPECT_NEAR(user_frame[1].box.max.y(), 2 + oy, 1e-6);
+  EXPECT_EQ(user_frame[0].cameras, (std::vector<std::string>{"left.png", "right.png"}));
+  std::ifstream tile_file(user_frame[0].mesh_path);
+  std::string header;
+  std::getline(tile_file, header, '\0');
+  EXPECT_THAT(header.substr(0, header.find("end_header")), HasSubstr("property double x"));
+
+  const Scene scene = load_scene(dir / "out");
+  EXPECT_EQ(scene.origin, Eigen::Vector3d(500000, 4000000, 0));
+  const TriangleMesh local = scene.load_tile_mesh(scene.tiles[1]);
+  for (const Eigen::Vector3f& v : local.vertices) {
+    EXPECT_NEAR(v.x() - std::round(v.x() - 0.0046), 0.0046, 1e-5);
+    EXPECT_NEAR(v.y() - std::round(v.y() - 0.0046), 0.0046, 1e-5);
+  }
+  const Result info = run_utexgen(dir, "info --scene " + (dir / "out").string());
+  EXPECT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_THAT(info.output, HasSubstr("local origin: 500000.000, 4000000.000, 0.000"));
+  EXPECT_THAT(info.output, HasSubstr("box [500002.005, 4000000.005, 0.000] - [500004.005, 4000002.005, 0.000]"));
+  EXPECT_THAT(info.output, HasSubstr("problems: 0"));
 }
 
 TEST(TileCommand, BrokenMeshFailsWithoutWritingAnything) {

@@ -85,6 +85,33 @@ TEST(MeshLoad, BinaryPlyRoundTripsThroughSavePly) {
   EXPECT_NEAR(back.vertex_colors[3].x(), 0.25f, 0.005f);
 }
 
+// At 4,000 km floats are 0.5 m apart: read in double and moved to a local origin, vertices a few
+// millimetres apart stay apart, in ASCII and binary PLY (double properties) and OBJ alike.
+TEST(MeshLoad, FarCoordinatesKeepMillimetresRelativeToAnOrigin) {
+  TempDir dir;
+  const Eigen::Vector3d origin(500000, 4000000, 100);
+  dir.write("far.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                       "500000.0046 4000000.0046 100.0046\n500001.0037 4000000.0012 100\n500000.0011 4000001.0029 100.5\n3 0 1 2\n");
+  dir.write("far.obj", "v 500000.0046 4000000.0046 100.0046\nv 500001.0037 4000000.0012 100\nv 500000.0011 4000001.0029 100.5\nf 1 2 3\n");
+  for (const char* name : {"far.ply", "far.obj"}) {
+    SCOPED_TRACE(name);
+    const TriangleMesh mesh = load_mesh(dir / name, origin);
+    EXPECT_NEAR(mesh.vertices[0].x(), 0.0046, 1e-6);
+    EXPECT_NEAR(mesh.vertices[0].y(), 0.0046, 1e-6);
+    EXPECT_NEAR(mesh.vertices[1].x(), 1.0037, 1e-6);
+    EXPECT_NEAR(mesh.vertices[2].y(), 1.0029, 1e-6);
+    EXPECT_NEAR(mesh.vertices[2].z(), 0.5, 1e-6);
+  }
+  // Written back with the origin: binary doubles in the user's frame, read again to the micrometre.
+  const TriangleMesh local = load_mesh(dir / "far.ply", origin);
+  save_ply(local, dir / "back.ply", origin);
+  const TriangleMesh again = load_mesh(dir / "back.ply", origin);
+  for (std::size_t v = 0; v < 3; ++v) EXPECT_EQ(again.vertices[v], local.vertices[v]);
+  const TriangleMesh other_origin = load_mesh(dir / "back.ply", origin + Eigen::Vector3d(1, 0, 0));
+  EXPECT_NEAR(other_origin.vertices[1].x(), 0.0037, 1e-6);
+}
+
 TEST(MeshLoad, ObjWithSlashesAndNegativeIndices) {
   TempDir dir;
   const auto path = dir.write("m.obj", "# test\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nv 0 1 0\nf 1/1 2/1 3/1\nf -4//1 -2//1 -1//1\n");

@@ -3,6 +3,7 @@
 
 #include "scene/colmap.h"
 #include "scene/image_write.h"
+#include "scene/local_origin.h"
 #include "scene/raycaster.h"
 #include "scene/scene.h"
 #include "scene/scene_json.h"
@@ -59,6 +60,49 @@ TEST(LoadScene, SceneAndTilesJsonRoundTrip) {
   EXPECT_EQ(again.tiles[0].cameras, scene.tiles[0].cameras);
   EXPECT_EQ(again.tiles[0].box.max, scene.tiles[0].box.max);
   EXPECT_EQ(again.views.size(), 2u);
+}
+
+TEST(LocalOrigin, ZeroNearTheOriginElseTheCentreOnAHundredMetreGrid) {
+  Box3 near;
+  near.extend(Eigen::Vector3d(-2000, -50, 0));
+  near.extend(Eigen::Vector3d(2048, 300, 40));
+  EXPECT_EQ(choose_local_origin(near), Eigen::Vector3d::Zero());
+  EXPECT_EQ(choose_local_origin(Box3{}), Eigen::Vector3d::Zero());
+  Box3 utm;
+  utm.extend(Eigen::Vector3d(499958.7, 3999958.7, 98.6));
+  utm.extend(Eigen::Vector3d(500041.3, 4000041.3, 121.6));
+  EXPECT_EQ(choose_local_origin(utm), Eigen::Vector3d(500000, 4000000, 100));
+  Box3 beyond_reach;
+  beyond_reach.extend(Eigen::Vector3d(2000, 0, 0));
+  beyond_reach.extend(Eigen::Vector3d(2200, 10, 10));
+  EXPECT_EQ(choose_local_origin(beyond_reach), Eigen::Vector3d(2100, 0, 0));
+}
+
+// The scene of write_valid_scene moved by a UTM-sized offset: cameras, boxes and mesh come back in
+// the local frame, exactly where they are in the unmoved scene.
+TEST(LoadScene, FarSceneIsMovedToItsLocalOrigin) {
+  TempDir near_dir, far_dir;
+  write_valid_scene(near_dir);
+  write_valid_scene(far_dir);
+  const Eigen::Vector3d offset(500000, 4000000, 100);
+  // Camera 2 has R = rotation by 180 degrees about y (q = (0, 0, 1, 0)): t' = t - R offset.
+  far_dir.write("colmap/images.txt", "1 1 0 0 0 -500000 -4000000 -95 1 a.png\n\n2 0 0 1 0 500000 -4000000 105 1 b.png\n\n");
+  far_dir.write("tiles/t.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+                               "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                               "500000 4000000 100\n500001 4000000 100\n500000 4000001 100\n3 0 1 2\n");
+  far_dir.write("tiles.json", R"({"tiles": [{"id": "0_0", "mesh": "tiles/t.ply",
+                                  "box": {"min": [500000, 4000000, 100], "max": [500001, 4000001, 100]}, "cameras": ["b.png"]}]})");
+  const Scene near = load_scene(near_dir.path()), far = load_scene(far_dir.path());
+  EXPECT_EQ(near.origin, Eigen::Vector3d::Zero());
+  EXPECT_EQ(far.origin, offset);
+  for (std::size_t v = 0; v < 2; ++v) {
+    EXPECT_TRUE(far.views[v].camera.rotation().isApprox(near.views[v].camera.rotation(), 1e-15));
+    EXPECT_LT((far.views[v].camera.translation() - near.views[v].camera.translation()).norm(), 1e-9) << v;
+  }
+  EXPECT_EQ(far.tiles[0].box.min, near.tiles[0].box.min);
+  EXPECT_EQ(far.tiles[0].box.max, near.tiles[0].box.max);
+  const TriangleMesh far_mesh = far.load_tile_mesh(far.tiles[0]), near_mesh = near.load_tile_mesh(near.tiles[0]);
+  EXPECT_EQ(far_mesh.vertices, near_mesh.vertices);
 }
 
 TEST(LoadScene, GeoreferenceIsReadAndWrittenBack) {
