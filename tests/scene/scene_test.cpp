@@ -85,7 +85,8 @@ TEST(LoadScene, FarSceneIsMovedToItsLocalOrigin) {
   write_valid_scene(near_dir);
   write_valid_scene(far_dir);
   const Eigen::Vector3d offset(500000, 4000000, 100);
-  // Camera 2 has R = rotation by 180 degrees about y (q = (0, 0, 1, 0)): t' = t - R offset.
+  // Camera 2 turned by 180 degrees about y (q = (0, 0, 1, 0), R = diag(-1, 1, -1)): t' = t - R offset.
+  near_dir.write("colmap/images.txt", "1 1 0 0 0 0 0 5 1 a.png\n\n2 0 0 1 0 0 0 5 1 b.png\n\n");
   far_dir.write("colmap/images.txt", "1 1 0 0 0 -500000 -4000000 -95 1 a.png\n\n2 0 0 1 0 500000 -4000000 105 1 b.png\n\n");
   far_dir.write("tiles/t.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
                                "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
