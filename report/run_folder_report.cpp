@@ -91,12 +91,13 @@ std::filesystem::path tile_obj(const std::filesystem::path& run_dir, const std::
 }
 
 // Draws every tile of `run_dir` that exists into the canvases of the borders it takes part in.
-void draw_borders(const std::filesystem::path& run_dir, const std::vector<scene::Tile>& tiles,
-                  const std::vector<Border>& borders, std::vector<Canvas>& canvases, const scene::ImageStore& images) {
-  for (const auto& tile : tiles) {
+// The OBJ files are in the user's frame, the tiles and borders in the scene's local one.
+void draw_borders(const std::filesystem::path& run_dir, const scene::Scene& scene, const std::vector<Border>& borders,
+                  std::vector<Canvas>& canvases, const scene::ImageStore& images) {
+  for (const auto& tile : scene.tiles) {
     const auto obj = tile_obj(run_dir, tile.id);
     if (!std::filesystem::exists(obj)) continue;
-    const eval::TexturedMesh m = eval::load_textured_obj(obj, images);
+    const eval::TexturedMesh m = eval::load_textured_obj(obj, images, scene.origin);
     const FaceShader shade = textured_shader(m);
     for (std::size_t i = 0; i < borders.size(); ++i)
       if (std::find(borders[i].tiles.begin(), borders[i].tiles.end(), tile.id) != borders[i].tiles.end())
@@ -152,7 +153,7 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
 
     const auto obj = tile_obj(run_dir, tile.id);
     if (std::filesystem::exists(obj)) {
-      const eval::TexturedMesh m = eval::load_textured_obj(obj, images);
+      const eval::TexturedMesh m = eval::load_textured_obj(obj, images, scene.origin);
       scene::Box3 region = m.mesh.bounds();
       if (!tile.box.empty()) region = tile.box;
       {
@@ -209,11 +210,11 @@ void write_run_folder_report(const std::filesystem::path& run_dir, const scene::
   if (!borders.empty()) {
     std::vector<Canvas> after, before;
     for (const auto& b : borders) after.emplace_back(b.region, options.picture_size);
-    draw_borders(run_dir, scene.tiles, borders, after, images);
+    draw_borders(run_dir, scene, borders, after, images);
     const bool with_baseline = !options.baseline.empty() && std::filesystem::exists(options.baseline / "tiles");
     if (with_baseline) {
       for (const auto& b : borders) before.emplace_back(b.region, options.picture_size);
-      draw_borders(options.baseline, scene.tiles, borders, before, images);
+      draw_borders(options.baseline, scene, borders, before, images);
       summary.before_label = options.baseline_label;
     }
     for (std::size_t i = 0; i < borders.size(); ++i) {

@@ -25,12 +25,6 @@ class TextBuffer {
     text_.append(buffer, end);
     return *this;
   }
-  TextBuffer& fixed(double value, int decimals) {
-    char buffer[48];
-    const auto end = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals).ptr;
-    text_.append(buffer, end);
-    return *this;
-  }
   void reserve(std::size_t n) { text_.reserve(n); }
   const std::string& str() const { return text_; }
 
@@ -44,8 +38,6 @@ void save_text(const std::filesystem::path& path, const std::string& text) {
   out.close();
   if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
 }
-
-constexpr int kMicrometreDecimals = 6;
 
 std::string material_name(int page) { return page < 0 ? "untextured" : "page" + std::to_string(page); }
 
@@ -78,7 +70,7 @@ void write_obj(const TileLayout& layout, const std::filesystem::path& dir) {
     for (int a = 0; a < 3; ++a) {
       obj << ' ';
       if (local_frame_is_users) obj.number(v[a]);
-      else obj.fixed(static_cast<double>(v[a]) + layout.origin[a], kMicrometreDecimals);
+      else obj.number(static_cast<double>(v[a]) + layout.origin[a]);
     }
     obj << '\n';
   }
