@@ -64,11 +64,15 @@ void write_obj(const TileLayout& layout, const std::filesystem::path& dir) {
   TextBuffer obj;
   obj.reserve(mesh.num_vertices() * 40 + mesh.num_faces() * 40);
   obj << "# utexgen textured tile " << layout.tile_id << "\nmtllib " << mtl_name << '\n';
+  const bool local_frame_is_users = layout.origin.isZero(0);
   for (const auto& v : mesh.vertices) {
-    obj << "v ";
-    obj.number(v.x()) << ' ';
-    obj.number(v.y()) << ' ';
-    obj.number(v.z()) << '\n';
+    obj << "v";
+    for (int a = 0; a < 3; ++a) {
+      obj << ' ';
+      if (local_frame_is_users) obj.number(v[a]);
+      else obj.number(static_cast<double>(v[a]) + layout.origin[a]);
+    }
+    obj << '\n';
   }
   // One texture coordinate per chart vertex, charts in order.
   std::vector<std::size_t> first_uv(layout.charts.size() + 1, 0);
