@@ -63,7 +63,7 @@ void BM_GlobalReferenceBoundaries(benchmark::State& state) {
   std::size_t boundary = 0;
   for (auto _ : state) {
     TexturePatches copy = patches;
-    boundary = adjust_boundaries_to_global_reference(*scene, images, mesh, candidates, 5, TargetStatistic::Mean, WindowFootprint::Surface, AdjustmentModel::Offset, copy).boundary_vertices;
+    boundary = adjust_boundaries_to_global_reference(*scene, images, mesh, candidates, GlobalReferenceOptions{}, copy).boundary_vertices;
   }
   state.counters["boundary_vertices"] = static_cast<double>(boundary);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(boundary));

@@ -39,6 +39,36 @@ class Node;
 // Unlimited concurrency: the node may process any number of tiles at once.
 inline constexpr int kUnlimited = 0;
 
+// A node type's contract, registered once (Registry::add_type) and shared by every
+// implementation: its scope, its ports with their packet types, and the parameters every
+// implementation takes. An input that some implementations do without is optional here; an
+// implementation that needs it says so (NodeImpl::required_inputs). So one wiring that connects
+// every port fits every implementation, and swapping impl needs no rewiring.
+struct NodeType {
+  std::string type;  // user-facing node type, e.g. "CoarseVisibility"
+  std::string doc;   // one paragraph: what the type does, whatever the implementation
+  Scope scope = Scope::PerTile;
+  std::vector<PortSpec> inputs;
+  std::vector<PortSpec> outputs;
+  std::vector<ParamSpec> params;  // shared by every implementation
+};
+
+// What an implementation adds to its type's contract (Registry::add_impl).
+struct NodeImpl {
+  std::string type;
+  std::string impl;  // implementation name, e.g. "depth_map"
+  int version = 1;   // bump when results change; part of cache keys
+  std::string doc;   // one paragraph: how this implementation does it
+  std::vector<std::string> required_inputs;  // optional inputs of the type this implementation needs
+  std::vector<ParamSpec> params;             // its own, after the type's shared ones
+  int concurrency = kUnlimited;
+  bool default_impl = false;
+  std::function<std::unique_ptr<Node>(const Params&)> create;
+};
+
+// One implementation with its type's contract merged in: what validation, the executor, the
+// harness and the docs read. inputs are the type's, with `optional` cleared on the ones this
+// implementation requires; params are the type's shared ones followed by its own.
 struct NodeDescriptor {
   std::string type;  // user-facing node type, e.g. "CoarseVisibility"
   std::string impl;  // implementation name, e.g. "depth_map"

@@ -14,7 +14,12 @@ std::string describe_constraint(const ParamSpec& spec);
 // Ports, parameters (kind, default, range, doc), scope, concurrency and version of one impl.
 std::string describe_node_text(const NodeDescriptor& descriptor);
 
-// One Markdown page per node type: every implementation, default first.
+// The type's contract once (doc, scope, ports, shared parameters), then every implementation
+// (default first) with only what it adds: its doc, the optional inputs it requires, its own
+// parameters. `utexgen inspect TYPE`.
+std::string describe_type_text(const Registry& registry, const std::string& type);
+
+// The same as one Markdown page (docs/nodes/TYPE.md).
 std::string describe_type_markdown(const Registry& registry, const std::string& type);
 
 }  // namespace utx::graph

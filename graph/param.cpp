@@ -128,6 +128,7 @@ std::string check_param_value(const ParamSpec& spec, const nlohmann::json& value
 const nlohmann::json& Params::at(const std::string& name) const {
   auto it = values_.find(name);
   if (it == values_.end()) throw std::logic_error("parameter '" + name + "' was not declared by the node");
+  if (read_log_ != nullptr) read_log_->names.insert(name);
   return *it;
 }
 

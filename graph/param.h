@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -45,12 +46,19 @@ struct ParamSpec {
 // Returns an empty string when `value` is acceptable for `spec`, else what is wrong with it.
 std::string check_param_value(const ParamSpec& spec, const nlohmann::json& value);
 
+// The names a node read from its Params, for the test that finds parameters declared but never
+// read. Only tests pass one; a run reads without a log.
+struct ParamReadLog {
+  std::set<std::string> names;
+};
+
 // The validated parameter values of one node instance (defaults filled in). Reading a name the
 // node did not declare is a programming error and throws std::logic_error.
 class Params {
  public:
   Params() = default;
-  explicit Params(nlohmann::json values) : values_(std::move(values)) {}
+  explicit Params(nlohmann::json values, ParamReadLog* read_log = nullptr)
+      : values_(std::move(values)), read_log_(read_log) {}
 
   bool get_bool(const std::string& name) const;
   std::int64_t get_int(const std::string& name) const;
@@ -65,6 +73,7 @@ class Params {
  private:
   const nlohmann::json& at(const std::string& name) const;
   nlohmann::json values_ = nlohmann::json::object();
+  ParamReadLog* read_log_ = nullptr;
 };
 
 }  // namespace utx::graph

@@ -2,7 +2,7 @@
 // What a plugin exports: one extern "C" function returning its PluginInfo. The loader reads
 // abi_version first and calls register_nodes only when it matches this build's kPluginAbiVersion.
 //
-//   void register_my_nodes(utx::graph::Registry& r) { r.add(...); }
+//   void register_my_nodes(utx::graph::Registry& r) { r.add_impl(...); }  // or add_type + add_impl
 //   UTEXGEN_PLUGIN("my_nodes", register_my_nodes)
 
 #include "graph/registry.h"
@@ -11,7 +11,9 @@ namespace utx::graph {
 
 // Bump whenever a type crossing the plugin boundary changes layout (NodeDescriptor, Registry,
 // Packet, NodeContext, Params, ...): plugins built against another version must not be called.
-inline constexpr int kPluginAbiVersion = 2;  // 2: Packet carries whether take() may move its value
+// 2: Packet carries whether take() may move its value. 3: node types registered apart from their
+// implementations (NodeType, NodeImpl, Registry::add_type / add_impl); Params may log reads.
+inline constexpr int kPluginAbiVersion = 3;
 
 // Layout frozen forever: abi_version stays the first member so any version can be read.
 struct PluginInfo {

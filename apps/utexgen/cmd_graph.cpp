@@ -96,8 +96,12 @@ int cmd_inspect(const GraphOptions& options) {
     std::cerr << "inspect: unknown node type '" << type << "'" << graph::did_you_mean(type, registry.types()) << "\n";
     return 2;
   }
+  // TYPE: the contract once and what each implementation adds; TYPE/IMPL: that one, merged.
+  if (impl.empty()) {
+    std::cout << graph::describe_type_text(registry, type);
+    return 0;
+  }
   const graph::NodeDescriptor* d = registry.find(type, impl);
-  if (d == nullptr && impl.empty()) d = impls.front();
   if (d == nullptr) {
     std::vector<std::string> names;
     for (const auto* i : impls) names.push_back(i->impl);
@@ -166,8 +170,10 @@ void add_graph_commands(CLI::App& app, CommandStatus& status) {
   add_plugin_dir_option(*nodes, *options);
   nodes->callback([options, &status] { status.exit_code = cmd_nodes(*options); });
 
-  auto* inspect = app.add_subcommand("inspect", "ports and parameters (defaults, ranges, docs) of one node");
-  inspect->add_option("node", options->node, "TYPE or TYPE/IMPL")->required();
+  auto* inspect = app.add_subcommand("inspect", "ports and parameters (defaults, ranges, docs) of one node type");
+  inspect->add_option("node", options->node,
+                      "TYPE (its contract and each implementation's own parameters) or TYPE/IMPL (one, merged)")
+      ->required();
   add_plugin_dir_option(*inspect, *options);
   inspect->callback([options, &status] { status.exit_code = cmd_inspect(*options); });
 

@@ -145,10 +145,22 @@ bool is_bake_output(const std::string& name, const std::string& id) {
 
 }  // namespace
 
+const graph::ParamTable<BakeOptions>& bake_option_params() {
+  static const auto table =
+      graph::ParamTable<BakeOptions>()
+          .real("texel_density", &BakeOptions::texel_density, 0.01, 64.0,
+                "chart texels per photo pixel (1 = the photo's own resolution)")
+          .integer("padding", &BakeOptions::padding, 0, 64, "texels dilated around every chart so filtering never bleeds")
+          .integer("max_page_size", &BakeOptions::max_page_size, 64, 16384, "largest atlas page side, texels")
+          .boolean("write_glb", &BakeOptions::write_glb, "also write a binary glTF 2.0 file with the pages embedded")
+          .boolean("fill_unseen", &BakeOptions::fill_unseen,
+                   "colour the faces no photo textures from the textured faces around them (false: grey)");
+  return table;
+}
+
 void BakeOptions::check() const {
-  if (!(texel_density > 0) || texel_density > 64)
-    throw std::invalid_argument("Bake: texel_density must be in (0, 64], got " + std::to_string(texel_density));
-  if (padding < 0 || padding > 64) throw std::invalid_argument("Bake: padding must be in [0, 64], got " + std::to_string(padding));
+  if (const std::string problem = bake_option_params().check(*this); !problem.empty())
+    throw std::invalid_argument("Bake: " + problem);
   if (max_page_size < 16 + 2 * padding)
     throw std::invalid_argument("Bake: max_page_size " + std::to_string(max_page_size) + " is too small for padding " +
                                 std::to_string(padding));

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "graph/param_table.h"
 #include "nodes/bake/baked_tile.h"
 #include "nodes/common/labeling.h"
 #include "nodes/common/run_inputs.h"
@@ -23,6 +24,10 @@ struct BakeOptions {
   // Throws std::invalid_argument explaining the first bad value.
   void check() const;
 };
+
+// Every field as a node parameter (Bake/atlas): names, ranges and docs, and the range check
+// check() applies to options built in code.
+const graph::ParamTable<BakeOptions>& bake_option_params();
 
 struct BakeHooks {
   std::function<void(const std::string&)> warn;

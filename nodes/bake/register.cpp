@@ -42,9 +42,20 @@ class AtlasBake : public graph::Node {
 }  // namespace
 
 void register_bake(graph::Registry& registry) {
-  using graph::ParamSpec;
   using graph::PortSpec;
-  graph::NodeDescriptor d;
+  graph::NodeType t;
+  t.type = "Bake";
+  t.doc = "Writes the tile's textured mesh: texture atlas pages and the mesh files that use them, into the tile's "
+          "output folder.";
+  t.scope = graph::Scope::PerTile;
+  t.inputs = {PortSpec::of<SceneContext>("scene", "cameras, photos and the image cache"),
+              PortSpec::of<TileInput>("tile", "the tile's mesh and output folder"),
+              PortSpec::of<Labeling>("labeling", "the view chosen for each face"),
+              PortSpec::of<TexturePatches>("patches", "texture patches with per-vertex colour adjustments")};
+  t.outputs = {PortSpec::of<BakedTile>("result", "written files, counts, atlas fill, timings")};
+  registry.add_type(std::move(t));
+
+  graph::NodeImpl d;
   d.type = "Bake";
   d.impl = "atlas";
   d.version = 2;  // 2: .glb written +Y up, with _VIEW
@@ -59,31 +70,11 @@ void register_bake(graph::Registry& registry) {
       "show at their shared vertices, baked into small charts of their own and listed as filled in the "
       "sidecar; faces whose unseen region touches no textured face keep a separate grey material, never a "
       "photo.";
-  d.scope = graph::Scope::PerTile;
-  d.inputs = {PortSpec::of<SceneContext>("scene", "cameras, photos and the image cache"),
-              PortSpec::of<TileInput>("tile", "the tile's mesh and output folder"),
-              PortSpec::of<Labeling>("labeling", "the view chosen for each face"),
-              PortSpec::of<TexturePatches>("patches", "texture patches with per-vertex colour adjustments")};
-  d.outputs = {PortSpec::of<BakedTile>("result", "written files, counts, atlas fill, timings")};
-  d.params = {
-      ParamSpec::real("texel_density", 1.0, 0.01, 64.0,
-                      "chart texels per photo pixel (1 = the photo's own resolution)"),
-      ParamSpec::integer("padding", 2, 0, 64, "texels dilated around every chart so filtering never bleeds"),
-      ParamSpec::integer("max_page_size", 8192, 64, 16384, "largest atlas page side, texels"),
-      ParamSpec::boolean("write_glb", true, "also write a binary glTF 2.0 file with the pages embedded"),
-      ParamSpec::boolean("fill_unseen", true,
-                         "colour the faces no photo textures from the textured faces around them (false: grey)"),
-  };
+  d.params = bake::bake_option_params().specs();
   d.create = [](const graph::Params& p) -> std::unique_ptr<graph::Node> {
-    bake::BakeOptions options;
-    options.texel_density = p.get_float("texel_density");
-    options.padding = static_cast<int>(p.get_int("padding"));
-    options.max_page_size = static_cast<int>(p.get_int("max_page_size"));
-    options.write_glb = p.get_bool("write_glb");
-    options.fill_unseen = p.get_bool("fill_unseen");
-    return std::make_unique<AtlasBake>(options);
+    return std::make_unique<AtlasBake>(bake::bake_option_params().read(p));
   };
-  registry.add(std::move(d));
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace utx::nodes

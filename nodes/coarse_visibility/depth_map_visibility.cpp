@@ -20,12 +20,28 @@
 namespace utx::nodes {
 namespace {
 
+struct DepthMapVisibilityOptions {
+  double uncertainty = 0.001;
+  double same_surface = 0.5;
+};
+
+const graph::ParamTable<DepthMapVisibilityOptions>& depth_map_visibility_params() {
+  static const auto table =
+      graph::ParamTable<DepthMapVisibilityOptions>()
+          .real("uncertainty", &DepthMapVisibilityOptions::uncertainty, 0.0, 0.1,
+                "zone of uncertainty as a fraction of the global depth range (paper: 0.1%)")
+          .real("same_surface", &DepthMapVisibilityOptions::same_surface, 0.0, 1.0,
+                "fraction of the zone within which a face behind the map at all samples is taken as the surface the "
+                "map saw (visible) without a ray");
+  return table;
+}
+
 class DepthMapVisibility : public graph::Node {
  public:
-  explicit DepthMapVisibility(const graph::Params& p)
-      : cos_limit_(std::cos(p.get_float("angle_limit_deg") * std::numbers::pi / 180.0)),
-        uncertainty_(p.get_float("uncertainty")),
-        same_surface_(p.get_float("same_surface")) {}
+  DepthMapVisibility(const VisibilitySharedOptions& shared, const DepthMapVisibilityOptions& own)
+      : cos_limit_(std::cos(shared.angle_limit_deg * std::numbers::pi / 180.0)),
+        uncertainty_(own.uncertainty),
+        same_surface_(own.same_surface) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -95,7 +111,7 @@ class DepthMapVisibility : public graph::Node {
 }  // namespace
 
 void register_depth_map_visibility(graph::Registry& registry) {
-  graph::NodeDescriptor d;
+  graph::NodeImpl d;
   d.type = "CoarseVisibility";
   d.impl = "depth_map";
   d.default_impl = true;
@@ -105,18 +121,12 @@ void register_depth_map_visibility(graph::Registry& registry) {
       "the global depth map: clearly in front -> Visible, clearly behind -> rejected, inside the zone "
       "of uncertainty -> Undecided (for RayRefine). Vertex candidate sets use only the vertex position "
       "and the global depth map, so they are the same in every tile.";
-  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
-              graph::PortSpec::of<TileInput>("tile", "the tile's mesh and views"),
-              graph::PortSpec::of<DepthMaps>("depth", "global depth maps (DepthRender)")};
-  d.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidate views per face and vertex")};
-  d.params = {visibility_angle_param(),
-              graph::ParamSpec::real("uncertainty", 0.001, 0.0, 0.1,
-                                     "zone of uncertainty as a fraction of the global depth range (paper: 0.1%)"),
-              graph::ParamSpec::real("same_surface", 0.5, 0.0, 1.0,
-                                     "fraction of the zone within which a face behind the map at all samples is "
-                                     "taken as the surface the map saw (visible) without a ray")};
-  d.create = [](const graph::Params& p) { return std::make_unique<DepthMapVisibility>(p); };
-  registry.add(std::move(d));
+  d.required_inputs = {"depth"};
+  d.params = depth_map_visibility_params().specs();
+  d.create = [](const graph::Params& p) {
+    return std::make_unique<DepthMapVisibility>(visibility_shared_params().read(p), depth_map_visibility_params().read(p));
+  };
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace utx::nodes

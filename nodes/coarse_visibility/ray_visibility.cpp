@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 
@@ -19,6 +20,7 @@
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/coarse_visibility/visibility_stats.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/segment_occlusion_params.h"
 #include "nodes/scene_index/scene_index_packet.h"
 #include "scene/index/segment_occlusion.h"
 #include "scene/raycaster.h"
@@ -31,10 +33,11 @@ constexpr double kVertexCosAngle = 0.5;
 
 class RayVisibility : public graph::Node {
  public:
-  RayVisibility(const graph::Params& p, bool use_index)
-      : cos_limit_(std::cos(p.get_float("angle_limit_deg") * std::numbers::pi / 180.0)), use_index_(use_index) {
-    if (use_index_) options_.index_skip_voxels = p.get_float("index_skip_voxels");
-  }
+  // Without options the tile's own mesh is the only occluder (tile_local).
+  RayVisibility(const VisibilitySharedOptions& shared, std::optional<scene::SegmentOcclusionOptions> index_options)
+      : cos_limit_(std::cos(shared.angle_limit_deg * std::numbers::pi / 180.0)),
+        use_index_(index_options.has_value()),
+        options_(index_options.value_or(scene::SegmentOcclusionOptions{})) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -94,36 +97,36 @@ class RayVisibility : public graph::Node {
   scene::SegmentOcclusionOptions options_;
 };
 
-graph::NodeDescriptor ray_descriptor(std::string impl, std::string doc, bool use_index) {
-  graph::NodeDescriptor d;
+graph::NodeImpl ray_impl(std::string impl, std::string doc, bool use_index) {
+  graph::NodeImpl d;
   d.type = "CoarseVisibility";
   d.impl = std::move(impl);
-  d.doc = std::move(doc);
-  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
-              graph::PortSpec::of<TileInput>("tile", "the tile's mesh and views")};
-  if (use_index)
-    d.inputs.push_back(graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene"));
-  d.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidate views per face and vertex, all Visible")};
-  d.params = {visibility_angle_param()};
-  if (use_index)
-    d.params.push_back(graph::ParamSpec::real("index_skip_voxels", 2.0, 0.0, 64.0,
-                                              "index hits nearer than this many voxels (over the viewing-angle "
-                                              "cosine) are the point's own surface"));
-  d.create = [use_index](const graph::Params& p) { return std::make_unique<RayVisibility>(p, use_index); };
+  d.doc = std::move(doc) + " Every candidate is Visible.";
+  if (use_index) {
+    d.required_inputs = {"index"};
+    d.params = segment_occlusion_params().specs();
+    d.create = [](const graph::Params& p) {
+      return std::make_unique<RayVisibility>(visibility_shared_params().read(p), segment_occlusion_params().read(p));
+    };
+  } else {
+    d.create = [](const graph::Params& p) {
+      return std::make_unique<RayVisibility>(visibility_shared_params().read(p), std::nullopt);
+    };
+  }
   return d;
 }
 
 }  // namespace
 
 void register_ray_visibility(graph::Registry& registry) {
-  registry.add(ray_descriptor("tile_local",
-                              "Exact rays against the tile's own mesh only, for every face-view pair (the per-tile "
-                              "MVS-Texturing baseline: blind to occluders in other tiles).",
-                              false));
-  registry.add(ray_descriptor("rays_only",
-                              "Exact rays for every face-view pair: the tile's mesh with Embree, the rest of the "
-                              "scene through the SceneIndex; no depth-map pass.",
-                              true));
+  registry.add_impl(ray_impl("tile_local",
+                             "Exact rays against the tile's own mesh only, for every face-view pair (the per-tile "
+                             "MVS-Texturing baseline: blind to occluders in other tiles).",
+                             false));
+  registry.add_impl(ray_impl("rays_only",
+                             "Exact rays for every face-view pair: the tile's mesh with Embree, the rest of the "
+                             "scene through the SceneIndex; no depth-map pass.",
+                             true));
 }
 
 }  // namespace utx::nodes

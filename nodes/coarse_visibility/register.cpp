@@ -1,13 +1,34 @@
 #include "nodes/coarse_visibility/register.h"
 
+#include "nodes/common/candidates.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/depth_render/depth_maps.h"
+#include "nodes/scene_index/scene_index_packet.h"
+
 namespace utx::nodes {
 
-graph::ParamSpec visibility_angle_param() {
-  return graph::ParamSpec::real("angle_limit_deg", 75.0, 0.0, 90.0,
-                                "largest angle between face normal and direction to the camera");
+const graph::ParamTable<VisibilitySharedOptions>& visibility_shared_params() {
+  static const auto table = graph::ParamTable<VisibilitySharedOptions>().real(
+      "angle_limit_deg", &VisibilitySharedOptions::angle_limit_deg, 0.0, 90.0,
+      "largest angle between face normal and direction to the camera");
+  return table;
 }
 
 void register_coarse_visibility(graph::Registry& registry) {
+  graph::NodeType t;
+  t.type = "CoarseVisibility";
+  t.doc =
+      "The candidate views of every face and vertex of the tile: in front of the camera, inside the photo, "
+      "facing it within the angle limit, and not occluded. Pairs whose occlusion needs an exact test are left "
+      "Undecided for RayRefine.";
+  t.scope = graph::Scope::PerTile;
+  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
+              graph::PortSpec::of<TileInput>("tile", "the tile's mesh and views"),
+              graph::PortSpec::of<DepthMaps>("depth", "global depth maps (DepthRender)", true),
+              graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene", true)};
+  t.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidate views per face and vertex")};
+  t.params = visibility_shared_params().specs();
+  registry.add_type(std::move(t));
   register_depth_map_visibility(registry);
   register_ray_visibility(registry);
 }

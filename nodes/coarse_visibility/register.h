@@ -1,6 +1,6 @@
 #pragma once
 
-#include "graph/param.h"
+#include "graph/param_table.h"
 #include "graph/registry.h"
 
 namespace utx::nodes {
@@ -10,6 +10,11 @@ void register_coarse_visibility(graph::Registry& registry);
 
 void register_depth_map_visibility(graph::Registry& registry);
 void register_ray_visibility(graph::Registry& registry);
-graph::ParamSpec visibility_angle_param();
+
+// The parameters every CoarseVisibility implementation takes.
+struct VisibilitySharedOptions {
+  double angle_limit_deg = 75.0;
+};
+const graph::ParamTable<VisibilitySharedOptions>& visibility_shared_params();
 
 }  // namespace utx::nodes

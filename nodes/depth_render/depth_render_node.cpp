@@ -8,6 +8,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "graph/param_table.h"
 #include "graph/registry.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/depth_render/depth_manifest.h"
@@ -23,10 +24,27 @@ namespace {
 
 constexpr int kVersion = 2;  // 2: depth from the 1/z gradient (may differ in the last bit; none did on synth medium)
 
+// Taken by both implementations: the type's shared parameters.
+struct DepthRenderOptions {
+  double resolution = 0.5;
+  std::int64_t memory_mib = 512;
+};
+
+const graph::ParamTable<DepthRenderOptions>& depth_render_params() {
+  static const auto table =
+      graph::ParamTable<DepthRenderOptions>()
+          .real("resolution", &DepthRenderOptions::resolution, 0.05, 1.0,
+                "depth-map size relative to the photo (0.5: a depth pixel spans 2x2 photo pixels)")
+          .integer("memory_mib", &DepthRenderOptions::memory_mib, 1, 1 << 20,
+                   "memory for depth buffers held at once; more cameras per tile pass")
+          .not_affecting_result();
+  return table;
+}
+
 class DepthRenderNode : public graph::Node {
  public:
-  DepthRenderNode(const graph::Params& params, bool ray_cast)
-      : resolution_(params.get_float("resolution")), memory_mib_(params.get_int("memory_mib")), ray_cast_(ray_cast) {}
+  DepthRenderNode(const DepthRenderOptions& options, bool ray_cast)
+      : resolution_(options.resolution), memory_mib_(options.memory_mib), ray_cast_(ray_cast) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -140,29 +158,29 @@ class DepthRenderNode : public graph::Node {
 }  // namespace
 
 void register_depth_render(graph::Registry& registry) {
+  graph::NodeType t;
+  t.type = "DepthRender";
+  t.doc = "Once per run: one global depth map per view from all tile meshes (one tile in memory at a time, "
+          "per-pixel minimum), stored as float EXR (camera-z, +inf = no surface) in global_dir/depth and reused "
+          "while cameras, meshes and parameters are unchanged.";
+  t.scope = graph::Scope::Global;
+  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: views and tile meshes")};
+  t.outputs = {graph::PortSpec::of<DepthMaps>("depth", "one depth map per view, read through the image cache")};
+  t.params = depth_render_params().specs();
+  registry.add_type(std::move(t));
   for (const bool ray_cast : {false, true}) {
-    graph::NodeDescriptor d;
+    graph::NodeImpl d;
     d.type = "DepthRender";
     d.impl = ray_cast ? "embree" : "raster";
     d.version = kVersion;
     d.default_impl = !ray_cast;
-    d.scope = graph::Scope::Global;
-    d.doc = std::string(ray_cast ? "Ray casts (Embree, one RayCaster per tile)" : "Rasterises on the CPU") +
-            " one global depth map per view from all tile meshes (one tile in memory at a time, per-pixel "
-            "minimum), stores them as float EXR (camera-z, +inf = no surface) in global_dir/depth and reuses "
-            "them while cameras, meshes and parameters are unchanged.";
-    d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: views and tile meshes")};
-    d.outputs = {graph::PortSpec::of<DepthMaps>("depth", "one depth map per view, read through the image cache")};
-    d.params = {
-        graph::ParamSpec::real("resolution", 0.5, 0.05, 1.0,
-                               "depth-map size relative to the photo (0.5: a depth pixel spans 2x2 photo pixels)"),
-        graph::ParamSpec::integer("memory_mib", 512, 1, 1 << 20,
-                                  "memory for depth buffers held at once; more cameras per tile pass")
-            .not_affecting_result(),
-    };
+    d.doc = ray_cast ? "Ray casts the depth maps with Embree, one RayCaster per tile."
+                     : "Rasterises the depth maps on the CPU.";
     d.concurrency = 1;
-    d.create = [ray_cast](const graph::Params& p) { return std::make_unique<DepthRenderNode>(p, ray_cast); };
-    registry.add(std::move(d));
+    d.create = [ray_cast](const graph::Params& p) {
+      return std::make_unique<DepthRenderNode>(depth_render_params().read(p), ray_cast);
+    };
+    registry.add_impl(std::move(d));
   }
 }
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "graph/param_table.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/labeling.h"
 #include "nodes/common/photo_scores.h"
@@ -21,13 +22,9 @@ enum class Solver { AlphaExpansion, BestView, Icm };
 
 class SelectNode : public graph::Node {
  public:
-  SelectNode(Solver solver, const graph::Params& p) : solver_(solver) {
-    options_.potts_weight = p.get_float("potts_weight");
-    options_.normalization =
-        p.get_string("normalization") == "face_max" ? QualityNormalization::FaceMax : QualityNormalization::Percentile;
-    if (solver == Solver::AlphaExpansion) iterations_ = static_cast<int>(p.get_int("max_cycles"));
-    if (solver == Solver::Icm) iterations_ = static_cast<int>(p.get_int("max_sweeps"));
-  }
+  // iterations: expansion cycles or ICM sweeps at most; unused by best_view.
+  SelectNode(Solver solver, const SelectionOptions& options, int iterations)
+      : solver_(solver), options_(options), iterations_(iterations) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -82,49 +79,88 @@ class SelectNode : public graph::Node {
   int iterations_ = 0;
 };
 
-graph::NodeDescriptor base_descriptor(std::string impl, std::string doc) {
-  using graph::ParamSpec;
-  graph::NodeDescriptor d;
+// The MRF's parameters, taken by the three built-in solvers (not by every GraphCutSelect: a
+// plugin may choose views without an MRF).
+const graph::ParamTable<SelectionOptions>& selection_params() {
+  static const auto table =
+      graph::ParamTable<SelectionOptions>()
+          .real("potts_weight", &SelectionOptions::potts_weight, 0.0, 1e3,
+                "cost of an edge between faces of different views (data costs are in [0, 1])")
+          .choice("normalization", &SelectionOptions::normalization,
+                  {{"percentile", QualityNormalization::Percentile}, {"face_max", QualityNormalization::FaceMax}},
+                  "data cost 1 - quality / norm; norm: the tile's 99.5th quality percentile (MVS-Texturing) or the "
+                  "face's best");
+  return table;
+}
+
+struct ExpansionOptions {
+  int max_cycles = 10;
+};
+
+const graph::ParamTable<ExpansionOptions>& expansion_params() {
+  static const auto table = graph::ParamTable<ExpansionOptions>().integer(
+      "max_cycles", &ExpansionOptions::max_cycles, 1, 1000, "expansion cycles over all views at most");
+  return table;
+}
+
+struct IcmOptions {
+  int max_sweeps = 20;
+};
+
+const graph::ParamTable<IcmOptions>& icm_params() {
+  static const auto table = graph::ParamTable<IcmOptions>().integer("max_sweeps", &IcmOptions::max_sweeps, 1, 1000,
+                                                                    "sweeps over all faces at most");
+  return table;
+}
+
+graph::NodeImpl select_impl(std::string impl, std::string doc) {
+  graph::NodeImpl d;
   d.type = "GraphCutSelect";
   d.impl = std::move(impl);
   d.doc = std::move(doc);
-  d.scope = graph::Scope::PerTile;
-  d.inputs = {graph::PortSpec::of<TileInput>("tile", "the tile's mesh (face adjacency)"),
-              graph::PortSpec::of<Candidates>("candidates", "visible (face, view) pairs"),
-              graph::PortSpec::of<PhotoScores>("scores", "data term and outlier flag per pair")};
-  d.outputs = {graph::PortSpec::of<Labeling>("labeling", "one view per face, or -1 (untextured)")};
-  d.params = {
-      ParamSpec::real("potts_weight", 1.0, 0.0, 1e3, "cost of an edge between faces of different views (data costs are in [0, 1])"),
-      ParamSpec::choice("normalization", "percentile", {"percentile", "face_max"},
-                        "data cost 1 - quality / norm; norm: the tile's 99.5th quality percentile (MVS-Texturing) or the face's best"),
-  };
+  d.params = selection_params().specs();
   return d;
 }
 
 }  // namespace
 
 void register_graph_cut_select(graph::Registry& registry) {
-  using graph::ParamSpec;
+  graph::NodeType t;
+  t.type = "GraphCutSelect";
+  t.doc = "Chooses one view per face (or none: untextured) from its candidates that are not outliers.";
+  t.scope = graph::Scope::PerTile;
+  t.inputs = {graph::PortSpec::of<TileInput>("tile", "the tile's mesh (face adjacency)"),
+              graph::PortSpec::of<Candidates>("candidates", "visible (face, view) pairs"),
+              graph::PortSpec::of<PhotoScores>("scores", "data term and outlier flag per pair")};
+  t.outputs = {graph::PortSpec::of<Labeling>("labeling", "one view per face, or -1 (untextured)")};
+  registry.add_type(std::move(t));
   {
-    auto d = base_descriptor("alpha_expansion",
-                             "One view per face minimising data cost + Potts smoothness over edge-adjacent faces, by "
-                             "alpha-expansion on Boykov-Kolmogorov max-flow. A face may take only its candidates "
-                             "that passed the photo-consistency test; faces with none stay untextured.");
+    auto d = select_impl("alpha_expansion",
+                         "One view per face minimising data cost + Potts smoothness over edge-adjacent faces, by "
+                         "alpha-expansion on Boykov-Kolmogorov max-flow. A face may take only its candidates "
+                         "that passed the photo-consistency test; faces with none stay untextured.");
     d.default_impl = true;
-    d.params.push_back(ParamSpec::integer("max_cycles", 10, 1, 1000, "expansion cycles over all views at most"));
-    d.create = [](const graph::Params& p) { return std::make_unique<SelectNode>(Solver::AlphaExpansion, p); };
-    registry.add(std::move(d));
+    d.params = graph::concat_params(std::move(d.params), expansion_params().specs());
+    d.create = [](const graph::Params& p) {
+      return std::make_unique<SelectNode>(Solver::AlphaExpansion, selection_params().read(p),
+                                          expansion_params().read(p).max_cycles);
+    };
+    registry.add_impl(std::move(d));
   }
   {
-    auto d = base_descriptor("best_view", "The lowest data cost per face, no smoothness (for comparison).");
-    d.create = [](const graph::Params& p) { return std::make_unique<SelectNode>(Solver::BestView, p); };
-    registry.add(std::move(d));
+    auto d = select_impl("best_view", "The lowest data cost per face, no smoothness (for comparison).");
+    d.create = [](const graph::Params& p) {
+      return std::make_unique<SelectNode>(Solver::BestView, selection_params().read(p), 0);
+    };
+    registry.add_impl(std::move(d));
   }
   {
-    auto d = base_descriptor("icm", "Greedy iterated conditional modes from the best views (for comparison).");
-    d.params.push_back(ParamSpec::integer("max_sweeps", 20, 1, 1000, "sweeps over all faces at most"));
-    d.create = [](const graph::Params& p) { return std::make_unique<SelectNode>(Solver::Icm, p); };
-    registry.add(std::move(d));
+    auto d = select_impl("icm", "Greedy iterated conditional modes from the best views (for comparison).");
+    d.params = graph::concat_params(std::move(d.params), icm_params().specs());
+    d.create = [](const graph::Params& p) {
+      return std::make_unique<SelectNode>(Solver::Icm, selection_params().read(p), icm_params().read(p).max_sweeps);
+    };
+    registry.add_impl(std::move(d));
   }
 }
 

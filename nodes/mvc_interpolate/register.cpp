@@ -3,6 +3,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "graph/param_table.h"
 #include "graph/registry.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/texture_patches.h"
@@ -13,9 +14,22 @@ namespace utx::nodes {
 
 namespace {
 
+struct MeanValueNodeOptions {
+  bool measure_patch_seams = false;
+};
+
+const graph::ParamTable<MeanValueNodeOptions>& mean_value_node_params() {
+  static const auto table = graph::ParamTable<MeanValueNodeOptions>().boolean(
+      "measure_patch_seams", &MeanValueNodeOptions::measure_patch_seams,
+      "also report stats patch_seam / patch_seam_unadjusted (surface windows) and patch_seam_pixel_windows / "
+      "patch_seam_pixel_windows_unadjusted: mean colour difference across patch seams in linear RGB (reads photo "
+      "windows twice more; for comparing colour methods)");
+  return table;
+}
+
 class MeanValueNode final : public graph::Node {
  public:
-  explicit MeanValueNode(bool measure_patch_seams) : measure_patch_seams_(measure_patch_seams) {}
+  explicit MeanValueNode(const MeanValueNodeOptions& options) : measure_patch_seams_(options.measure_patch_seams) {}
 
   void process(graph::NodeContext& ctx) const override {
     const graph::Packet& input = ctx.input("patches");
@@ -66,7 +80,20 @@ class MeanValueNode final : public graph::Node {
 }  // namespace
 
 void register_mvc_interpolate(graph::Registry& registry) {
-  graph::NodeDescriptor d;
+  graph::NodeType t;
+  t.type = "MVCInterpolate";
+  t.doc = "Gives every inner vertex of each texture patch a colour adjustment, interpolated from the patch's "
+          "boundary vertices.";
+  t.scope = graph::Scope::PerTile;
+  t.inputs = {
+      graph::PortSpec::of<SceneContext>("scene", "cameras (the embedding is the projection into the patch's photo)"),
+      graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
+      graph::PortSpec::of<TexturePatches>("patches", "patches with boundary adjustments"),
+  };
+  t.outputs = {graph::PortSpec::of<TexturePatches>("patches", "patches with every vertex adjusted")};
+  registry.add_type(std::move(t));
+
+  graph::NodeImpl d;
   d.type = "MVCInterpolate";
   d.impl = "mvc";
   d.default_impl = true;
@@ -75,20 +102,9 @@ void register_mvc_interpolate(graph::Registry& registry) {
       "boundary vertices with Floater's mean value coordinates, using the patch's projection into its "
       "own photo as planar embedding (sparse mean-value system, sparse LU per patch; holes and any "
       "boundary size). Input that is already complete passes through unchanged.";
-  d.scope = graph::Scope::PerTile;
-  d.inputs = {
-      graph::PortSpec::of<SceneContext>("scene", "cameras (the embedding is the projection into the patch's photo)"),
-      graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-      graph::PortSpec::of<TexturePatches>("patches", "patches with boundary adjustments"),
-  };
-  d.outputs = {graph::PortSpec::of<TexturePatches>("patches", "patches with every vertex adjusted")};
-  d.params = {graph::ParamSpec::boolean(
-      "measure_patch_seams", false,
-      "also report stats patch_seam / patch_seam_unadjusted (surface windows) and patch_seam_pixel_windows / "
-      "patch_seam_pixel_windows_unadjusted: mean colour difference across patch seams in linear RGB (reads photo "
-      "windows twice more; for comparing colour methods)")};
-  d.create = [](const graph::Params& p) { return std::make_unique<MeanValueNode>(p.get_bool("measure_patch_seams")); };
-  registry.add(std::move(d));
+  d.params = mean_value_node_params().specs();
+  d.create = [](const graph::Params& p) { return std::make_unique<MeanValueNode>(mean_value_node_params().read(p)); };
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace utx::nodes

@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "graph/param_table.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/photo_scores.h"
 #include "nodes/common/run_inputs.h"
@@ -18,17 +19,41 @@ namespace {
 
 enum class DataTerm { Gradient, Area };
 
+struct MeanShiftNodeOptions {
+  DataTerm data_term = DataTerm::Gradient;
+  bool outlier_test = true;
+};
+
+const graph::ParamTable<MeanShiftNodeOptions>& mean_shift_node_params() {
+  static const auto table =
+      graph::ParamTable<MeanShiftNodeOptions>()
+          .choice("data_term", &MeanShiftNodeOptions::data_term, {{"gradient", DataTerm::Gradient}, {"area", DataTerm::Area}},
+                  "gradient: Sobel magnitude integrated over the projection (Gal et al.); area: projected area")
+          .boolean("outlier_test", &MeanShiftNodeOptions::outlier_test,
+                   "run the colour outlier test (off: only unusable pairs are outliers)");
+  return table;
+}
+
+const graph::ParamTable<ColorOutlierOptions>& color_outlier_params() {
+  static const auto table =
+      graph::ParamTable<ColorOutlierOptions>()
+          .real("gauss_threshold", &ColorOutlierOptions::gauss_threshold, 0.0, 1.0,
+                "views whose Gaussian value exp(-d^2/2) is not above this are outliers")
+          .integer("max_iterations", &ColorOutlierOptions::max_iterations, 1, 100, "mean-shift iterations at most")
+          .integer("min_inliers", &ColorOutlierOptions::min_inliers, 2, 1000,
+                   "no test below this many views; never keep fewer inliers")
+          .real("variance_floor", &ColorOutlierOptions::variance_floor, 0.0, 1.0,
+                "added to the colour covariance diagonal (linear RGB squared)")
+          .boolean("leave_one_out", &ColorOutlierOptions::leave_one_out,
+                   "judge each inlier against the other inliers' statistics (off: Waechter's original, which cannot "
+                   "reject a single outlier among fewer than 12 views)");
+  return table;
+}
+
 class MeanShiftPhotoConsistency : public graph::Node {
  public:
-  explicit MeanShiftPhotoConsistency(const graph::Params& p)
-      : data_term_(p.get_string("data_term") == "area" ? DataTerm::Area : DataTerm::Gradient),
-        outlier_test_(p.get_bool("outlier_test")) {
-    options_.gauss_threshold = p.get_float("gauss_threshold");
-    options_.max_iterations = static_cast<int>(p.get_int("max_iterations"));
-    options_.min_inliers = static_cast<int>(p.get_int("min_inliers"));
-    options_.variance_floor = p.get_float("variance_floor");
-    options_.leave_one_out = p.get_bool("leave_one_out");
-  }
+  MeanShiftPhotoConsistency(const MeanShiftNodeOptions& node, const ColorOutlierOptions& outliers)
+      : data_term_(node.data_term), outlier_test_(node.outlier_test), options_(outliers) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -97,8 +122,18 @@ class MeanShiftPhotoConsistency : public graph::Node {
 }  // namespace
 
 void register_photo_consistency(graph::Registry& registry) {
-  using graph::ParamSpec;
-  graph::NodeDescriptor d;
+  graph::NodeType t;
+  t.type = "PhotoConsistency";
+  t.doc = "Scores every candidate (face, view) pair: how good the view's photo of the face is, its mean colour, "
+          "and whether it is an outlier the selection must not use.";
+  t.scope = graph::Scope::PerTile;
+  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "cameras and photos"),
+              graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
+              graph::PortSpec::of<Candidates>("candidates", "visible (face, view) pairs")};
+  t.outputs = {graph::PortSpec::of<PhotoScores>("scores", "quality, mean colour and outlier flag per candidate")};
+  registry.add_type(std::move(t));
+
+  graph::NodeImpl d;
   d.type = "PhotoConsistency";
   d.impl = "mean_shift";
   d.default_impl = true;
@@ -106,25 +141,11 @@ void register_photo_consistency(graph::Registry& registry) {
       "Per candidate pair: the data term (Sobel gradient-magnitude integral over the face's projection, "
       "or its projected area) and the face's mean colour; then Waechter's mean-shift test marks the "
       "views whose colour disagrees with the other views (moving objects) as outliers.";
-  d.scope = graph::Scope::PerTile;
-  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "cameras and photos"),
-              graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-              graph::PortSpec::of<Candidates>("candidates", "visible (face, view) pairs")};
-  d.outputs = {graph::PortSpec::of<PhotoScores>("scores", "quality, mean colour and outlier flag per candidate")};
-  d.params = {
-      ParamSpec::choice("data_term", "gradient", {"gradient", "area"},
-                        "gradient: Sobel magnitude integrated over the projection (Gal et al.); area: projected area"),
-      ParamSpec::boolean("outlier_test", true, "run the colour outlier test (off: only unusable pairs are outliers)"),
-      ParamSpec::real("gauss_threshold", 6e-3, 0.0, 1.0, "views whose Gaussian value exp(-d^2/2) is not above this are outliers"),
-      ParamSpec::integer("max_iterations", 10, 1, 100, "mean-shift iterations at most"),
-      ParamSpec::integer("min_inliers", 4, 2, 1000, "no test below this many views; never keep fewer inliers"),
-      ParamSpec::real("variance_floor", 1e-4, 0.0, 1.0, "added to the colour covariance diagonal (linear RGB squared)"),
-      ParamSpec::boolean("leave_one_out", true,
-                         "judge each inlier against the other inliers' statistics (off: Waechter's original, "
-                         "which cannot reject a single outlier among fewer than 12 views)"),
+  d.params = graph::concat_params(mean_shift_node_params().specs(), color_outlier_params().specs());
+  d.create = [](const graph::Params& p) {
+    return std::make_unique<MeanShiftPhotoConsistency>(mean_shift_node_params().read(p), color_outlier_params().read(p));
   };
-  d.create = [](const graph::Params& p) { return std::make_unique<MeanShiftPhotoConsistency>(p); };
-  registry.add(std::move(d));
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace utx::nodes

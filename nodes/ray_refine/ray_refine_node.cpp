@@ -10,6 +10,7 @@
 #include "graph/registry.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/segment_occlusion_params.h"
 #include "nodes/ray_refine/register.h"
 #include "nodes/scene_index/scene_index_packet.h"
 #include "scene/index/segment_occlusion.h"
@@ -20,7 +21,7 @@ namespace {
 
 class RayRefineNode : public graph::Node {
  public:
-  explicit RayRefineNode(const graph::Params& p) { options_.index_skip_voxels = p.get_float("index_skip_voxels"); }
+  explicit RayRefineNode(const scene::SegmentOcclusionOptions& options) : options_(options) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -96,7 +97,18 @@ class RayRefineNode : public graph::Node {
 }  // namespace
 
 void register_ray_refine(graph::Registry& registry) {
-  graph::NodeDescriptor d;
+  graph::NodeType t;
+  t.type = "RayRefine";
+  t.doc = "Decides the Undecided face-view pairs CoarseVisibility left; outputs only Visible entries.";
+  t.scope = graph::Scope::PerTile;
+  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
+              graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
+              graph::PortSpec::of<Candidates>("candidates", "coarse candidates, some Undecided"),
+              graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
+  t.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidates, all Visible")};
+  registry.add_type(std::move(t));
+
+  graph::NodeImpl d;
   d.type = "RayRefine";
   d.impl = "embree_vdb";
   d.default_impl = true;
@@ -104,16 +116,9 @@ void register_ray_refine(graph::Registry& registry) {
       "Decides the Undecided face-view pairs with exact rays: Embree against the tile's own mesh, "
       "the SceneIndex for the rest of the scene outside the tile's box. Outputs only Visible entries; "
       "already decided entries pass through unchanged.";
-  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
-              graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-              graph::PortSpec::of<Candidates>("candidates", "coarse candidates, some Undecided"),
-              graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
-  d.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidates, all Visible")};
-  d.params = {graph::ParamSpec::real("index_skip_voxels", 2.0, 0.0, 64.0,
-                                     "index hits nearer than this many voxels (over the viewing-angle cosine) "
-                                     "are the face's own surface")};
-  d.create = [](const graph::Params& p) { return std::make_unique<RayRefineNode>(p); };
-  registry.add(std::move(d));
+  d.params = segment_occlusion_params().specs();
+  d.create = [](const graph::Params& p) { return std::make_unique<RayRefineNode>(segment_occlusion_params().read(p)); };
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace utx::nodes

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "graph/param_table.h"
 #include "graph/registry.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/scene_index/register.h"
@@ -47,10 +48,25 @@ std::optional<IndexRecord> read_record(const std::filesystem::path& path) {
   return IndexRecord{j["fingerprint"].get<std::string>(), {f["size"].get<std::uint64_t>(), *checksum}};
 }
 
+struct SceneIndexOptions {
+  double voxel_size = 0.0;  // 0: from resolution
+  std::int64_t resolution = 2048;
+};
+
+const graph::ParamTable<SceneIndexOptions>& scene_index_params() {
+  static const auto table =
+      graph::ParamTable<SceneIndexOptions>()
+          .real("voxel_size", &SceneIndexOptions::voxel_size, 0.0, std::nullopt,
+                "voxel edge in scene units; 0 = longest scene side / resolution")
+          .integer("resolution", &SceneIndexOptions::resolution, 16, 65536,
+                   "voxels along the longest scene side when voxel_size is 0");
+  return table;
+}
+
 class SceneIndexNode : public graph::Node {
  public:
-  explicit SceneIndexNode(const graph::Params& p)
-      : voxel_size_(p.get_float("voxel_size")), resolution_(p.get_int("resolution")) {}
+  explicit SceneIndexNode(const SceneIndexOptions& options)
+      : voxel_size_(options.voxel_size), resolution_(options.resolution) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -123,26 +139,28 @@ class SceneIndexNode : public graph::Node {
 }  // namespace
 
 void register_scene_index(graph::Registry& registry) {
-  graph::NodeDescriptor d;
+  graph::NodeType t;
+  t.type = "SceneIndex";
+  t.doc = "Once per run: an index of the whole scene's surfaces that answers occlusion queries for a tile "
+          "without holding the other tiles' meshes.";
+  t.scope = graph::Scope::Global;
+  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: tile meshes")};
+  t.outputs = {graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
+  registry.add_type(std::move(t));
+
+  graph::NodeImpl d;
   d.type = "SceneIndex";
   d.impl = "vdb";
   d.version = kVersion;
   d.default_impl = true;
-  d.scope = graph::Scope::Global;
   d.doc =
       "Builds a conservative OpenVDB occupancy grid over all tile meshes (one tile in memory at a "
       "time) for cross-tile occlusion queries; persisted as global_dir/scene_index.vdb and reused "
       "while the meshes and parameters are unchanged.";
-  d.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: tile meshes")};
-  d.outputs = {graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
-  d.params = {
-      graph::ParamSpec::real("voxel_size", 0.0, 0.0, std::nullopt,
-                             "voxel edge in scene units; 0 = longest scene side / resolution"),
-      graph::ParamSpec::integer("resolution", 2048, 16, 65536, "voxels along the longest scene side when voxel_size is 0"),
-  };
+  d.params = scene_index_params().specs();
   d.concurrency = 1;
-  d.create = [](const graph::Params& p) { return std::make_unique<SceneIndexNode>(p); };
-  registry.add(std::move(d));
+  d.create = [](const graph::Params& p) { return std::make_unique<SceneIndexNode>(scene_index_params().read(p)); };
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace utx::nodes

@@ -453,13 +453,20 @@ class Builder {
 
 }  // namespace
 
-std::string TilesetOptions::check() const {
-  if (!(keep > 0 && keep < 1)) return "keep must lie in (0, 1), got " + number_text(keep);
-  if (min_faces < 1) return "min_faces must be at least 1";
-  if (min_page_side < 1) return "min_page_side must be at least 1";
-  if (jpeg_quality < 0 || jpeg_quality > 100) return "jpeg_quality must lie in [0, 100]";
-  return {};
+const graph::ParamTable<TilesetOptions>& tileset_option_params() {
+  static const auto table =
+      graph::ParamTable<TilesetOptions>()
+          .real("keep", &TilesetOptions::keep, 0.05, 0.9, "faces of each coarser level, as a fraction of the finer level's")
+          .integer("min_faces", &TilesetOptions::min_faces, 16, 100000000,
+                   "a tile's pyramid ends at a level with at most this many faces")
+          .integer("min_page_side", &TilesetOptions::min_page_side, 1, 16384,
+                   "atlas pages are never halved below this many texels a side")
+          .integer("jpeg_quality", &TilesetOptions::jpeg_quality, 0, 100,
+                   "coarser levels' atlas pages as JPEG at this quality (0: PNG, as level 0)");
+  return table;
 }
+
+std::string TilesetOptions::check() const { return tileset_option_params().check(*this); }
 
 TilesetResult build_tileset(const TilesetInput& input, const TilesetOptions& options, const TilesetHooks& hooks) {
   if (const std::string problem = options.check(); !problem.empty()) throw std::invalid_argument(problem);

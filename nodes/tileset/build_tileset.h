@@ -12,6 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "graph/param_table.h"
+
 namespace utx::nodes::tileset {
 
 struct TilesetOptions {
@@ -22,6 +24,10 @@ struct TilesetOptions {
   // Why these are rejected, or empty.
   std::string check() const;
 };
+
+// Every field as a node parameter (Tileset/quadtree_lod): names, ranges and docs, and the range
+// check check() applies to options built in code.
+const graph::ParamTable<TilesetOptions>& tileset_option_params();
 
 struct TilesetTile {
   std::string id;

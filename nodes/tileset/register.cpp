@@ -11,10 +11,28 @@
 namespace utx::nodes {
 namespace {
 
+// What the node adds to the tileset itself: the browser viewer.
+struct ViewerOptions {
+  bool viewer = true;
+  double viewer_max_error = 16.0;
+};
+
+const graph::ParamTable<ViewerOptions>& viewer_option_params() {
+  static const auto table =
+      graph::ParamTable<ViewerOptions>()
+          .boolean("viewer", &ViewerOptions::viewer,
+                   "also write the three.js viewer to OUT/viewer/ (utexgen view OUT serves it)")
+          .not_affecting_result()
+          .real("viewer_max_error", &ViewerOptions::viewer_max_error, 0.5, 1000.0,
+                "the viewer refines a node while its screen-space error exceeds this many pixels")
+          .not_affecting_result();
+  return table;
+}
+
 class QuadtreeLodTileset : public graph::Node {
  public:
-  QuadtreeLodTileset(tileset::TilesetOptions options, bool viewer, double viewer_error)
-      : options_(options), viewer_(viewer), viewer_error_(viewer_error) {
+  QuadtreeLodTileset(tileset::TilesetOptions options, const ViewerOptions& viewer)
+      : options_(options), viewer_(viewer.viewer), viewer_error_(viewer.viewer_max_error) {
     if (const auto problem = options_.check(); !problem.empty()) throw std::invalid_argument(problem);
   }
 
@@ -65,9 +83,16 @@ class QuadtreeLodTileset : public graph::Node {
 }  // namespace
 
 void register_tileset(graph::Registry& registry) {
-  using graph::ParamSpec;
   using graph::PortSpec;
-  graph::NodeDescriptor d;
+  graph::NodeType t;
+  t.type = "Tileset";
+  t.doc = "After the tiles: a streamable tileset of every tile's textured mesh, with levels of detail, under OUT.";
+  t.scope = graph::Scope::AfterTiles;
+  t.inputs = {PortSpec::of<SceneContext>("scene", "the scene: its tiles, georeference and output folder")};
+  t.outputs = {PortSpec::of<tileset::TilesetResult>("tileset", "where tileset.json is; nodes, depth, bytes")};
+  registry.add_type(std::move(t));
+
+  graph::NodeImpl d;
   d.type = "Tileset";
   d.impl = "quadtree_lod";
   d.version = 1;
@@ -80,31 +105,12 @@ void register_tileset(graph::Registry& registry) {
       "level coarser again. Bounding boxes per node, geometric errors from the measured simplification error and "
       "texel size, refine REPLACE, the root transform from the scene's georeference (ENU to ECEF) or none. A rerun "
       "rebuilds only the levels whose source .glb changed. Also writes the browser viewer to OUT/viewer/.";
-  d.scope = graph::Scope::AfterTiles;
   d.concurrency = 1;
-  d.inputs = {PortSpec::of<SceneContext>("scene", "the scene: its tiles, georeference and output folder")};
-  d.outputs = {PortSpec::of<tileset::TilesetResult>("tileset", "where tileset.json is; nodes, depth, bytes")};
-  d.params = {
-      ParamSpec::real("keep", 0.25, 0.05, 0.9, "faces of each coarser level, as a fraction of the finer level's"),
-      ParamSpec::integer("min_faces", 2048, 16, 100000000, "a tile's pyramid ends at a level with at most this many faces"),
-      ParamSpec::integer("min_page_side", 16, 1, 16384, "atlas pages are never halved below this many texels a side"),
-      ParamSpec::integer("jpeg_quality", 90, 0, 100,
-                         "coarser levels' atlas pages as JPEG at this quality (0: PNG, as level 0)"),
-      ParamSpec::boolean("viewer", true, "also write the three.js viewer to OUT/viewer/ (utexgen view OUT serves it)"),
-      ParamSpec::real("viewer_max_error", 16.0, 0.5, 1000.0,
-                      "the viewer refines a node while its screen-space error exceeds this many pixels"),
-  };
-  d.params[4].affects_result = false;
-  d.params[5].affects_result = false;
+  d.params = graph::concat_params(tileset::tileset_option_params().specs(), viewer_option_params().specs());
   d.create = [](const graph::Params& p) -> std::unique_ptr<graph::Node> {
-    tileset::TilesetOptions options;
-    options.keep = p.get_float("keep");
-    options.min_faces = static_cast<int>(p.get_int("min_faces"));
-    options.min_page_side = static_cast<int>(p.get_int("min_page_side"));
-    options.jpeg_quality = static_cast<int>(p.get_int("jpeg_quality"));
-    return std::make_unique<QuadtreeLodTileset>(options, p.get_bool("viewer"), p.get_float("viewer_max_error"));
+    return std::make_unique<QuadtreeLodTileset>(tileset::tileset_option_params().read(p), viewer_option_params().read(p));
   };
-  registry.add(std::move(d));
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace utx::nodes

@@ -52,9 +52,9 @@ Eigen::Vector3f channel_median(const std::vector<Eigen::Vector3f>& colours) {
   return out;
 }
 
-Eigen::Vector3f log_gain(const Eigen::Vector3f& target, const Eigen::Vector3f& own) {
+Eigen::Vector3f log_gain(const Eigen::Vector3f& target, const Eigen::Vector3f& own, float dark_floor) {
   const float limit = std::log(4.0f);
-  const Eigen::Array3f ratio = (target.array() + kGainDarkFloor) / (own.array().max(0.0f) + kGainDarkFloor);
+  const Eigen::Array3f ratio = (target.array() + dark_floor) / (own.array().max(0.0f) + dark_floor);
   return ratio.max(0.0f).log().min(limit).max(-limit).matrix();
 }
 
@@ -63,9 +63,14 @@ Eigen::Vector3f log_gain(const Eigen::Vector3f& target, const Eigen::Vector3f& o
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
-                                                           const Candidates& candidates, int window,
-                                                           TargetStatistic statistic, WindowFootprint footprint,
-                                                           AdjustmentModel model, TexturePatches& patches) {
+                                                           const Candidates& candidates,
+                                                           const GlobalReferenceOptions& options,
+                                                           TexturePatches& patches) {
+  const int window = options.window;
+  const TargetStatistic statistic = options.target;
+  const WindowFootprint footprint = options.footprint;
+  const AdjustmentModel model = options.model;
+  const auto dark_floor = static_cast<float>(options.gain_dark_floor);
   check_candidates(candidates, mesh, scene.views.size());
   GlobalReferenceStats stats;
   patches.model = model;
@@ -136,7 +141,7 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
       const WindowSample& own = sample_of(static_cast<std::uint32_t>(patch.view), v);
       if (has_target[v] && own.valid) {
         patch.adjustment[i] = model == AdjustmentModel::Offset ? Eigen::Vector3f(target[v] - own.mean)
-                                                               : log_gain(target[v], own.mean);
+                                                               : log_gain(target[v], own.mean, dark_floor);
       } else {
         // No colour to aim at: MVCInterpolate fills it from its neighbours like an inner vertex.
         // Kept at zero instead, it pinned its patch to the raw photo colour right where the

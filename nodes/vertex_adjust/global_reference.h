@@ -26,20 +26,26 @@ struct GlobalReferenceStats {
 // that see something else (a car, an occluder missing from the mesh, a misregistered photo).
 enum class TargetStatistic { Mean, Median };
 
-// Added to both colours of a gain: in near-black windows the ratio of two small, noisy values says
-// nothing about the exposure (the synthetic photos' pixel noise is 0.01).
-inline constexpr float kGainDarkFloor = 0.02f;
+struct GlobalReferenceOptions {
+  int window = 5;  // side n of the n x n window
+  TargetStatistic target = TargetStatistic::Mean;
+  WindowFootprint footprint = WindowFootprint::Surface;
+  AdjustmentModel model = AdjustmentModel::Offset;
+  // Added to both colours of a gain: in near-black windows the ratio of two small, noisy values says
+  // nothing about the exposure (the synthetic photos' pixel noise is 0.01).
+  double gain_dark_floor = 0.02;
+};
 
-// Fills the adjustments of the boundary vertices of every patch, in `model` (an offset
-// target - own, or the log of the gain (target + d) / (own + d) with d = kGainDarkFloor, within
+// Fills the adjustments of the boundary vertices of every patch, in options.model (an offset
+// target - own, or the log of the gain (target + d) / (own + d) with d = gain_dark_floor, within
 // +-log 4); inner vertices are left as they are. A boundary vertex without a target gets its flag
 // cleared, so MVCInterpolate fills it. Throws std::invalid_argument when the candidates do not fit
 // the mesh or the scene.
 GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& scene,
                                                            const scene::ImageStore& images,
                                                            const scene::TriangleMesh& mesh,
-                                                           const Candidates& candidates, int window,
-                                                           TargetStatistic statistic, WindowFootprint footprint,
-                                                           AdjustmentModel model, TexturePatches& patches);
+                                                           const Candidates& candidates,
+                                                           const GlobalReferenceOptions& options,
+                                                           TexturePatches& patches);
 
 }  // namespace utx::nodes

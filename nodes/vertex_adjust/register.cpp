@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "graph/param_table.h"
 #include "graph/registry.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/labeling.h"
@@ -46,14 +47,13 @@ void patch_stats(graph::NodeContext& ctx, const TexturePatches& patches) {
 
 class GlobalReferenceNode final : public graph::Node {
  public:
-  GlobalReferenceNode(int window, TargetStatistic statistic, WindowFootprint footprint, AdjustmentModel model)
-      : window_(window), statistic_(statistic), footprint_(footprint), model_(model) {}
+  explicit GlobalReferenceNode(const GlobalReferenceOptions& options) : options_(options) {}
   void process(graph::NodeContext& ctx) const override {
     const TileData data = tile_data(ctx);
     TexturePatches patches = patches_of(ctx, data);
     ctx.check_cancelled();
     const GlobalReferenceStats stats = adjust_boundaries_to_global_reference(
-        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), window_, statistic_, footprint_, model_, patches);
+        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), options_, patches);
     patch_stats(ctx, patches);
     ctx.stat("vertices_without_target", static_cast<double>(stats.vertices_without_target));
     ctx.stat("window_samples", static_cast<double>(stats.samples));
@@ -64,10 +64,7 @@ class GlobalReferenceNode final : public graph::Node {
   }
 
  private:
-  int window_;
-  TargetStatistic statistic_;
-  WindowFootprint footprint_;
-  AdjustmentModel model_;
+  GlobalReferenceOptions options_;
 };
 
 class NoAdjustmentNode final : public graph::Node {
@@ -104,87 +101,91 @@ class TileLevelingNode final : public graph::Node {
   TileLevelingOptions options_;
 };
 
-std::vector<graph::PortSpec> inputs(bool with_candidates) {
-  std::vector<graph::PortSpec> ports = {
-      graph::PortSpec::of<SceneContext>("scene", "cameras and photos"),
-      graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-      graph::PortSpec::of<Candidates>("candidates", "per-vertex global candidate views (refined)"),
-      graph::PortSpec::of<Labeling>("labeling", "one view per face"),
-  };
-  // The baselines do not need the candidates, but accept them so pipelines can swap impls freely.
-  if (!with_candidates) ports[2].optional = true;
-  return ports;
+constexpr const char* kWindowDoc = "side n of the n x n pixel window averaged around a vertex's projection";
+
+const graph::ParamTable<GlobalReferenceOptions>& global_reference_params() {
+  static const auto table =
+      graph::ParamTable<GlobalReferenceOptions>()
+          .integer("window", &GlobalReferenceOptions::window, 1, 64, kWindowDoc)
+          .choice("target", &GlobalReferenceOptions::target,
+                  {{"mean", TargetStatistic::Mean}, {"median", TargetStatistic::Median}},
+                  "how the candidate views' windows make the target: the paper's mean, or the per-channel median "
+                  "(ignores a minority that sees something else)")
+          .choice("footprint", &GlobalReferenceOptions::footprint,
+                  {{"surface", WindowFootprint::Surface}, {"pixels", WindowFootprint::Pixels}},
+                  "surface: every photo averages the same square of surface (n x n points at the finest "
+                  "candidate's pixel spacing); pixels: n x n pixels of each photo, more ground in coarser photos")
+          .choice("model", &GlobalReferenceOptions::model,
+                  {{"offset", AdjustmentModel::Offset}, {"gain", AdjustmentModel::LogGain}},
+                  "offset: add target - own (the paper); gain: multiply by target / own per channel, interpolated "
+                  "as a log (an exposure difference)")
+          .real("gain_dark_floor", &GlobalReferenceOptions::gain_dark_floor, 0.0, 1.0,
+                "model gain only: added to both colours (linear RGB) before their ratio, so near-black windows, "
+                "whose ratio is noise, get gains near 1 (must be > 0 where windows can be black)");
+  return table;
 }
 
-graph::ParamSpec window_param() {
-  return graph::ParamSpec::integer("window", 5, 1, 64,
-                                   "side n of the n x n pixel window averaged around a vertex's projection");
-}
-
-graph::NodeDescriptor descriptor(std::string impl, std::string doc, bool with_candidates) {
-  graph::NodeDescriptor d;
-  d.type = "VertexAdjust";
-  d.impl = std::move(impl);
-  d.doc = std::move(doc);
-  d.scope = graph::Scope::PerTile;
-  d.inputs = inputs(with_candidates);
-  d.outputs = {graph::PortSpec::of<TexturePatches>("patches", "texture patches with per-vertex colour adjustments")};
-  return d;
+const graph::ParamTable<TileLevelingOptions>& tile_leveling_params() {
+  static const auto table =
+      graph::ParamTable<TileLevelingOptions>()
+          .integer("window", &TileLevelingOptions::window, 1, 64, kWindowDoc)
+          .real("lambda", &TileLevelingOptions::lambda, 1e-6, 1e6, "weight of the smoothness term inside each patch")
+          .integer("max_iterations", &TileLevelingOptions::max_iterations, 1, 100000,
+                   "conjugate gradient iterations at most");
+  return table;
 }
 
 }  // namespace
 
 void register_vertex_adjust(graph::Registry& registry) {
-  graph::NodeDescriptor global = descriptor(
-      "global_reference",
-      "Groups faces with the same view into texture patches and moves every patch-boundary vertex "
-      "(tile border included) to a globally consistent target: the mean (or median) n x n window colour "
-      "over the vertex's candidate views (paper, equation 1). Inner vertices are left to MVCInterpolate.",
-      true);
-  global.default_impl = true;
-  global.params = {window_param(),
-                   graph::ParamSpec::choice("target", "mean", {"mean", "median"},
-                                            "how the candidate views' windows make the target: the paper's mean, or "
-                                            "the per-channel median (ignores a minority that sees something else)"),
-                   graph::ParamSpec::choice("footprint", "surface", {"surface", "pixels"},
-                                            "surface: every photo averages the same square of surface (n x n points "
-                                            "at the finest candidate's pixel spacing); pixels: n x n pixels of each "
-                                            "photo, more ground in coarser photos"),
-                   graph::ParamSpec::choice("model", "offset", {"offset", "gain"},
-                                            "offset: add target - own (the paper); gain: multiply by target / own "
-                                            "per channel, interpolated as a log (an exposure difference)")};
-  global.create = [](const graph::Params& p) {
-    const auto statistic = p.get_string("target") == "median" ? TargetStatistic::Median : TargetStatistic::Mean;
-    const auto footprint = p.get_string("footprint") == "pixels" ? WindowFootprint::Pixels : WindowFootprint::Surface;
-    const auto model = p.get_string("model") == "gain" ? AdjustmentModel::LogGain : AdjustmentModel::Offset;
-    return std::make_unique<GlobalReferenceNode>(static_cast<int>(p.get_int("window")), statistic, footprint, model);
+  graph::NodeType t;
+  t.type = "VertexAdjust";
+  t.doc = "Groups the tile's faces with the same view into texture patches and gives their vertices colour "
+          "adjustments that hide the seams between patches.";
+  t.scope = graph::Scope::PerTile;
+  t.inputs = {
+      graph::PortSpec::of<SceneContext>("scene", "cameras and photos"),
+      graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
+      graph::PortSpec::of<Candidates>("candidates", "per-vertex global candidate views (refined)", true),
+      graph::PortSpec::of<Labeling>("labeling", "one view per face"),
   };
-  registry.add(std::move(global));
+  t.outputs = {graph::PortSpec::of<TexturePatches>("patches", "texture patches with per-vertex colour adjustments")};
+  registry.add_type(std::move(t));
 
-  graph::NodeDescriptor none = descriptor(
-      "none", "Texture patches without any colour adjustment (all zero, complete): the comparison baseline.", false);
+  graph::NodeImpl global;
+  global.type = "VertexAdjust";
+  global.impl = "global_reference";
+  global.doc =
+      "Moves every patch-boundary vertex (tile border included) to a globally consistent target: the mean (or "
+      "median) n x n window colour over the vertex's candidate views (paper, equation 1). Inner vertices are left "
+      "to MVCInterpolate.";
+  global.default_impl = true;
+  global.required_inputs = {"candidates"};
+  global.params = global_reference_params().specs();
+  global.create = [](const graph::Params& p) {
+    return std::make_unique<GlobalReferenceNode>(global_reference_params().read(p));
+  };
+  registry.add_impl(std::move(global));
+
+  graph::NodeImpl none;
+  none.type = "VertexAdjust";
+  none.impl = "none";
+  none.doc = "Texture patches without any colour adjustment (all zero, complete): the comparison baseline.";
   none.create = [](const graph::Params&) { return std::make_unique<NoAdjustmentNode>(); };
-  registry.add(std::move(none));
+  registry.add_impl(std::move(none));
 
-  graph::NodeDescriptor leveling = descriptor(
-      "tile_leveling",
+  graph::NodeImpl leveling;
+  leveling.type = "VertexAdjust";
+  leveling.impl = "tile_leveling";
+  leveling.doc =
       "Waechter/Lempitsky-Ivanov seam leveling inside the tile only: per-vertex-per-patch adjustments "
       "by sparse least squares (seam colour differences + lambda * smoothness), conjugate gradient. "
-      "Sets every vertex; shows seams at tile borders.",
-      false);
-  leveling.params = {
-      window_param(),
-      graph::ParamSpec::real("lambda", 0.1, 1e-6, 1e6, "weight of the smoothness term inside each patch"),
-      graph::ParamSpec::integer("max_iterations", 1000, 1, 100000, "conjugate gradient iterations at most"),
-  };
+      "Sets every vertex; shows seams at tile borders.";
+  leveling.params = tile_leveling_params().specs();
   leveling.create = [](const graph::Params& p) {
-    TileLevelingOptions options;
-    options.window = static_cast<int>(p.get_int("window"));
-    options.lambda = p.get_float("lambda");
-    options.max_iterations = static_cast<int>(p.get_int("max_iterations"));
-    return std::make_unique<TileLevelingNode>(options);
+    return std::make_unique<TileLevelingNode>(tile_leveling_params().read(p));
   };
-  registry.add(std::move(leveling));
+  registry.add_impl(std::move(leveling));
 }
 
 }  // namespace utx::nodes

@@ -22,21 +22,18 @@ class NearestViewNode final : public graph::Node {
   }
 };
 
+// An implementation of the built-in GraphCutSelect: its ports are the type's contract, so they
+// are not declared here (the registry rejects a plugin whose ports would differ).
 void register_nearest_view(graph::Registry& registry) {
-  graph::NodeDescriptor d;
+  graph::NodeImpl d;
   d.type = "GraphCutSelect";
   d.impl = "nearest_view";
   d.version = 1;
   d.doc = "Per face, the non-outlier candidate view with the largest cosine between face normal and viewing "
           "direction (ties: lower view index); no smoothness term, so patches are small. A fast baseline; "
           "the labeling's energy is 0 and the stat 'mrf' is 0 because no MRF is minimised.";
-  d.scope = graph::Scope::PerTile;
-  d.inputs = {graph::PortSpec::of<nodes::TileInput>("tile", "the tile (its mesh gives face adjacency)"),
-              graph::PortSpec::of<nodes::Candidates>("candidates", "visible views per face"),
-              graph::PortSpec::of<nodes::PhotoScores>("scores", "outlier flags per candidate")};
-  d.outputs = {graph::PortSpec::of<nodes::Labeling>("labeling", "one view per face, or -1")};
   d.create = [](const graph::Params&) { return std::make_unique<NearestViewNode>(); };
-  registry.add(std::move(d));
+  registry.add_impl(std::move(d));
 }
 
 }  // namespace
