@@ -98,8 +98,9 @@ class ParamTable {
   std::string check(const Options& options) const {
     for (std::size_t i = 0; i < fields_.size(); ++i) {
       const nlohmann::json value = fields_[i].value_of(options);
+      if (value.is_null()) return specs_[i].name + " holds a value that is none of its choices";
       const std::string problem = check_param_value(specs_[i], value);
-      if (!problem.empty()) return specs_[i].name + " " + problem + (value.is_null() ? "" : " (got " + value.dump() + ")");
+      if (!problem.empty()) return specs_[i].name + " " + problem + " (got " + value.dump() + ")";
     }
     return {};
   }

@@ -12,7 +12,7 @@ utexgen_graph_fixture(no_entry_plugin ${UTEXGEN_GRAPH_FIXTURE_DIR} fixtures/no_e
 utexgen_graph_fixture(test_nodes_plugin ${UTEXGEN_GRAPH_FIXTURE_NODES_DIR} fixtures/test_nodes_plugin.cpp test_nodes.cpp)
 
 utexgen_add_test(utexgen_graph_tests
-  SOURCES framework_test.cpp pipeline_validation_test.cpp pipeline_limits_test.cpp executor_test.cpp plugin_test.cpp test_nodes.cpp
+  SOURCES framework_test.cpp contract_test.cpp pipeline_validation_test.cpp pipeline_limits_test.cpp executor_test.cpp plugin_test.cpp test_nodes.cpp
   LIBS utexgen_graph Eigen3::Eigen)
 target_compile_definitions(utexgen_graph_tests PRIVATE
   UTEXGEN_GRAPH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -22,3 +22,6 @@ utexgen_add_test(utexgen_bake_tests
 utexgen_add_test(utexgen_tileset_tests SOURCES tileset_test.cpp
   LIBS utexgen_node_tileset utexgen_scene TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json)
 # --- end node tests ---
+
+# Across all built-in nodes: one contract per type, every declared parameter read.
+utexgen_add_test(utexgen_builtin_nodes_tests SOURCES builtin_params_test.cpp LIBS utexgen_nodes)
