@@ -11,6 +11,7 @@ add_library(utexgen_graph SHARED
   json_limits.cpp
   json_location.cpp
   node.cpp
+  node_checks.cpp
   node_docs.cpp
   param.cpp
   pipeline.cpp

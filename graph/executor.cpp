@@ -6,6 +6,8 @@
 
 #include <tbb/flow_graph.h>
 
+#include "graph/node_checks.h"
+
 namespace utx::graph {
 
 namespace {
@@ -90,13 +92,9 @@ NodeRunStatus invoke(const PipelineNode& node, const Node& instance, const std::
   const auto start = Clock::now();
   try {
     instance.process(ctx);
-    for (const auto& port : node.descriptor->outputs) {
-      auto it = ctx.outputs().find(port.name);
-      if (it == ctx.outputs().end() || it->second.empty())
-        throw std::logic_error("did not set its output '" + port.name + "'");
-      if (it->second.type_name() != port.type)
-        throw std::logic_error("set output '" + port.name + "' to a " + it->second.type_name() + ", declared " + port.type);
-    }
+    Diagnostics missing;
+    check_outputs(*node.descriptor, ctx.outputs(), missing);
+    if (!missing.empty()) throw std::logic_error(missing.items().front().message);
     run.status = NodeRunStatus::Ok;
     outputs = std::move(ctx.outputs());
   } catch (const Cancelled&) {

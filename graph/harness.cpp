@@ -1,7 +1,7 @@
 #include "graph/harness.h"
 
 #include "graph/diagnostics.h"
-#include "graph/edit_distance.h"
+#include "graph/node_checks.h"
 
 namespace utx::graph {
 
@@ -42,50 +42,35 @@ NodeHarness& NodeHarness::run() {
   std::map<std::string, Packet> inputs = inputs_;
   for (auto& [port, packet] : handed_over_) inputs[port] = std::move(packet);
   handed_over_.clear();
+  // The validator's checks, with "param NAME" and "input NAME" for locations.
   Diagnostics problems;
-  nlohmann::json values = nlohmann::json::object();
-  std::vector<std::string> declared;
-  for (const auto& p : d.params) {
-    values[p.name] = p.default_value;
-    declared.push_back(p.name);
-  }
-  for (const auto& [name, value] : params_.items()) {
-    const ParamSpec* spec = nullptr;
-    for (const auto& p : d.params)
-      if (p.name == name) spec = &p;
-    if (spec == nullptr) {
-      problems.error("param " + name, "unknown parameter" + did_you_mean(name, declared));
+  SuggestionBudget suggestions;
+  std::map<std::string, GivenParam> given;
+  for (const auto& [name, value] : params_.items()) given[name] = {value, "param " + name};
+  const Params params = resolve_params(d, given, suggestions, problems);
+  std::set<std::string> connected;
+  for (const auto& [port, packet] : inputs) {
+    const std::string at = "input " + port;
+    const PortSpec* spec = find_input_port(d, port, at, suggestions, problems);
+    if (spec == nullptr) continue;
+    connected.insert(port);
+    if (packet.empty()) {
+      problems.error(DiagnosticKind::UnconnectedInput, at, "input '" + port + "' was given an empty packet");
       continue;
     }
-    const std::string bad = check_param_value(*spec, value);
-    if (!bad.empty()) problems.error("param " + name, bad);
-    else values[name] = value;
+    if (packet.type_name() != spec->type)
+      problems.error(DiagnosticKind::PortTypeMismatch, at,
+                     "input '" + port + "' expects " + spec->type + ", got " + packet.type_name());
   }
-  for (const auto& [port, packet] : inputs) {
-    const PortSpec* spec = nullptr;
-    for (const auto& p : d.inputs)
-      if (p.name == port) spec = &p;
-    if (spec == nullptr) problems.error("input " + port, "unknown input port");
-    else if (packet.empty()) problems.error("input " + port, "empty packet");
-    else if (packet.type_name() != spec->type)
-      problems.error("input " + port, "expects " + spec->type + ", got " + packet.type_name());
-  }
-  for (const auto& p : d.inputs)
-    if (!p.optional && !inputs.contains(p.name)) problems.error("input " + p.name, "required input not given");
+  check_required_inputs(d, connected, "inputs", problems);
   if (!problems.empty()) throw ValidationError("NodeHarness " + d.type + "/" + d.impl, problems);
 
-  const Params params(std::move(values));
   const std::unique_ptr<Node> node = d.create(params);
   NodeContext ctx(d.type, d.scope == Scope::Global ? std::string{} : tile_id_, &params, std::move(inputs));
   node->process(ctx);
 
   Diagnostics missing;
-  for (const auto& p : d.outputs) {
-    auto it = ctx.outputs().find(p.name);
-    if (it == ctx.outputs().end() || it->second.empty()) missing.error("output " + p.name, "not set by process()");
-    else if (it->second.type_name() != p.type)
-      missing.error("output " + p.name, "declared " + p.type + ", set " + it->second.type_name());
-  }
+  check_outputs(d, ctx.outputs(), missing);
   if (!missing.empty()) throw std::logic_error(missing.format("NodeHarness " + d.type + "/" + d.impl));
   outputs_ = std::move(ctx.outputs());
   stats_ = ctx.stats();

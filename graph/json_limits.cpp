@@ -18,7 +18,7 @@ std::string at_byte(std::string_view text, std::size_t index) {
 
 bool check_json_limits(std::string_view text, const JsonLimits& limits, Diagnostics& diagnostics) {
   if (text.size() > limits.max_bytes) {
-    diagnostics.error("", "the file is larger than the limit of " + std::to_string(limits.max_bytes) + " bytes");
+    diagnostics.error(DiagnosticKind::Limit, "", "the file is larger than the limit of " + std::to_string(limits.max_bytes) + " bytes");
     return false;
   }
   std::size_t depth = 0;
@@ -33,14 +33,14 @@ bool check_json_limits(std::string_view text, const JsonLimits& limits, Diagnost
       while (next < text.size() && is_json_space(text[next])) ++next;
       const std::size_t key_bytes = i - open - 1;
       if (next < text.size() && text[next] == ':' && key_bytes > limits.max_key_bytes) {
-        diagnostics.error(at_byte(text, open), "a key of " + std::to_string(key_bytes) +
+        diagnostics.error(DiagnosticKind::Limit, at_byte(text, open), "a key of " + std::to_string(key_bytes) +
                                                    " bytes is longer than the limit of " +
                                                    std::to_string(limits.max_key_bytes) + " bytes");
         return false;
       }
     } else if (c == '[' || c == '{') {
       if (++depth > limits.max_depth) {
-        diagnostics.error(at_byte(text, i), "arrays and objects are nested deeper than the limit of " +
+        diagnostics.error(DiagnosticKind::Limit, at_byte(text, i), "arrays and objects are nested deeper than the limit of " +
                                                 std::to_string(limits.max_depth) + " levels");
         return false;
       }

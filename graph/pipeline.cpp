@@ -81,14 +81,14 @@ class DuplicateKeyFinder final : public nlohmann::json_sax<json> {
     frame.last_key = key;
     if (frame.keys.insert(key).second) return;
     if (diagnostics_.full()) {  // counted, not kept: a pointer as long as the depth is not worth building
-      diagnostics_.error({}, {});
+      diagnostics_.error(DiagnosticKind::Structure, {}, {});
       return;
     }
     const std::string& pointer = pointer_of(frames_.size() - 1);
     if (pointer == "/nodes")
-      diagnostics_.error(pointer_append(pointer, key), "duplicate node name '" + key + "'");
+      diagnostics_.error(DiagnosticKind::Structure, pointer_append(pointer, key), "duplicate node name '" + key + "'");
     else
-      diagnostics_.error(pointer_append(pointer, key), "duplicate key '" + key + "'");
+      diagnostics_.error(DiagnosticKind::Structure, pointer_append(pointer, key), "duplicate key '" + key + "'");
   }
 
   Diagnostics& diagnostics_;
@@ -120,7 +120,7 @@ std::string unknown_key_message(const std::string& what, const std::string& key,
 void parse_node(const std::string& name, const json& value, const std::string& pointer, PipelineDocument& doc,
                 Diagnostics& diagnostics, SuggestionBudget& suggestions) {
   if (!value.is_object()) {
-    diagnostics.error(pointer, "node '" + name + "' must be an object");
+    diagnostics.error(DiagnosticKind::Structure, pointer, "node '" + name + "' must be an object");
     return;
   }
   static const std::vector<std::string> kNodeKeys = {"type", "impl", "params", "inputs", "doc"};
@@ -129,32 +129,32 @@ void parse_node(const std::string& name, const json& value, const std::string& p
     const std::string at = pointer_append(pointer, key);
     if (key == "type" || key == "impl" || key == "doc") {
       if (!item.is_string()) {
-        diagnostics.error(at, "'" + key + "' must be a string");
+        diagnostics.error(DiagnosticKind::Structure, at, "'" + key + "' must be a string");
         continue;
       }
       if (key == "type" && item.get_ref<const std::string&>().empty()) {
-        diagnostics.error(at, "'type' must be a non-empty string");
+        diagnostics.error(DiagnosticKind::Structure, at, "'type' must be a non-empty string");
         continue;
       }
       if (key == "type") node.type = item.get<std::string>();
       if (key == "impl") node.impl = item.get<std::string>();
     } else if (key == "params") {
       if (item.is_object()) node.params = item;
-      else diagnostics.error(at, "'params' must be an object");
+      else diagnostics.error(DiagnosticKind::Structure, at, "'params' must be an object");
     } else if (key == "inputs") {
       if (!item.is_object()) {
-        diagnostics.error(at, "'inputs' must be an object mapping port to \"source\" or \"node.port\"");
+        diagnostics.error(DiagnosticKind::Structure, at, "'inputs' must be an object mapping port to \"source\" or \"node.port\"");
         continue;
       }
       for (const auto& [port, connection] : item.items()) {
         if (connection.is_string()) node.inputs[port] = connection.get<std::string>();
-        else diagnostics.error(pointer_append(at, port), "a connection must be a string (\"source\" or \"node.port\")");
+        else diagnostics.error(DiagnosticKind::Structure, pointer_append(at, port), "a connection must be a string (\"source\" or \"node.port\")");
       }
     } else {
-      diagnostics.error(at, unknown_key_message("node key", key, kNodeKeys, suggestions));
+      diagnostics.error(DiagnosticKind::Structure, at, unknown_key_message("node key", key, kNodeKeys, suggestions));
     }
   }
-  if (!value.contains("type")) diagnostics.error(pointer, "node '" + name + "' has no 'type'");
+  if (!value.contains("type")) diagnostics.error(DiagnosticKind::Structure, pointer, "node '" + name + "' has no 'type'");
   doc.nodes[name] = std::move(node);
 }
 
@@ -164,7 +164,7 @@ std::optional<ParamOverride> parse_override(const std::string& text, Diagnostics
   const auto eq = text.find('=');
   const auto dot = text.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
-    diagnostics.error("--set " + text, "expected NODE.PARAM=VALUE");
+    diagnostics.error(DiagnosticKind::Structure, "--set " + text, "expected NODE.PARAM=VALUE");
     return std::nullopt;
   }
   ParamOverride o;
@@ -187,15 +187,15 @@ PipelineDocument parse_pipeline_text(std::string_view text, const std::filesyste
   try {
     root = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
-    diagnostics.error(format_position(position_of_byte(text, e.byte)), "invalid JSON: " + parse_error_reason(e));
+    diagnostics.error(DiagnosticKind::Syntax, format_position(position_of_byte(text, e.byte)), "invalid JSON: " + parse_error_reason(e));
     return doc;
   } catch (const json::exception& e) {  // a number too large for a double: "1e999"
-    diagnostics.error("", "invalid JSON: " + exception_reason(e));
+    diagnostics.error(DiagnosticKind::Syntax, "", "invalid JSON: " + exception_reason(e));
     return doc;
   }
   SuggestionBudget suggestions;
   if (!root.is_object()) {
-    diagnostics.error("", "a pipeline must be a JSON object");
+    diagnostics.error(DiagnosticKind::Structure, "", "a pipeline must be a JSON object");
     return doc;
   }
   static const std::vector<std::string> kTopKeys = {"name", "doc", "plugins", "on_error", "max_tiles_in_flight",
@@ -203,37 +203,37 @@ PipelineDocument parse_pipeline_text(std::string_view text, const std::filesyste
   for (const auto& [key, value] : root.items()) {
     const std::string at = pointer_append("", key);
     if (key == "name" || key == "doc") {
-      if (!value.is_string()) diagnostics.error(at, "'" + key + "' must be a string");
+      if (!value.is_string()) diagnostics.error(DiagnosticKind::Structure, at, "'" + key + "' must be a string");
       else if (key == "name") doc.name = value.get<std::string>();
     } else if (key == "plugins") {
       if (!value.is_array()) {
-        diagnostics.error(at, "'plugins' must be an array of paths");
+        diagnostics.error(DiagnosticKind::Structure, at, "'plugins' must be an array of paths");
         continue;
       }
       for (std::size_t i = 0; i < value.size(); ++i) {
         if (value[i].is_string()) doc.plugins.push_back(value[i].get<std::string>());
-        else diagnostics.error(pointer_append(at, std::to_string(i)), "a plugin must be a path string");
+        else diagnostics.error(DiagnosticKind::Structure, pointer_append(at, std::to_string(i)), "a plugin must be a path string");
       }
     } else if (key == "on_error") {
       if (value == "continue") doc.on_error = OnError::Continue;
       else if (value == "stop") doc.on_error = OnError::Stop;
-      else diagnostics.error(at, "'on_error' must be \"continue\" or \"stop\" (got " + value.dump() + ")");
+      else diagnostics.error(DiagnosticKind::Structure, at, "'on_error' must be \"continue\" or \"stop\" (got " + value.dump() + ")");
     } else if (key == "max_tiles_in_flight") {
       if (value.is_number_integer() && value.get<std::int64_t>() >= 1 && value.get<std::int64_t>() <= 1 << 20)
         doc.max_tiles_in_flight = value.get<int>();
-      else diagnostics.error(at, "'max_tiles_in_flight' must be an integer >= 1 (got " + value.dump() + ")");
+      else diagnostics.error(DiagnosticKind::Structure, at, "'max_tiles_in_flight' must be an integer >= 1 (got " + value.dump() + ")");
     } else if (key == "nodes") {
       if (!value.is_object()) {
-        diagnostics.error(at, "'nodes' must be an object mapping node name to node");
+        diagnostics.error(DiagnosticKind::Structure, at, "'nodes' must be an object mapping node name to node");
         continue;
       }
       for (const auto& [name, node] : value.items())
         parse_node(name, node, pointer_append(at, name), doc, diagnostics, suggestions);
     } else {
-      diagnostics.error(at, unknown_key_message("key", key, kTopKeys, suggestions));
+      diagnostics.error(DiagnosticKind::Structure, at, unknown_key_message("key", key, kTopKeys, suggestions));
     }
   }
-  if (!root.contains("nodes")) diagnostics.error("", "a pipeline needs a 'nodes' object");
+  if (!root.contains("nodes")) diagnostics.error(DiagnosticKind::Structure, "", "a pipeline needs a 'nodes' object");
   return doc;
 }
 
@@ -242,7 +242,7 @@ PipelineDocument read_pipeline_file(const std::filesystem::path& file, Diagnosti
   doc.base_dir = file.parent_path();
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    diagnostics.error("", "cannot read the file");
+    diagnostics.error(DiagnosticKind::Io, "", "cannot read the file");
     return doc;
   }
   // Reading stops one chunk past the size limit: a huge file is reported without being read whole.
@@ -253,7 +253,7 @@ PipelineDocument read_pipeline_file(const std::filesystem::path& file, Diagnosti
     text.append(chunk, static_cast<std::size_t>(in.gcount()));
   }
   if (in.bad()) {
-    diagnostics.error("", "cannot read the file");
+    diagnostics.error(DiagnosticKind::Io, "", "cannot read the file");
     return doc;
   }
   return parse_pipeline_text(text, file.parent_path(), diagnostics);

@@ -16,7 +16,7 @@ std::optional<Pipeline> finish_loading(const PipelineDocument& doc, Registry& re
     try {
       plugins.load(path, registry);
     } catch (const PluginError& e) {
-      diagnostics.error(pointer_append("/plugins", std::to_string(i)), e.what());
+      diagnostics.error(DiagnosticKind::Plugin, pointer_append("/plugins", std::to_string(i)), e.what());
     }
   }
   std::vector<ParamOverride> overrides;

@@ -4,6 +4,7 @@
 
 #include "graph/edit_distance.h"
 #include "graph/json_location.h"
+#include "graph/node_checks.h"
 #include "graph/pipeline.h"
 
 namespace utx::graph {
@@ -61,7 +62,7 @@ class Validator {
     const auto impls = registry_.impls(node.type);
     if (impls.empty()) {
       const auto types = registry_.types();
-      diag_.error(pointer_append(node_pointer(name), "type"), "unknown node type '" + node.type + "'" +
+      diag_.error(DiagnosticKind::UnknownType, pointer_append(node_pointer(name), "type"), "unknown node type '" + node.type + "'" +
                                                                   suggestions_.did_you_mean(node.type, types) +
                                                                   "; registered types: " + join(types));
       return;
@@ -74,12 +75,12 @@ class Validator {
     std::vector<std::string> impl_names;
     for (const auto* i : impls) impl_names.push_back(i->impl + (i->default_impl ? " (default)" : ""));
     if (node.impl.empty()) {
-      diag_.error(node_pointer(name), "node type '" + node.type +
+      diag_.error(DiagnosticKind::UnknownImpl, node_pointer(name), "node type '" + node.type +
                                           "' has no default implementation; choose an 'impl': " + join(impl_names));
     } else {
       std::vector<std::string> plain;
       for (const auto* i : impls) plain.push_back(i->impl);
-      diag_.error(pointer_append(node_pointer(name), "impl"),
+      diag_.error(DiagnosticKind::UnknownImpl, pointer_append(node_pointer(name), "impl"),
                   "unknown impl '" + node.impl + "' of node type '" + node.type + "'" +
                       suggestions_.did_you_mean(node.impl, plain) +
                       "; registered: " + join(impl_names));
@@ -88,93 +89,62 @@ class Validator {
 
   void check_name(const std::string& name) {
     if (name.empty() || name.find('.') != std::string::npos)
-      diag_.error(node_pointer(name), "node name '" + name + "' must be non-empty and contain no '.'");
+      diag_.error(DiagnosticKind::Structure, node_pointer(name), "node name '" + name + "' must be non-empty and contain no '.'");
     for (const auto& s : sources_)
-      if (s.name == name) diag_.error(node_pointer(name), "node name '" + name + "' is also the name of a run source");
+      if (s.name == name) diag_.error(DiagnosticKind::Structure, node_pointer(name), "node name '" + name + "' is also the name of a run source");
   }
 
   void check_overrides_name_nodes() {
     for (const auto& o : overrides_)
       if (!doc_.nodes.contains(o.node))
-        diag_.error(o.location(), "unknown node '" + o.node + "'" + suggestions_.did_you_mean(o.node, node_names_));
+        diag_.error(DiagnosticKind::UnknownNode, o.location(), "unknown node '" + o.node + "'" + suggestions_.did_you_mean(o.node, node_names_));
   }
 
   Params resolve_params(const std::string& name, const PipelineNodeDoc& node, const NodeDescriptor& d) {
     // Each value remembers where it was written, so an override's problem points at --set.
-    std::map<std::string, std::pair<nlohmann::json, std::string>> given;
+    std::map<std::string, GivenParam> given;
     const std::string params_pointer = pointer_append(node_pointer(name), "params");
     for (const auto& [key, value] : node.params.items()) given[key] = {value, pointer_append(params_pointer, key)};
     for (const auto& o : overrides_)
       if (o.node == name) given[o.param] = {o.value, o.location()};
-
-    std::vector<std::string> declared;
-    for (const auto& p : d.params) declared.push_back(p.name);
-    nlohmann::json values = nlohmann::json::object();
-    for (const auto& p : d.params) values[p.name] = p.default_value;
-    for (const auto& [key, entry] : given) {
-      const auto& [value, location] = entry;
-      const ParamSpec* spec = nullptr;
-      for (const auto& p : d.params)
-        if (p.name == key) spec = &p;
-      if (spec == nullptr) {
-        diag_.error(location, "unknown parameter '" + key + "' of " + d.type + "/" + d.impl +
-                                  suggestions_.did_you_mean(key, declared) +
-                                  (declared.empty() ? "; it has no parameters" : "; parameters: " + join(declared)));
-        continue;
-      }
-      const std::string problem = check_param_value(*spec, value);
-      if (!problem.empty()) {
-        diag_.error(location, "parameter '" + key + "' (" + to_string(spec->kind) + "): " + problem);
-        continue;
-      }
-      values[key] = value;
-    }
-    return Params(std::move(values));
+    return graph::resolve_params(d, given, suggestions_, diag_);
   }
 
   std::map<std::string, Connection> resolve_inputs(const std::string& name, const PipelineNodeDoc& node,
                                                    const NodeDescriptor* d) {
     std::map<std::string, Connection> inputs;
     const std::string inputs_pointer = pointer_append(node_pointer(name), "inputs");
-    std::vector<std::string> declared;
-    if (d != nullptr)
-      for (const auto& p : d->inputs) declared.push_back(p.name);
     for (const auto& [port, text] : node.inputs) {
       const std::string at = pointer_append(inputs_pointer, port);
       const PortSpec* spec = nullptr;
       if (d != nullptr) {
-        for (const auto& p : d->inputs)
-          if (p.name == port) spec = &p;
-        if (spec == nullptr) {
-          diag_.error(at, "unknown input port '" + port + "' of " + d->type + "/" + d->impl +
-                              suggestions_.did_you_mean(port, declared) +
-                              "; inputs: " + join(declared));
-          continue;
-        }
+        spec = find_input_port(*d, port, at, suggestions_, diag_);
+        if (spec == nullptr) continue;
       }
       auto connection = resolve_connection(text, at);
       if (!connection) continue;
       if (connection->second) {  // unknown when the producer's type is itself unknown
         const auto& [type, scope] = *connection->second;
         if (spec != nullptr && type != spec->type)
-          diag_.error(at, "port type mismatch: input '" + port + "' expects " + spec->type + " but '" + text +
+          diag_.error(DiagnosticKind::PortTypeMismatch, at, "port type mismatch: input '" + port + "' expects " + spec->type + " but '" + text +
                               "' is " + type);
         if (d != nullptr && d->scope == Scope::Global && scope == Scope::PerTile)
-          diag_.error(at, "global node '" + name + "' is fed by the per-tile output '" + text +
+          diag_.error(DiagnosticKind::ScopeMismatch, at, "global node '" + name + "' is fed by the per-tile output '" + text +
                               "' (global nodes run once, before any tile)");
         if (d != nullptr && d->scope == Scope::AfterTiles && scope == Scope::PerTile)
-          diag_.error(at, "after-tiles node '" + name + "' is fed by the per-tile '" + text +
+          diag_.error(DiagnosticKind::ScopeMismatch, at, "after-tiles node '" + name + "' is fed by the per-tile '" + text +
                               "' (it runs once, after the tiles: it reads their results from the output folder)");
         if (d != nullptr && d->scope != Scope::AfterTiles && scope == Scope::AfterTiles)
-          diag_.error(at, "node '" + name + "' is fed by '" + text +
+          diag_.error(DiagnosticKind::ScopeMismatch, at, "node '" + name + "' is fed by '" + text +
                               "', which runs after the tiles (only after-tiles nodes may read it)");
       }
       inputs[port] = connection->first;
     }
-    if (d != nullptr)
-      for (const auto& p : d->inputs)
-        if (!p.optional && !node.inputs.contains(p.name))
-          diag_.error(inputs_pointer, "required input '" + p.name + "' (" + p.type + ") is not connected");
+    if (d != nullptr) {
+      std::set<std::string> connected;
+      for (const auto& [port, _] : node.inputs) connected.insert(port);
+      check_required_inputs(*d, connected, inputs_pointer, diag_);
+    }
     return inputs;
   }
 
@@ -190,13 +160,13 @@ class Validator {
       }
       const std::string hint = doc_.nodes.contains(text) ? "; '" + text + "' is a node: write '" + text + ".PORT'"
                                                          : suggestions_.did_you_mean(text, names);
-      diag_.error(at, "unknown run source '" + text + "'" + hint + "; sources: " + join(names));
+      diag_.error(DiagnosticKind::UnknownSource, at, "unknown run source '" + text + "'" + hint + "; sources: " + join(names));
       return std::nullopt;
     }
     const std::string node = text.substr(0, dot);
     const std::string port = text.substr(dot + 1);
     if (!doc_.nodes.contains(node)) {
-      diag_.error(at, "connection to unknown node '" + node + "'" + suggestions_.did_you_mean(node, node_names_));
+      diag_.error(DiagnosticKind::UnknownNode, at, "connection to unknown node '" + node + "'" + suggestions_.did_you_mean(node, node_names_));
       return std::nullopt;
     }
     const NodeDescriptor* producer = descriptors_.at(node);
@@ -207,7 +177,7 @@ class Validator {
       if (p.name == port)
         return std::pair{Connection{false, node, port}, std::optional<Produced>{{p.type, producer->scope}}};
     }
-    diag_.error(at, "node '" + node + "' (" + producer->type + ") has no output port '" + port + "'" +
+    diag_.error(DiagnosticKind::UnknownPort, at, "node '" + node + "' (" + producer->type + ") has no output port '" + port + "'" +
                         suggestions_.did_you_mean(port, outputs) + "; outputs: " + join(outputs));
     return std::nullopt;
   }
@@ -254,7 +224,7 @@ class Validator {
         std::vector<std::string> cycle(std::find(path.begin(), path.end(), next), path.end());
         std::string text;
         for (auto it = cycle.rbegin(); it != cycle.rend(); ++it) text += *it + " -> ";
-        diag_.error(pointer_append(node_pointer(cycle.front()), "inputs"), "cycle: " + text + cycle.back());
+        diag_.error(DiagnosticKind::Cycle, pointer_append(node_pointer(cycle.front()), "inputs"), "cycle: " + text + cycle.back());
         return;
       }
       seen.insert(next);

@@ -60,7 +60,7 @@ void PluginLoader::load_directory(const std::filesystem::path& dir, Registry& re
     try {
       load(f, registry);
     } catch (const PluginError& e) {
-      diagnostics.error(f.string(), e.what());
+      diagnostics.error(DiagnosticKind::Plugin, f.string(), e.what());
     }
   }
 }

@@ -13,18 +13,18 @@ std::optional<graph::Pipeline> load_pipeline_file(const std::filesystem::path& f
   std::error_code ec;
   const auto status = std::filesystem::status(file, ec);
   if (!std::filesystem::exists(status)) {
-    diagnostics.error("", "the file does not exist");
+    diagnostics.error(graph::DiagnosticKind::Io, "", "the file does not exist");
     return std::nullopt;
   }
   if (std::filesystem::is_directory(status)) {
-    diagnostics.error("", "is a folder, not a pipeline file");
+    diagnostics.error(graph::DiagnosticKind::Io, "", "is a folder, not a pipeline file");
     return std::nullopt;
   }
   try {
     return graph::load_pipeline(file, nodes.registry(), nodes.plugins(), texturing_run_sources(), overrides, diagnostics);
   } catch (const nlohmann::json::exception& e) {
     // e.g. out_of_range 406 "number overflow parsing '1e999'": the parser reports it by exception.
-    diagnostics.error("", std::string("invalid JSON: ") + e.what());
+    diagnostics.error(graph::DiagnosticKind::Syntax, "", std::string("invalid JSON: ") + e.what());
     return std::nullopt;
   }
 }

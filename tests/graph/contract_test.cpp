@@ -160,6 +160,7 @@ TEST(NodeContract, OneWiringFitsEveryImplementation) {
   const Diagnostics missing = validation_problems(r, pipeline("with_hint", false));
   ASSERT_EQ(missing.size(), 1u);
   EXPECT_EQ(missing.items()[0].location, "/nodes/c/inputs");
+  EXPECT_EQ(missing.items()[0].kind, DiagnosticKind::UnconnectedInput);
   EXPECT_THAT(missing.items()[0].message, HasSubstr("required input 'hint' (Int) is not connected"));
 }
 

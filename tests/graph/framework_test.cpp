@@ -157,6 +157,19 @@ TEST(NodeHarness, RunsOneNodeAndChecksItsInputs) {
     EXPECT_EQ(e.diagnostics().size(), 3u) << e.what();
     EXPECT_THAT(e.what(), HasSubstr("did you mean 'offset'"));
     EXPECT_THAT(e.what(), HasSubstr("expects Tile, got Int"));
+    // The validator's kinds: NodeHarness runs the same checks.
+    EXPECT_EQ(e.diagnostics().count(DiagnosticKind::UnknownParameter), 1u);
+    EXPECT_EQ(e.diagnostics().count(DiagnosticKind::InvalidParameter), 1u);
+    EXPECT_EQ(e.diagnostics().count(DiagnosticKind::PortTypeMismatch), 1u);
+  }
+  NodeHarness missing(r, "Read");
+  try {
+    missing.run();
+    ADD_FAILURE() << "ran without its required input";
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u) << e.what();
+    EXPECT_EQ(e.diagnostics().items()[0].kind, DiagnosticKind::UnconnectedInput);
+    EXPECT_THAT(e.what(), HasSubstr("required input 'tile' (Tile) is not connected"));
   }
   EXPECT_THROW(NodeHarness(r, "Read", "nope"), std::invalid_argument);
   NodeHarness fails(r, "Read");

@@ -24,6 +24,15 @@ class PipelineValidation : public ::testing::Test {
     return found.empty() ? std::string{} : found.front();
   }
 
+  // The kind of the one diagnostic at `location`.
+  static std::string kind_at(const Diagnostics& d, const std::string& location) {
+    std::vector<std::string> found;
+    for (const auto& item : d.items())
+      if (item.location == location) found.push_back(to_string(item.kind));
+    EXPECT_EQ(found.size(), 1u) << "diagnostics:\n" << d.format("p");
+    return found.empty() ? std::string{} : found.front();
+  }
+
   Registry registry;
 };
 
@@ -242,6 +251,64 @@ TEST_F(PipelineValidation, UnreadableFileIsNamed) {
   EXPECT_FALSE(load_pipeline("/nonexistent/pipe.json", registry, plugins, test_sources(), {}, d).has_value());
   ASSERT_EQ(d.size(), 1u);
   EXPECT_THAT(d.format("/nonexistent/pipe.json"), HasSubstr("/nonexistent/pipe.json: error: cannot read the file"));
+}
+
+TEST_F(PipelineValidation, EveryProblemHasItsKind) {
+  const auto d = validation_problems(registry, R"({"nodes": {
+    "x": {"type": "Raed", "inputs": {"tile": "tile"}},
+    "y": {"type": "Read", "impl": "fast", "inputs": {"tile": "tile"}},
+    "read": {"type": "Read", "params": {"ofset": 1, "scale": -1}, "inputs": {"tile": "tiles"}},
+    "s": {"type": "Add", "inputs": {"a": "raed.value", "b": "read.valeu", "d": "read.value"}},
+    "t": {"type": "Describe", "inputs": {"value": "scene"}},
+    "text": {"type": "Describe", "inputs": {"value": "t.text"}},
+    "u": {"type": "Add", "inputs": {"a": "read.value"}},
+    "bad.name": {"type": "Describe", "inputs": {"value": "read.value"}}}})",
+                                     {"nobody.offset=1"});
+  EXPECT_EQ(kind_at(d, "/nodes/x/type"), "unknown-type");
+  EXPECT_EQ(kind_at(d, "/nodes/y/impl"), "unknown-impl");
+  EXPECT_EQ(kind_at(d, "/nodes/read/params/ofset"), "unknown-parameter");
+  EXPECT_EQ(kind_at(d, "/nodes/read/params/scale"), "invalid-parameter");
+  EXPECT_EQ(kind_at(d, "/nodes/read/inputs/tile"), "unknown-source");
+  EXPECT_EQ(kind_at(d, "/nodes/s/inputs/a"), "unknown-node");
+  EXPECT_EQ(kind_at(d, "/nodes/s/inputs/b"), "unknown-port");
+  EXPECT_EQ(kind_at(d, "/nodes/s/inputs/d"), "unknown-port");
+  EXPECT_EQ(kind_at(d, "/nodes/u/inputs"), "unconnected-input");
+  EXPECT_EQ(kind_at(d, "/nodes/bad.name"), "structure");
+  EXPECT_EQ(kind_at(d, "--set nobody.offset"), "unknown-node");
+  EXPECT_EQ(d.count(DiagnosticKind::PortTypeMismatch), 2u) << "Describe takes an Int, not the Scene (t) nor Text (text)";
+
+  const auto cycle = validation_problems(registry, R"({"nodes": {
+    "read": {"type": "Read", "inputs": {"tile": "tile"}},
+    "a": {"type": "Add", "inputs": {"a": "read.value", "b": "b.sum"}},
+    "b": {"type": "Add", "inputs": {"a": "a.sum", "b": "read.value"}}}})");
+  ASSERT_EQ(cycle.size(), 1u) << cycle.format("p");
+  EXPECT_EQ(cycle.items()[0].kind, DiagnosticKind::Cycle);
+
+  const auto syntax = validation_problems(registry, "{\"nodes\": {,}}");
+  ASSERT_EQ(syntax.size(), 1u);
+  EXPECT_EQ(syntax.items()[0].kind, DiagnosticKind::Syntax);
+  EXPECT_EQ(validation_problems(registry, R"({"nodez": {}, "nodes": {}})").count(DiagnosticKind::Structure), 1u);
+
+  Diagnostics unreadable;
+  PluginLoader plugins;
+  load_pipeline("/nonexistent/pipe.json", registry, plugins, test_sources(), {}, unreadable);
+  ASSERT_EQ(unreadable.size(), 1u);
+  EXPECT_EQ(unreadable.items()[0].kind, DiagnosticKind::Io);
+}
+
+TEST_F(PipelineValidation, AGlobalNodeFedPerTileIsAScopeMismatch) {
+  NodeDescriptor d;
+  d.type = "Summarise";
+  d.impl = "all";
+  d.scope = Scope::Global;
+  d.inputs = {PortSpec::of<IntValue>("value", "per-tile value")};
+  d.outputs = {PortSpec::of<IntValue>("total", "sum")};
+  d.create = [](const Params&) -> std::unique_ptr<Node> { return nullptr; };
+  registry.add(std::move(d));
+  const auto diags = validation_problems(registry, R"({"nodes": {
+    "read": {"type": "Read", "inputs": {"tile": "tile"}},
+    "total": {"type": "Summarise", "inputs": {"value": "read.value"}}}})");
+  EXPECT_EQ(kind_at(diags, "/nodes/total/inputs/value"), "scope-mismatch");
 }
 
 }  // namespace

@@ -66,6 +66,7 @@ TEST(PluginLoader, PipelinePluginErrorsAreLocated) {
   EXPECT_THAT(d.items()[0].message, HasSubstr("missing.so: plugin file not found"));
   EXPECT_EQ(d.items()[1].location, "/plugins/1");
   EXPECT_THAT(d.items()[1].message, HasSubstr("ABI mismatch"));
+  EXPECT_EQ(d.count(DiagnosticKind::Plugin), 2u);
 }
 
 TEST(PluginLoader, DirectoryLoadReportsEachBadFileAndLoadsTheGoodOnes) {
