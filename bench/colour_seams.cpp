@@ -14,11 +14,11 @@
 #include "graph/harness.h"
 #include "graph/registry.h"
 #include "nodes/common/labeling.h"
+#include "nodes/common/seam_measure.h"
+#include "nodes/common/window_sampler.h"
 #include "nodes/mvc_interpolate/register.h"
 #include "nodes/vertex_adjust/register.h"
-#include "nodes/vertex_adjust/seam_measure.h"
 #include "nodes/vertex_adjust/testing/colour_test_scene.h"
-#include "nodes/vertex_adjust/window_sampler.h"
 
 namespace {
 

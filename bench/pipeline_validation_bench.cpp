@@ -10,7 +10,7 @@
 #include <string>
 
 #include "graph/pipeline.h"
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 namespace {
 

@@ -25,17 +25,17 @@
 
 #include <tbb/parallel_for.h>
 
-#include "apps/utexgen/allocator_tuning.h"
+#include "core/allocator_tuning.h"
 #include "graph/harness.h"
 #include "nodes/coarse_visibility/face_view_test.h"
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/common/candidates.h"
+#include "nodes/common/depth_maps.h"
 #include "nodes/common/run_inputs.h"
-#include "nodes/depth_render/depth_maps.h"
+#include "nodes/common/scene_index_packet.h"
 #include "nodes/depth_render/register.h"
 #include "nodes/ray_refine/register.h"
 #include "nodes/scene_index/register.h"
-#include "nodes/scene_index/scene_index_packet.h"
 #include "scene/raycaster.h"
 #include "scene/scene.h"
 #include "synth/generate.h"
@@ -126,7 +126,7 @@ float quantile(const std::vector<float>& sorted, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  utx::app::tune_allocator_for_large_buffers();  // timed as `utexgen run` runs the nodes
+  utx::core::tune_allocator_for_large_buffers();  // timed as `utexgen run` runs the nodes
   // Positional SCENE_DIR [PRESET]; DepthRender's impl and resolution may be changed for comparison.
   std::vector<std::string> positional;
   std::string depth_impl = "raster";

@@ -7,7 +7,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/image_write.h"
 
 namespace utx::eval {
@@ -53,11 +53,11 @@ void bake_reference(const scene::TriangleMesh& mesh, const SurfaceColour& colour
     scene::write_image(dir / (id + "_page" + std::to_string(page) + ".png"), size, size, 3, pixels, scene::Encoding::Srgb8);
   }
 
-  scene::write_file_atomically(dir / (id + ".mtl"), [&](std::ostream& out) {
+  core::write_file_atomically(dir / (id + ".mtl"), [&](std::ostream& out) {
     for (std::size_t page = 0; page < pages; ++page)
       out << "newmtl page" << page << "\nKd 1 1 1\nmap_Kd " << id << "_page" << page << ".png\n";
   });
-  scene::write_file_atomically(dir / (id + ".obj"), [&](std::ostream& out) {
+  core::write_file_atomically(dir / (id + ".obj"), [&](std::ostream& out) {
     out << "mtllib " << id << ".mtl\n" << std::setprecision(9);
     for (const auto& v : mesh.vertices) out << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
     for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
@@ -86,7 +86,7 @@ void bake_reference(const scene::TriangleMesh& mesh, const SurfaceColour& colour
                                     {"face_view", options.face_view},
                                     {"filled_faces", options.filled_faces},
                                     {"stats", {{"baker", "reference"}}}};
-    scene::write_file_atomically(dir / (id + ".faces.json"), [&](std::ostream& out) { out << sidecar.dump() << '\n'; });
+    core::write_file_atomically(dir / (id + ".faces.json"), [&](std::ostream& out) { out << sidecar.dump() << '\n'; });
   }
 }
 

@@ -4,7 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/image_store.h"
 #include "scene/image_write.h"
 
@@ -28,7 +28,7 @@ void write_camera_images(const fs::path& dir, const CameraImages& camera) {
 
 void write_report(const fs::path& dir, const nlohmann::json& numbers, const std::string& reference_label) {
   fs::create_directories(dir);
-  scene::write_file_atomically(dir / "eval.json", [&](std::ostream& out) { out << numbers.dump(2) << '\n'; });
+  core::write_file_atomically(dir / "eval.json", [&](std::ostream& out) { out << numbers.dump(2) << '\n'; });
   std::ostringstream html;
   html << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>utexgen eval</title>\n"
        << "<style>body{font-family:sans-serif;margin:1em}img{width:32%;margin:0.3%}td,th{padding:2px 8px;text-align:right}"
@@ -54,7 +54,7 @@ void write_report(const fs::path& dir, const nlohmann::json& numbers, const std:
     }
   }
   html << "</body></html>\n";
-  scene::write_file_atomically(dir / "index.html", [&](std::ostream& out) { out << html.str(); });
+  core::write_file_atomically(dir / "index.html", [&](std::ostream& out) { out << html.str(); });
 }
 
 }  // namespace utx::eval

@@ -8,7 +8,7 @@
 #include "graph/cache_key.h"
 #include "graph/dot_export.h"
 #include "graph/pipeline.h"
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace utx::graph;

@@ -6,8 +6,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "report/palette.h"
-#include "scene/atomic_file.h"
 
 namespace utx::report {
 namespace {
@@ -178,7 +178,7 @@ void write_html_report(const RunSummary& run, const std::filesystem::path& dir) 
   }
   html << "</body></html>\n";
 
-  scene::write_file_atomically(dir / "index.html", [&](std::ostream& out) { out << html.str(); });
+  core::write_file_atomically(dir / "index.html", [&](std::ostream& out) { out << html.str(); });
 }
 
 }  // namespace utx::report

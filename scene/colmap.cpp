@@ -13,7 +13,7 @@
 
 #include <Eigen/Geometry>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace utx::scene {
 namespace {
@@ -434,7 +434,7 @@ std::vector<View> read_colmap_model(const std::filesystem::path& model_dir, cons
 void write_colmap_text(const std::vector<View>& views, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   const NumberedModel m = number_cameras(views);
-  write_file_atomically(dir / "cameras.txt", [&](std::ostream& out) {
+  core::write_file_atomically(dir / "cameras.txt", [&](std::ostream& out) {
     out << "# Camera list with one line of data per camera:\n#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n";
     out << "# Number of cameras: " << m.cameras.size() << "\n";
     for (std::size_t c = 0; c < m.cameras.size(); ++c) {
@@ -444,7 +444,7 @@ void write_colmap_text(const std::vector<View>& views, const std::filesystem::pa
       out << '\n';
     }
   });
-  write_file_atomically(dir / "images.txt", [&](std::ostream& out) {
+  core::write_file_atomically(dir / "images.txt", [&](std::ostream& out) {
     out << "# Image list with two lines of data per image:\n";
     out << "#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n#   POINTS2D[] as (X, Y, POINT3D_ID)\n";
     out << "# Number of images: " << views.size() << "\n";
@@ -461,7 +461,7 @@ void write_colmap_text(const std::vector<View>& views, const std::filesystem::pa
 void write_colmap_binary(const std::vector<View>& views, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   const NumberedModel m = number_cameras(views);
-  write_file_atomically(dir / "cameras.bin", [&](std::ostream& out) {
+  core::write_file_atomically(dir / "cameras.bin", [&](std::ostream& out) {
     put<std::uint64_t>(out, m.cameras.size());
     for (std::size_t c = 0; c < m.cameras.size(); ++c) {
       const Intrinsics& in = m.cameras[c];
@@ -472,7 +472,7 @@ void write_colmap_binary(const std::vector<View>& views, const std::filesystem::
       for (double p : params_of(in)) put<double>(out, p);
     }
   });
-  write_file_atomically(dir / "images.bin", [&](std::ostream& out) {
+  core::write_file_atomically(dir / "images.bin", [&](std::ostream& out) {
     put<std::uint64_t>(out, views.size());
     for (std::size_t i = 0; i < views.size(); ++i) {
       const Eigen::Quaterniond q = quaternion_of(views[i].camera);

@@ -8,7 +8,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/image_store.h"
 
 namespace utx::scene {
@@ -57,15 +57,15 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
     const bool ok = out->open(path.string(), spec) && out->write_image(type, data) && out->close();
     if (!ok) fail(path, out->geterror());
     try {
-      write_file_atomically(path, [&](std::ostream& file) {
+      core::write_file_atomically(path, [&](std::ostream& file) {
         file.write(reinterpret_cast<const char*>(memory.buffer().data()), static_cast<std::streamsize>(memory.buffer().size()));
       });
-    } catch (const FileWriteError& e) {
+    } catch (const core::FileWriteError& e) {
       throw ImageError(e.what());
     }
     return;
   }
-  const std::filesystem::path temp = temporary_sibling(path);
+  const std::filesystem::path temp = core::temporary_sibling(path);
   const bool ok = out->open(temp.string(), spec) && out->write_image(type, data) && out->close();
   if (!ok) {
     const std::string why = out->geterror();
@@ -74,8 +74,8 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
     fail(path, why);
   }
   try {
-    commit_temporary(temp, path);
-  } catch (const FileWriteError& e) {
+    core::commit_temporary(temp, path);
+  } catch (const core::FileWriteError& e) {
     throw ImageError(e.what());
   }
 }

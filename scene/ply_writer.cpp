@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "scene/atomic_file.h"
-#include "scene/srgb.h"
+#include "core/atomic_file.h"
 #include "scene/mesh.h"
+#include "scene/srgb.h"
 
 namespace utx::scene {
 namespace {
@@ -47,11 +47,11 @@ void save_ply(const TriangleMesh& mesh, const std::filesystem::path& path) {
     for (int k = 0; k < 3; ++k) append(body, static_cast<std::int32_t>(f[k]));
   }
   try {
-    write_file_atomically(path, [&](std::ostream& out) {
+    core::write_file_atomically(path, [&](std::ostream& out) {
       out.write(header.data(), static_cast<std::streamsize>(header.size()));
       out.write(body.data(), static_cast<std::streamsize>(body.size()));
     });
-  } catch (const FileWriteError& e) {
+  } catch (const core::FileWriteError& e) {
     throw MeshError(e.what());
   }
 }

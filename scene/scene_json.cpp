@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/scene.h"
 
 namespace utx::scene {
@@ -106,7 +106,7 @@ void write_scene_json(const SceneDescription& d, const std::filesystem::path& fi
     json["georeference"] = {{"lat", d.georeference->lat}, {"lon", d.georeference->lon}, {"height", d.georeference->height}};
   const std::string text = json.dump(2) + "\n";
   if (!folder.empty()) std::filesystem::create_directories(folder);
-  write_file_atomically(file, [&](std::ostream& out) { out << text; });
+  core::write_file_atomically(file, [&](std::ostream& out) { out << text; });
 }
 
 }  // namespace utx::scene

@@ -8,7 +8,7 @@
 
 #include <Eigen/Dense>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/image_store.h"
 
 namespace utx::scene {
@@ -161,7 +161,7 @@ void write_cam_folder(const std::vector<View>& views, const std::filesystem::pat
     text << '\n'
          << format_double(f) << ' ' << format_double(in.k1) << ' ' << format_double(in.k2) << ' ' << format_double(in.fy / in.fx)
          << ' ' << format_double(in.cx / in.width) << ' ' << format_double(in.cy / in.height) << '\n';
-    write_file_atomically(cam_file, [&](std::ostream& out) { out << text.str(); });
+    core::write_file_atomically(cam_file, [&](std::ostream& out) { out << text.str(); });
 
     const std::filesystem::path target = dir / image_name;
     std::error_code ec;

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/scene_json.h"
 #include "scene/tile_id.h"
 
@@ -137,7 +137,7 @@ void write_tiles_json(const std::vector<Tile>& tiles, const std::filesystem::pat
   }
   const std::string text = nlohmann::json{{"tiles", list}}.dump(2) + "\n";
   if (!folder.empty()) std::filesystem::create_directories(folder);
-  write_file_atomically(file, [&](std::ostream& out) { out << text; });
+  core::write_file_atomically(file, [&](std::ostream& out) { out << text; });
 }
 
 }  // namespace utx::scene

@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/image_write.h"
 #include "scene/raycaster.h"
 #include "scene/scene.h"
@@ -48,7 +48,7 @@ scene::Camera perturbed(const scene::Camera& camera, const SynthOptions& options
 }
 
 void write_json(const fs::path& path, const json& value) {
-  scene::write_file_atomically(path, [&](std::ostream& out) { out << value.dump(1) << '\n'; });
+  core::write_file_atomically(path, [&](std::ostream& out) { out << value.dump(1) << '\n'; });
 }
 
 std::string stem(const std::string& name) { return fs::path(name).stem().string(); }

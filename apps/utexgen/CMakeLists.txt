@@ -4,7 +4,7 @@ configure_file(default_pipeline.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_pipel
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/pipelines/utexgen.json)
 
 add_executable(utexgen
-  main.cpp allocator_tuning.cpp option_checks.cpp
+  main.cpp option_checks.cpp
   # --- command sources (one line each) ---
   cmd_run.cpp node_registry.cpp output_folder.cpp pipeline_file.cpp run_report_writer.cpp tile_inputs_key.cpp ${CMAKE_CURRENT_BINARY_DIR}/default_pipeline.cpp
   cmd_report.cpp

@@ -19,21 +19,21 @@
 #include <unistd.h>
 
 #include "apps/utexgen/commands.h"
-#include "apps/utexgen/option_checks.h"
 #include "apps/utexgen/default_pipeline.h"
 #include "apps/utexgen/node_registry.h"
+#include "apps/utexgen/option_checks.h"
 #include "apps/utexgen/output_folder.h"
 #include "apps/utexgen/pipeline_file.h"
 #include "apps/utexgen/run_report_writer.h"
-#include "apps/utexgen/run_sources.h"
 #include "apps/utexgen/tile_inputs_key.h"
+#include "core/atomic_file.h"
 #include "eval/holdout.h"
 #include "graph/cache_key.h"
 #include "graph/executor.h"
 #include "graph/pipeline_load.h"
 #include "graph/progress.h"
 #include "nodes/common/run_inputs.h"
-#include "scene/atomic_file.h"
+#include "nodes/common/run_sources.h"
 #include "scene/image_store.h"
 #include "scene/scene.h"
 
@@ -122,7 +122,7 @@ std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std:
     broken.push_back(std::move(r));
   }
   scene.tiles = std::move(usable);
-  scene::write_file_atomically(record_file, [&](std::ostream& out) { out << checked.dump(1) << "\n"; });
+  core::write_file_atomically(record_file, [&](std::ostream& out) { out << checked.dump(1) << "\n"; });
   return broken;
 }
 
@@ -133,7 +133,7 @@ void remove_outdated_results(const std::filesystem::path& tile_dir, std::optiona
   if (stored && current_key && *stored == *current_key) return;
   std::error_code ec;
   std::filesystem::remove_all(tile_dir, ec);
-  if (ec) throw scene::FileWriteError("cannot remove the outdated results in '" + tile_dir.string() + "': " + ec.message());
+  if (ec) throw core::FileWriteError("cannot remove the outdated results in '" + tile_dir.string() + "': " + ec.message());
 }
 
 int run_pipeline(const RunOptions& options) {
@@ -149,7 +149,7 @@ int run_pipeline(const RunOptions& options) {
   if (options.pipeline.empty()) {
     pipeline_origin = "<built-in utexgen.json>";
     pipeline = graph::load_pipeline_text(default_pipeline_json(), ".", nodes.registry(), nodes.plugins(),
-                                         texturing_run_sources(), options.overrides, diagnostics);
+                                         nodes::texturing_run_sources(), options.overrides, diagnostics);
   } else {
     pipeline_origin = options.pipeline;
     pipeline = load_pipeline_file(options.pipeline, nodes, options.overrides, diagnostics);

@@ -3,15 +3,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "apps/utexgen/allocator_tuning.h"
 #include "apps/utexgen/commands.h"
+#include "core/allocator_tuning.h"
 
 #ifndef UTEXGEN_VERSION
 #define UTEXGEN_VERSION "unknown"
 #endif
 
 int main(int argc, char** argv) {
-  utx::app::tune_allocator_for_large_buffers();
+  utx::core::tune_allocator_for_large_buffers();
   CLI::App app{"utexgen: seamless texture reconstruction for tiled photogrammetry scenes"};
   app.set_version_flag("--version", std::string("utexgen ") + UTEXGEN_VERSION);
   app.require_subcommand(1);

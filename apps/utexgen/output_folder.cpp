@@ -11,8 +11,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/atomic_file.h"
 #include "nodes/bake/tile_staging.h"
-#include "scene/atomic_file.h"
 
 namespace utx::app {
 namespace {
@@ -105,7 +105,7 @@ std::vector<fs::path> remove_leftovers(const fs::path& out) {
     if (folder && nodes::bake::is_staging_folder_name(name)) {
       found.push_back(it->path());
       it.disable_recursion_pending();
-    } else if (!folder && scene::is_temporary_name(name)) {
+    } else if (!folder && core::is_temporary_name(name)) {
       found.push_back(it->path());
     } else if (folder && it.depth() >= 2) {
       it.disable_recursion_pending();

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/utexgen/node_registry.h"
-#include "apps/utexgen/run_sources.h"
+#include "nodes/common/run_sources.h"
 
 namespace utx::app {
 
@@ -21,7 +21,7 @@ std::optional<graph::Pipeline> load_pipeline_file(const std::filesystem::path& f
     return std::nullopt;
   }
   try {
-    return graph::load_pipeline(file, nodes.registry(), nodes.plugins(), texturing_run_sources(), overrides, diagnostics);
+    return graph::load_pipeline(file, nodes.registry(), nodes.plugins(), utx::nodes::texturing_run_sources(), overrides, diagnostics);
   } catch (const nlohmann::json::exception& e) {
     // e.g. out_of_range 406 "number overflow parsing '1e999'": the parser reports it by exception.
     diagnostics.error("", std::string("invalid JSON: ") + e.what());

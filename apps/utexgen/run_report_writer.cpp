@@ -4,14 +4,14 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "report/run_folder_report.h"
-#include "scene/atomic_file.h"
 
 namespace utx::app {
 namespace {
 
 void write_json_atomically(const std::filesystem::path& file, const nlohmann::json& j) {
-  scene::write_file_atomically(file, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+  core::write_file_atomically(file, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 nlohmann::json tile_json(const graph::TileReport& tile) {

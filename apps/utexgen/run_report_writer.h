@@ -27,7 +27,7 @@ class RunReportWriter {
   void tile_finished(const graph::TileOutcome& outcome);
   // The record of a tile that failed before it entered the graph (its mesh did not load).
   void tile_failed_before_start(const graph::TileReport& tile);
-  // Writes run.json (throws scene::FileWriteError naming the file and the cause) and, when asked,
+  // Writes run.json (throws core::FileWriteError naming the file and the cause) and, when asked,
   // the report; false when the report could not be written (the reason is printed).
   bool finish(const graph::RunReport& report, bool write_report);
 

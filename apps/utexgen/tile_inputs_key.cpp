@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "graph/cache_key.h"
-#include "scene/atomic_file.h"
 
 namespace utx::app {
 namespace {
@@ -84,8 +84,8 @@ std::optional<std::uint64_t> read_stored_key(const std::filesystem::path& tile_d
 void store_key(const std::filesystem::path& tile_dir, std::uint64_t key) {
   std::error_code ec;
   std::filesystem::create_directories(tile_dir, ec);  // a pipeline without Bake writes no folder
-  if (ec) throw scene::FileWriteError("cannot create the folder '" + tile_dir.string() + "': " + ec.message());
-  scene::write_file_atomically(tile_dir / kKeyFile, [&](std::ostream& out) { out << graph::to_hex(key) << "\n"; });
+  if (ec) throw core::FileWriteError("cannot create the folder '" + tile_dir.string() + "': " + ec.message());
+  core::write_file_atomically(tile_dir / kKeyFile, [&](std::ostream& out) { out << graph::to_hex(key) << "\n"; });
 }
 
 }  // namespace utx::app

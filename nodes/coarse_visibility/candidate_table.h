@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "nodes/common/candidates.h"
-#include "nodes/depth_render/view_culling.h"
+#include "nodes/common/view_culling.h"
 
 namespace utx::nodes {
 

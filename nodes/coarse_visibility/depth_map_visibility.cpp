@@ -14,8 +14,8 @@
 #include "nodes/coarse_visibility/face_view_test.h"
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/coarse_visibility/visibility_stats.h"
+#include "nodes/common/depth_maps.h"
 #include "nodes/common/run_inputs.h"
-#include "nodes/depth_render/depth_maps.h"
 
 namespace utx::nodes {
 namespace {

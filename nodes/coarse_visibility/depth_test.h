@@ -8,7 +8,7 @@
 // `same_surface` < `zone`: a face that close behind the map at every sample is on the surface the
 // map saw (its own, or a neighbour tile's slightly different copy of it), not hidden by it.
 
-#include "nodes/depth_render/screen_triangle.h"
+#include "nodes/common/screen_triangle.h"
 #include "scene/image_store.h"
 
 namespace utx::nodes {

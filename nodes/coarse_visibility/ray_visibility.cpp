@@ -19,7 +19,7 @@
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/coarse_visibility/visibility_stats.h"
 #include "nodes/common/run_inputs.h"
-#include "nodes/scene_index/scene_index_packet.h"
+#include "nodes/common/scene_index_packet.h"
 #include "scene/index/segment_occlusion.h"
 #include "scene/raycaster.h"
 

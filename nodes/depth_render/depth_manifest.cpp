@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace utx::nodes {
 namespace {
@@ -34,7 +34,7 @@ void write_depth_manifest(const std::filesystem::path& manifest, const std::stri
                      {"height", v.height},
                      {"scale", {v.scale.x(), v.scale.y()}}});
   j["views"] = std::move(views);
-  scene::write_file_atomically(manifest, [&](std::ostream& out) { out << j.dump(1) << '\n'; });
+  core::write_file_atomically(manifest, [&](std::ostream& out) { out << j.dump(1) << '\n'; });
 }
 
 std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manifest, const std::string& fingerprint,

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "nodes/depth_render/depth_maps.h"
+#include "nodes/common/depth_maps.h"
 
 namespace utx::nodes {
 

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
-#include "nodes/depth_render/screen_triangle.h"
-#include "nodes/depth_render/view_culling.h"
+#include "nodes/common/screen_triangle.h"
+#include "nodes/common/view_culling.h"
 #include "scene/camera.h"
 #include "scene/mesh.h"
 

@@ -9,9 +9,9 @@
 #include <tbb/parallel_for.h>
 
 #include "graph/registry.h"
+#include "nodes/common/depth_maps.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/depth_render/depth_manifest.h"
-#include "nodes/depth_render/depth_maps.h"
 #include "nodes/depth_render/depth_rasteriser.h"
 #include "nodes/depth_render/depth_raycast.h"
 #include "nodes/depth_render/register.h"

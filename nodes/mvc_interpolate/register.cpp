@@ -5,9 +5,9 @@
 
 #include "graph/registry.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/seam_measure.h"
 #include "nodes/common/texture_patches.h"
 #include "nodes/mvc_interpolate/mean_value_interpolation.h"
-#include "nodes/vertex_adjust/seam_measure.h"
 
 namespace utx::nodes {
 

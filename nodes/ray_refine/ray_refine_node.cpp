@@ -10,8 +10,8 @@
 #include "graph/registry.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/scene_index_packet.h"
 #include "nodes/ray_refine/register.h"
-#include "nodes/scene_index/scene_index_packet.h"
 #include "scene/index/segment_occlusion.h"
 #include "scene/raycaster.h"
 

@@ -7,11 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "graph/registry.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/scene_index_packet.h"
 #include "nodes/scene_index/register.h"
-#include "nodes/scene_index/scene_index_packet.h"
-#include "scene/atomic_file.h"
 #include "scene/index/scene_fingerprint.h"
 
 namespace utx::nodes {
@@ -31,7 +31,7 @@ double choose_voxel_size(const scene::Scene& scene, double voxel_size, std::int6
 // file as written, so a truncated or damaged index is never taken for a valid one.
 struct IndexRecord {
   std::string fingerprint;
-  scene::FileStamp stamp;
+  core::FileStamp stamp;
 };
 
 std::optional<IndexRecord> read_record(const std::filesystem::path& path) {
@@ -42,7 +42,7 @@ std::optional<IndexRecord> read_record(const std::filesystem::path& path) {
   if (!j.value("fingerprint", nlohmann::json()).is_string() || !f.value("size", nlohmann::json()).is_number_unsigned() ||
       !f.value("checksum", nlohmann::json()).is_string())
     return std::nullopt;
-  const auto checksum = scene::checksum_from_hex(f["checksum"].get<std::string>());
+  const auto checksum = core::checksum_from_hex(f["checksum"].get<std::string>());
   if (!checksum) return std::nullopt;
   return IndexRecord{j["fingerprint"].get<std::string>(), {f["size"].get<std::uint64_t>(), *checksum}};
 }
@@ -69,7 +69,7 @@ class SceneIndexNode : public graph::Node {
     const std::optional<IndexRecord> record = read_record(manifest);
     if (record && record->fingerprint == fp.hex()) {
       // Same inputs: reuse the index only if it is the file the record describes and it loads.
-      const std::optional<scene::FileStamp> on_disk = scene::stamp_of_file(vdb);
+      const std::optional<core::FileStamp> on_disk = core::stamp_of_file(vdb);
       if (!on_disk) {
         ctx.warn(vdb.string() + " is missing or unreadable; rebuilding the scene index");
       } else if (!(*on_disk == record->stamp)) {
@@ -95,13 +95,13 @@ class SceneIndexNode : public graph::Node {
         ctx.progress(double(t + 1) / scene.tiles.size(), "tile " + scene.tiles[t].id);
       }
       auto built = std::make_shared<scene::SceneIndex>(builder.finish());
-      const scene::FileStamp stamp = built->save(vdb);
-      scene::write_file_atomically(manifest, [&](std::ostream& out) {
+      const core::FileStamp stamp = built->save(vdb);
+      core::write_file_atomically(manifest, [&](std::ostream& out) {
         out << nlohmann::json{{"fingerprint", fp.hex()},
                               {"voxel_size", voxel},
                               {"file", {{"name", vdb.filename().string()},
                                         {"size", stamp.size},
-                                        {"checksum", scene::checksum_hex(stamp.checksum)}}}}
+                                        {"checksum", core::checksum_hex(stamp.checksum)}}}}
                    .dump(1)
             << '\n';
       });

@@ -15,11 +15,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
+#include "core/atomic_file.h"
 #include "graph/cache_key.h"
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/page_resample.h"
 #include "nodes/tileset/simplify.h"
-#include "scene/atomic_file.h"
 #include "scene/mesh.h"
 
 namespace utx::nodes::tileset {
@@ -388,7 +388,7 @@ class Builder {
     const nlohmann::json tileset = {{"asset", {{"version", "1.1"}, {"generator", "utexgen"}}},
                                     {"geometricError", top_error},
                                     {"root", root_json}};
-    scene::write_file_atomically(input_.out_dir / "tileset.json", [&](std::ostream& out) { out << tileset.dump(1) << "\n"; });
+    core::write_file_atomically(input_.out_dir / "tileset.json", [&](std::ostream& out) { out << tileset.dump(1) << "\n"; });
   }
 
   void read_record() {
@@ -426,7 +426,7 @@ class Builder {
     }
     j["merged"] = nlohmann::json::array();
     for (const auto& [uri, c] : new_record_.merged) j["merged"].push_back(c.to_json());
-    scene::write_file_atomically(input_.out_dir / kBuildRecord, [&](std::ostream& out) { out << j.dump(1) << "\n"; });
+    core::write_file_atomically(input_.out_dir / kBuildRecord, [&](std::ostream& out) { out << j.dump(1) << "\n"; });
   }
 
   static void count(const TreeNode& node, std::size_t depth, TilesetResult& result) {

@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include "core/atomic_file.h"
 #include "nodes/common/glb_container.h"
 #include "nodes/tileset/page_resample.h"
-#include "scene/atomic_file.h"
 
 namespace utx::nodes::tileset {
 namespace {
@@ -199,7 +199,7 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
   gltf["bufferViews"] = views;
   gltf["buffers"] = nlohmann::json::array({{{"byteLength", bin.bytes().size()}}});
   std::uint64_t total = 0;
-  scene::write_file_atomically(path, [&](std::ostream& out) { total = write_glb_container(out, gltf.dump(), bin, path.string()); });
+  core::write_file_atomically(path, [&](std::ostream& out) { total = write_glb_container(out, gltf.dump(), bin, path.string()); });
   return total;
 }
 

@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "nodes/tileset/viewer_assets.h"
-#include "scene/atomic_file.h"
 
 namespace utx::nodes::tileset {
 namespace {
@@ -18,7 +18,7 @@ const char* const kThreeFiles[][2] = {{"three.min.js", "three.min.js"},
                                       {"examples/js/controls/OrbitControls.js", "OrbitControls.js"}};
 
 void write_text(const std::filesystem::path& path, const std::string& text) {
-  scene::write_file_atomically(path, [&](std::ostream& out) { out << text; });
+  core::write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
 }  // namespace

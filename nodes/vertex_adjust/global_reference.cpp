@@ -11,7 +11,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "nodes/vertex_adjust/window_sampler.h"
+#include "nodes/common/window_sampler.h"
 
 namespace utx::nodes {
 

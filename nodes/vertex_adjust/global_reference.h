@@ -9,7 +9,7 @@
 
 #include "nodes/common/candidates.h"
 #include "nodes/common/texture_patches.h"
-#include "nodes/vertex_adjust/window_sampler.h"
+#include "nodes/common/window_sampler.h"
 #include "scene/image_store.h"
 #include "scene/scene.h"
 

@@ -19,11 +19,4 @@ namespace utx::nodes {
 TexturePatches build_texture_patches(const scene::TriangleMesh& mesh, const Labeling& labeling,
                                      std::size_t num_views);
 
-// Each undirected mesh edge once, with the faces that use it (sorted by edge, then face).
-struct EdgeUse {
-  std::uint32_t a = 0, b = 0;  // a < b
-  std::uint32_t face = 0;
-};
-std::vector<EdgeUse> sorted_edge_uses(const scene::TriangleMesh& mesh);
-
 }  // namespace utx::nodes

@@ -7,7 +7,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 
-#include "nodes/vertex_adjust/window_sampler.h"
+#include "nodes/common/window_sampler.h"
 
 namespace utx::nodes {
 

@@ -16,7 +16,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace utx::scene {
 namespace {
@@ -190,16 +190,16 @@ SceneIndex::~SceneIndex() = default;
 SceneIndex::SceneIndex(SceneIndex&&) noexcept = default;
 SceneIndex& SceneIndex::operator=(SceneIndex&&) noexcept = default;
 
-FileStamp SceneIndex::save(const std::filesystem::path& path) const {
+core::FileStamp SceneIndex::save(const std::filesystem::path& path) const {
   try {
     // Through a checked stream (openvdb::io::File writes with an unchecked std::ofstream, so a
     // short write went unnoticed and a truncated index was renamed into place).
-    return write_file_atomically(path, [&](std::ostream& out) {
+    return core::write_file_atomically(path, [&](std::ostream& out) {
       openvdb::io::Stream(out).write(openvdb::GridCPtrVec{impl_->grid});
     });
   } catch (const openvdb::Exception& e) {
     throw SceneIndexError(path.string() + ": cannot write the scene index: " + e.what());
-  } catch (const FileWriteError& e) {
+  } catch (const core::FileWriteError& e) {
     throw SceneIndexError(std::string(e.what()) + " (scene index)");
   }
 }

@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/mesh.h"
 
 namespace utx::scene {
@@ -47,9 +47,9 @@ class SceneIndex {
   SceneIndex(SceneIndex&&) noexcept;
   SceneIndex& operator=(SceneIndex&&) noexcept;
 
-  // Atomic, checked write (scene/atomic_file.h); returns the file's stamp for the caller's
+  // Atomic, checked write (core/atomic_file.h); returns the file's stamp for the caller's
   // completion record. Both throw SceneIndexError naming the file and the cause.
-  FileStamp save(const std::filesystem::path& path) const;
+  core::FileStamp save(const std::filesystem::path& path) const;
   static SceneIndex load(const std::filesystem::path& path);
 
   // Distance along the unit `direction` from `origin` to the entry of the first active voxel in

@@ -8,7 +8,7 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 namespace utx::graph::test {
 namespace {

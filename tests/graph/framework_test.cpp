@@ -9,7 +9,7 @@
 #include "graph/edit_distance.h"
 #include "graph/harness.h"
 #include "graph/progress.h"
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 namespace utx::graph::test {
 struct Buffer {

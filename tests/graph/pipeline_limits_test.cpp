@@ -10,7 +10,7 @@
 #include "graph/edit_distance.h"
 #include "graph/json_limits.h"
 #include "graph/pipeline.h"
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 namespace utx::graph::test {
 namespace {

@@ -4,7 +4,7 @@
 
 #include "graph/json_location.h"
 #include "graph/pipeline_load.h"
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 namespace utx::graph::test {
 namespace {

@@ -2,13 +2,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "graph/plugin_api.h"
 #include "graph/pipeline_load.h"
+#include "graph/plugin_api.h"
+#include "graph/testing/test_nodes.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/labeling.h"
 #include "nodes/common/photo_scores.h"
 #include "nodes/common/run_inputs.h"
-#include "tests/graph/test_nodes.h"
 
 namespace utx::graph::test {
 namespace {

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "graph/harness.h"
-#include "tests/nodes/visibility_registry.h"
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
-#include "nodes/depth_render/depth_maps.h"
+#include "nodes/common/depth_maps.h"
+#include "tests/nodes/visibility_registry.h"
 
 namespace utx::nodes {
 namespace {

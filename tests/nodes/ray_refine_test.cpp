@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "graph/harness.h"
-#include "tests/nodes/visibility_registry.h"
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
 #include "nodes/common/candidates.h"
-#include "nodes/depth_render/depth_maps.h"
-#include "nodes/scene_index/scene_index_packet.h"
+#include "nodes/common/depth_maps.h"
+#include "nodes/common/scene_index_packet.h"
+#include "tests/nodes/visibility_registry.h"
 
 namespace utx::nodes {
 namespace {

@@ -6,11 +6,11 @@
 #include <tbb/global_control.h>
 
 #include "graph/harness.h"
-#include "tests/nodes/visibility_registry.h"
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
-#include "nodes/scene_index/scene_index_packet.h"
+#include "nodes/common/scene_index_packet.h"
 #include "scene/index/scene_index.h"
 #include "scene/raycaster.h"
+#include "tests/nodes/visibility_registry.h"
 
 namespace utx::nodes {
 namespace {

@@ -8,10 +8,10 @@
 #include "graph/harness.h"
 #include "graph/registry.h"
 #include "nodes/common/labeling.h"
+#include "nodes/common/seam_measure.h"
 #include "nodes/common/texture_patches.h"
 #include "nodes/vertex_adjust/patch_builder.h"
 #include "nodes/vertex_adjust/register.h"
-#include "nodes/vertex_adjust/seam_measure.h"
 #include "nodes/vertex_adjust/testing/colour_test_scene.h"
 
 namespace utx::nodes {

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "nodes/coarse_visibility/testing/visibility_test_scene.h"
+#include "nodes/common/view_culling.h"
 #include "nodes/depth_render/depth_rasteriser.h"
-#include "nodes/depth_render/view_culling.h"
 
 namespace utx::nodes {
 namespace {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/image_store.h"
 #include "scene/image_write.h"
 #include "tests/scene/temp_dir.h"
@@ -49,9 +49,9 @@ TEST(AtomicFile, ShortWriteFailsNamingTheCauseAndKeepsTheOldFile) {
   {
     FileSizeLimit limit(100000);
     try {
-      write_file_atomically(target, [&](std::ostream& out) { out << big; });
+      core::write_file_atomically(target, [&](std::ostream& out) { out << big; });
       FAIL() << "expected FileWriteError";
-    } catch (const FileWriteError& e) {
+    } catch (const core::FileWriteError& e) {
       EXPECT_THAT(e.what(), HasSubstr("cannot write '" + target.string() + "': File too large"));
     }
   }
@@ -62,28 +62,28 @@ TEST(AtomicFile, ShortWriteFailsNamingTheCauseAndKeepsTheOldFile) {
 TEST(AtomicFile, StampIsTheSizeAndChecksumOfWhatIsOnDisk) {
   TempDir dir;
   const auto target = dir / "data.bin";
-  const FileStamp written = write_file_atomically(target, [](std::ostream& out) { out << std::string(300000, 'y') << "end"; });
+  const core::FileStamp written = core::write_file_atomically(target, [](std::ostream& out) { out << std::string(300000, 'y') << "end"; });
   EXPECT_EQ(written.size, 300003u);
-  const auto on_disk = stamp_of_file(target);
+  const auto on_disk = core::stamp_of_file(target);
   ASSERT_TRUE(on_disk);
   EXPECT_EQ(*on_disk, written);
   dir.write("data.bin", std::string(300000, 'y') + "enD");  // same size, one byte different
-  EXPECT_NE(stamp_of_file(target)->checksum, written.checksum);
-  EXPECT_FALSE(stamp_of_file(dir / "missing.bin"));
-  EXPECT_EQ(checksum_from_hex(checksum_hex(written.checksum)), written.checksum);
-  EXPECT_FALSE(checksum_from_hex("12345"));
-  EXPECT_FALSE(checksum_from_hex("zz00000000000000"));
+  EXPECT_NE(core::stamp_of_file(target)->checksum, written.checksum);
+  EXPECT_FALSE(core::stamp_of_file(dir / "missing.bin"));
+  EXPECT_EQ(core::checksum_from_hex(core::checksum_hex(written.checksum)), written.checksum);
+  EXPECT_FALSE(core::checksum_from_hex("12345"));
+  EXPECT_FALSE(core::checksum_from_hex("zz00000000000000"));
 }
 
 TEST(AtomicFile, TemporaryNamesAreRecognisedAndNothingElse) {
-  EXPECT_TRUE(is_temporary_name(temporary_sibling("/a/view_00001.exr").filename().string()));
-  EXPECT_TRUE(is_temporary_name(temporary_sibling("/a/.utexgen-key").filename().string()));
-  EXPECT_TRUE(is_temporary_name("run.tmp123_4.json"));
-  EXPECT_FALSE(is_temporary_name("run.json"));
-  EXPECT_FALSE(is_temporary_name("tile.tmp.obj"));
-  EXPECT_FALSE(is_temporary_name("a.tmp12_.png"));
-  EXPECT_FALSE(is_temporary_name("a.tmp12_3.tar.gz"));
-  EXPECT_NE(temporary_sibling("/a/b.png"), temporary_sibling("/a/b.png"));
+  EXPECT_TRUE(core::is_temporary_name(core::temporary_sibling("/a/view_00001.exr").filename().string()));
+  EXPECT_TRUE(core::is_temporary_name(core::temporary_sibling("/a/.utexgen-key").filename().string()));
+  EXPECT_TRUE(core::is_temporary_name("run.tmp123_4.json"));
+  EXPECT_FALSE(core::is_temporary_name("run.json"));
+  EXPECT_FALSE(core::is_temporary_name("tile.tmp.obj"));
+  EXPECT_FALSE(core::is_temporary_name("a.tmp12_.png"));
+  EXPECT_FALSE(core::is_temporary_name("a.tmp12_3.tar.gz"));
+  EXPECT_NE(core::temporary_sibling("/a/b.png"), core::temporary_sibling("/a/b.png"));
 }
 
 // Images are encoded in memory and written through the same checked writer: a full disk during

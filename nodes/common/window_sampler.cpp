@@ -1,4 +1,4 @@
-#include "nodes/vertex_adjust/window_sampler.h"
+#include "nodes/common/window_sampler.h"
 
 #include <algorithm>
 #include <cmath>

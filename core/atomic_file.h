@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace utx::scene {
+namespace utx::core {
 
 class FileWriteError : public std::runtime_error {
  public:
@@ -54,4 +54,4 @@ std::optional<FileStamp> stamp_of_file(const std::filesystem::path& file);
 std::string checksum_hex(std::uint64_t checksum);
 std::optional<std::uint64_t> checksum_from_hex(const std::string& hex);
 
-}  // namespace utx::scene
+}  // namespace utx::core

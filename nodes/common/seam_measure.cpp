@@ -1,10 +1,10 @@
-#include "nodes/vertex_adjust/seam_measure.h"
+#include "nodes/common/seam_measure.h"
 
 #include <array>
 #include <vector>
 
-#include "nodes/vertex_adjust/patch_builder.h"
-#include "nodes/vertex_adjust/window_sampler.h"
+include "nodes/common/edge_uses.h"
+#include "nodes/common/window_sampler.h"
 
 namespace utx::nodes {
 

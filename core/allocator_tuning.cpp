@@ -1,10 +1,10 @@
-#include "apps/utexgen/allocator_tuning.h"
+#include "core/allocator_tuning.h"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 
-namespace utx::app {
+namespace utx::core {
 
 void tune_allocator_for_large_buffers() {
 #if defined(__GLIBC__)
@@ -15,4 +15,4 @@ void tune_allocator_for_large_buffers() {
 #endif
 }
 
-}  // namespace utx::app
+}  // namespace utx::core

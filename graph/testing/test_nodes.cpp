@@ -1,8 +1,7 @@
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 #include <algorithm>
 
-#include "apps/utexgen/run_sources.h"
 #include "graph/pipeline_load.h"
 
 namespace utx::graph::test {
@@ -30,8 +29,9 @@ NodeDescriptor base_descriptor(std::string type, std::string impl, Scope scope =
 
 }  // namespace
 
+// The same sources as a texturing pipeline's, so the framework's tests read like real pipelines.
 RunSources test_sources() {
-  return app::texturing_run_sources();
+  return {{"scene", "Scene", Scope::Global}, {"tile", "Tile", Scope::PerTile}};
 }
 
 void register_test_nodes(Registry& registry) {

@@ -12,7 +12,7 @@
 #include <cstddef>
 
 #include "nodes/common/texture_patches.h"
-#include "nodes/vertex_adjust/window_sampler.h"
+#include "nodes/common/window_sampler.h"
 #include "scene/image_store.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"

@@ -1,4 +1,4 @@
-#include "nodes/depth_render/view_culling.h"
+#include "nodes/common/view_culling.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "nodes/depth_render/depth_maps.h"
+#include "nodes/common/depth_maps.h"
 
 #include <stdexcept>
 #include <string>

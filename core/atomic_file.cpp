@@ -1,4 +1,4 @@
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <array>
 #include <atomic>
@@ -12,7 +12,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace utx::scene {
+namespace utx::core {
 namespace {
 
 constexpr std::uint64_t kFnvOffset = 1469598103934665603ull;
@@ -221,4 +221,4 @@ std::optional<std::uint64_t> checksum_from_hex(const std::string& hex) {
   return v;
 }
 
-}  // namespace utx::scene
+}  // namespace utx::core
