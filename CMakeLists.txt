@@ -47,6 +47,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(UtexgenDependencies)
+include(UtexgenIncludeViews)
 
 # Plugins land next to the executable so `utexgen` finds them without configuration.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -57,6 +58,7 @@ if(UTEXGEN_BUILD_TESTS)
   enable_testing()
 endif()
 
+add_subdirectory(core)
 add_subdirectory(graph)
 add_subdirectory(scene)
 if(UTEXGEN_FUZZ)

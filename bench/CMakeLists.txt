@@ -8,15 +8,14 @@ endfunction()
 
 # --- benchmarks (one block each) ---
 utexgen_add_bench(visibility_eval SOURCES visibility_eval.cpp
-  LIBS utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine
+  LIBS utexgen_core utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine
        utexgen_scene_index utexgen_synth utexgen_scene TBB::tbb)
 utexgen_add_bench(utexgen_colour_bench SOURCES colour_bench.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 utexgen_add_bench(utexgen_selection_bench SOURCES selection_bench.cpp selection_synthetic_scene.cpp
   LIBS utexgen_node_photo_consistency utexgen_node_graph_cut_select utexgen_scene)
 utexgen_add_bench(utexgen_executor_bench SOURCES executor_bench.cpp LIBS utexgen_graph)
-utexgen_add_bench(utexgen_pipeline_bench SOURCES pipeline_validation_bench.cpp ${PROJECT_SOURCE_DIR}/graph/testing/test_nodes.cpp
-  LIBS utexgen_graph)
+utexgen_add_bench(utexgen_pipeline_bench SOURCES pipeline_validation_bench.cpp LIBS utexgen_graph_testing)
 utexgen_add_bench(utexgen_bake_bench SOURCES bake_bench.cpp LIBS utexgen_node_bake utexgen_scene)
 utexgen_add_bench(utexgen_scene_bench SOURCES scene_bench.cpp LIBS utexgen_scene)
 utexgen_add_bench(utexgen_colour_seams SOURCES colour_seams.cpp

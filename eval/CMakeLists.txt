@@ -11,7 +11,7 @@ add_library(utexgen_eval STATIC
   truth_eval.cpp
   unseen_faces.cpp
 )
-target_include_directories(utexgen_eval PUBLIC ${PROJECT_SOURCE_DIR})
+utexgen_include_view(utexgen_eval PUBLIC core scene synth eval)
 target_link_libraries(utexgen_eval
   PUBLIC utexgen_scene utexgen_synth Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb)

@@ -12,8 +12,8 @@ endfunction()
 
 # The pipeline file against the framework's test node types (every parameter kind, both scopes).
 utexgen_add_fuzzer(fuzz_pipeline
-  SOURCES pipeline_fuzzer.cpp ${PROJECT_SOURCE_DIR}/graph/testing/test_nodes.cpp
-  LIBS utexgen_graph)
+  SOURCES pipeline_fuzzer.cpp
+  LIBS utexgen_graph_testing)
 utexgen_add_fuzzer(fuzz_scene_json SOURCES scene_json_fuzzer.cpp LIBS utexgen_scene_formats)
 utexgen_add_fuzzer(fuzz_tiles_json SOURCES tiles_json_fuzzer.cpp LIBS utexgen_scene_formats)
 utexgen_add_fuzzer(fuzz_colmap_text SOURCES colmap_fuzzer.cpp LIBS utexgen_scene_formats)

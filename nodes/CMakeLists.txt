@@ -1,10 +1,15 @@
-# Packet types shared between nodes (header-only).
-add_library(utexgen_node_types INTERFACE)
-target_include_directories(utexgen_node_types INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(utexgen_node_types INTERFACE utexgen_graph utexgen_scene Eigen3::Eigen)
+# What more than one node folder uses: packet types and helpers (nodes/common).
+add_subdirectory(common)
 
 # One folder per node type; each adds a static library utexgen_node_<folder> exposing
-# `void register_<folder>(utx::graph::Registry&)` in <folder>/register.h.
+# `void register_<folder>(utx::graph::Registry&)` in <folder>/register.h. A node folder includes
+# only core/, graph/, scene/, nodes/common and itself, and links no other node folder's library.
+function(utexgen_node_library target)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  add_library(${target} STATIC ${ARGN})
+  utexgen_include_view(${target} PRIVATE ${folder})
+  target_link_libraries(${target} PUBLIC utexgen_node_common)
+endfunction()
 # --- node folders (one line each) ---
 add_subdirectory(depth_render)
 add_subdirectory(scene_index)
@@ -20,7 +25,7 @@ add_subdirectory(tileset)
 
 # All built-in implementations, registered by one explicit call (nodes/builtin.h).
 add_library(utexgen_nodes builtin.cpp)
-target_include_directories(utexgen_nodes PUBLIC ${PROJECT_SOURCE_DIR})
+utexgen_include_view(utexgen_nodes PRIVATE nodes)
 target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
   # --- node libraries (one line each) ---
   utexgen_node_depth_render

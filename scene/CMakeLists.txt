@@ -1,7 +1,6 @@
 # The scene's file formats: meshes (PLY, OBJ), COLMAP models, scene.json, tiles.json, cameras.
 # No image or ray-tracing library, so the fuzz targets (fuzz/) build and link only this part.
 add_library(utexgen_scene_formats STATIC
-  atomic_file.cpp
   camera.cpp
   colmap.cpp
   mesh.cpp
@@ -14,9 +13,9 @@ add_library(utexgen_scene_formats STATIC
   tile_id.cpp
   tiles_json.cpp
 )
-target_include_directories(utexgen_scene_formats PUBLIC ${PROJECT_SOURCE_DIR})
+utexgen_include_view(utexgen_scene_formats PUBLIC core scene)
 target_link_libraries(utexgen_scene_formats
-  PUBLIC Eigen3::Eigen
+  PUBLIC utexgen_core Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
 if(UTEXGEN_FUZZ)
   return()  # the fuzz targets need the formats only
@@ -34,7 +33,6 @@ add_library(utexgen_scene STATIC
   texrecon_cam.cpp
   tiling.cpp
 )
-target_include_directories(utexgen_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_scene
   PUBLIC utexgen_scene_formats Eigen3::Eigen
   PRIVATE OpenImageIO::OpenImageIO embree OpenMeshCore nlohmann_json::nlohmann_json TBB::tbb)

@@ -11,7 +11,7 @@ add_library(utexgen_synth STATIC
   truth_mesh.cpp
   world.cpp
 )
-target_include_directories(utexgen_synth PUBLIC ${PROJECT_SOURCE_DIR})
+utexgen_include_view(utexgen_synth PUBLIC core scene synth)
 target_link_libraries(utexgen_synth
   PUBLIC utexgen_scene Eigen3::Eigen
   PRIVATE TBB::tbb nlohmann_json::nlohmann_json)

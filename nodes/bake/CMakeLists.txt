@@ -1,5 +1,5 @@
 # Bake: charts, atlas packing, texel sampling, OBJ/MTL, PNG pages, binary glTF, per-face sidecar.
-add_library(utexgen_node_bake STATIC
+utexgen_node_library(utexgen_node_bake
   atlas_packer.cpp
   bake_tile.cpp
   chart.cpp
@@ -14,7 +14,4 @@ add_library(utexgen_node_bake STATIC
   tile_staging.cpp
   unseen_fill.cpp
 )
-target_include_directories(utexgen_node_bake PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(utexgen_node_bake
-  PUBLIC utexgen_node_types utexgen_graph
-  PRIVATE utexgen_scene TBB::tbb nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_link_libraries(utexgen_node_bake PRIVATE TBB::tbb nlohmann_json::nlohmann_json)

@@ -3,7 +3,7 @@
 #include <array>
 #include <vector>
 
-include "nodes/common/edge_uses.h"
+#include "nodes/common/edge_uses.h"
 #include "nodes/common/window_sampler.h"
 
 namespace utx::nodes {

@@ -1,5 +1,5 @@
-add_library(utexgen_node_mvc_interpolate STATIC
+utexgen_node_library(utexgen_node_mvc_interpolate
   register.cpp
   mean_value_interpolation.cpp
 )
-target_link_libraries(utexgen_node_mvc_interpolate PUBLIC utexgen_node_types PRIVATE utexgen_node_vertex_adjust TBB::tbb)
+target_link_libraries(utexgen_node_mvc_interpolate PRIVATE TBB::tbb)

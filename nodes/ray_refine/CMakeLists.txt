@@ -1,4 +1,2 @@
-add_library(utexgen_node_ray_refine STATIC ray_refine_node.cpp)
-target_link_libraries(utexgen_node_ray_refine
-  PUBLIC utexgen_node_types utexgen_graph utexgen_scene utexgen_node_scene_index utexgen_scene_index
-  PRIVATE TBB::tbb)
+utexgen_node_library(utexgen_node_ray_refine ray_refine_node.cpp)
+target_link_libraries(utexgen_node_ray_refine PUBLIC utexgen_scene_index PRIVATE TBB::tbb)

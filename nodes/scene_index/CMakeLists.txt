@@ -1,4 +1,2 @@
-add_library(utexgen_node_scene_index STATIC scene_index_node.cpp)
-target_link_libraries(utexgen_node_scene_index
-  PUBLIC utexgen_node_types utexgen_graph utexgen_scene utexgen_scene_index
-  PRIVATE nlohmann_json::nlohmann_json)
+utexgen_node_library(utexgen_node_scene_index scene_index_node.cpp)
+target_link_libraries(utexgen_node_scene_index PUBLIC utexgen_scene_index PRIVATE nlohmann_json::nlohmann_json)

@@ -8,7 +8,7 @@ file(READ ${_viewer_dir}/index.html VIEWER_INDEX_HTML)
 file(READ ${_viewer_dir}/tileset_viewer.js VIEWER_SCRIPT)
 configure_file(viewer_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp @ONLY)
 
-add_library(utexgen_node_tileset STATIC
+utexgen_node_library(utexgen_node_tileset
   build_tileset.cpp
   lod_mesh.cpp
   page_resample.cpp
@@ -17,9 +17,7 @@ add_library(utexgen_node_tileset STATIC
   viewer_files.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
 )
-target_include_directories(utexgen_node_tileset PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(utexgen_node_tileset PRIVATE UTEXGEN_THREEJS_DIR="${UTEXGEN_THREEJS_DIR}")
 target_link_libraries(utexgen_node_tileset
-  PUBLIC utexgen_node_types utexgen_graph
-  PRIVATE utexgen_scene meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO TBB::tbb
+  PRIVATE meshoptimizer::meshoptimizer TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO TBB::tbb
           nlohmann_json::nlohmann_json)

@@ -4,7 +4,6 @@ add_library(utexgen_scene_index STATIC
   scene_index.cpp
   segment_occlusion.cpp
   scene_fingerprint.cpp)
-target_include_directories(utexgen_scene_index PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(utexgen_scene_index
   PUBLIC utexgen_scene Eigen3::Eigen
   PRIVATE OpenVDB::openvdb TBB::tbb)

@@ -1,4 +1,4 @@
-# Framework tests, with their own test node types (test_nodes.cpp), plus plugin fixtures.
+# Framework tests, with their own test node types (graph/testing/test_nodes.cpp), plus plugin fixtures.
 set(UTEXGEN_GRAPH_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)          # broken plugins
 set(UTEXGEN_GRAPH_FIXTURE_NODES_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixture_nodes) # the test nodes
 function(utexgen_graph_fixture name dir)
@@ -9,11 +9,12 @@ function(utexgen_graph_fixture name dir)
 endfunction()
 utexgen_graph_fixture(wrong_abi_plugin ${UTEXGEN_GRAPH_FIXTURE_DIR} fixtures/wrong_abi_plugin.cpp)
 utexgen_graph_fixture(no_entry_plugin ${UTEXGEN_GRAPH_FIXTURE_DIR} fixtures/no_entry_plugin.cpp)
-utexgen_graph_fixture(test_nodes_plugin ${UTEXGEN_GRAPH_FIXTURE_NODES_DIR} fixtures/test_nodes_plugin.cpp test_nodes.cpp)
+utexgen_graph_fixture(test_nodes_plugin ${UTEXGEN_GRAPH_FIXTURE_NODES_DIR} fixtures/test_nodes_plugin.cpp)
+target_link_libraries(test_nodes_plugin PRIVATE utexgen_graph_testing)
 
 utexgen_add_test(utexgen_graph_tests
-  SOURCES framework_test.cpp pipeline_validation_test.cpp pipeline_limits_test.cpp executor_test.cpp plugin_test.cpp test_nodes.cpp
-  LIBS utexgen_graph Eigen3::Eigen)
+  SOURCES framework_test.cpp pipeline_validation_test.cpp pipeline_limits_test.cpp executor_test.cpp plugin_test.cpp
+  LIBS utexgen_graph_testing Eigen3::Eigen)
 target_compile_definitions(utexgen_graph_tests PRIVATE
   UTEXGEN_GRAPH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   UTEXGEN_GRAPH_FIXTURE_DIR="${UTEXGEN_GRAPH_FIXTURE_DIR}"
