@@ -15,6 +15,7 @@ endfunction()
 
 # --- test folders (one line each) ---
 add_subdirectory(graph)
+add_subdirectory(layers)
 add_subdirectory(nodes)
 add_subdirectory(scene)
 add_subdirectory(synth)
