@@ -4,5 +4,6 @@
 add_library(utexgen_core SHARED
   allocator_tuning.cpp
   atomic_file.cpp
+  hash.cpp
 )
 utexgen_include_view(utexgen_core PUBLIC core)

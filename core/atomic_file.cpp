@@ -12,19 +12,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "core/hash.h"
+
 namespace utx::core {
 namespace {
-
-constexpr std::uint64_t kFnvOffset = 1469598103934665603ull;
-constexpr std::uint64_t kFnvPrime = 1099511628211ull;
-
-std::uint64_t fnv1a(std::uint64_t h, const char* data, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= kFnvPrime;
-  }
-  return h;
-}
 
 std::string errno_text(int error) { return std::generic_category().message(error); }
 
@@ -37,7 +28,7 @@ class FdStreambuf : public std::streambuf {
  public:
   explicit FdStreambuf(int fd) : fd_(fd) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
   int error() const { return error_; }
-  FileStamp stamp() const { return {size_, checksum_}; }
+  FileStamp stamp() const { return {size_, checksum_.value()}; }
 
  protected:
   int_type overflow(int_type c) override {
@@ -65,7 +56,7 @@ class FdStreambuf : public std::streambuf {
   }
   bool write_all(const char* data, std::size_t n) {
     if (error_ != 0) return false;
-    checksum_ = fnv1a(checksum_, data, n);
+    checksum_.add_bytes(data, n);
     while (n > 0) {
       const ssize_t written = ::write(fd_, data, n);
       if (written < 0) {
@@ -87,7 +78,7 @@ class FdStreambuf : public std::streambuf {
   int fd_;
   int error_ = 0;
   std::uint64_t size_ = 0;
-  std::uint64_t checksum_ = kFnvOffset;
+  Fnv1a64 checksum_{Fnv1a64::kManifestBasis};
   std::array<char, 1 << 16> buffer_{};
 };
 
@@ -184,7 +175,7 @@ std::optional<FileStamp> stamp_of_file(const std::filesystem::path& file) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
   FileStamp stamp;
-  stamp.checksum = kFnvOffset;
+  Fnv1a64 checksum(Fnv1a64::kManifestBasis);
   std::array<char, 1 << 16> buffer{};
   while (true) {
     const ssize_t n = ::read(fd, buffer.data(), buffer.size());
@@ -194,31 +185,12 @@ std::optional<FileStamp> stamp_of_file(const std::filesystem::path& file) {
       return std::nullopt;
     }
     if (n == 0) break;
-    stamp.checksum = fnv1a(stamp.checksum, buffer.data(), static_cast<std::size_t>(n));
+    checksum.add_bytes(buffer.data(), static_cast<std::size_t>(n));
     stamp.size += static_cast<std::uint64_t>(n);
   }
   ::close(fd);
+  stamp.checksum = checksum.value();
   return stamp;
-}
-
-std::string checksum_hex(std::uint64_t checksum) {
-  static const char* digits = "0123456789abcdef";
-  std::string hex(16, '0');
-  for (int i = 15; i >= 0; --i, checksum >>= 4) hex[static_cast<std::size_t>(i)] = digits[checksum & 15];
-  return hex;
-}
-
-std::optional<std::uint64_t> checksum_from_hex(const std::string& hex) {
-  if (hex.size() != 16) return std::nullopt;
-  std::uint64_t v = 0;
-  for (char c : hex) {
-    int d;
-    if (c >= '0' && c <= '9') d = c - '0';
-    else if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
-    else return std::nullopt;
-    v = (v << 4) | static_cast<std::uint64_t>(d);
-  }
-  return v;
 }
 
 }  // namespace utx::core

@@ -21,7 +21,8 @@ class FileWriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Size and FNV-1a 64-bit checksum of a file's bytes.
+// Size and checksum of a file's bytes (core/hash.h, Fnv1a64 from kManifestBasis; core::to_hex
+// writes it).
 struct FileStamp {
   std::uint64_t size = 0;
   std::uint64_t checksum = 0;
@@ -49,9 +50,5 @@ void commit_temporary(const std::filesystem::path& temporary, const std::filesys
 
 // The stamp of a file as it is on disk now; nullopt if it cannot be read.
 std::optional<FileStamp> stamp_of_file(const std::filesystem::path& file);
-
-// "a1b2..." (16 hex digits) and back; nullopt for anything else.
-std::string checksum_hex(std::uint64_t checksum);
-std::optional<std::uint64_t> checksum_from_hex(const std::string& hex);
 
 }  // namespace utx::core

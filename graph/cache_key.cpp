@@ -1,34 +1,14 @@
 #include "graph/cache_key.h"
 
-#include <cstdio>
+#include "core/hash.h"
 
 namespace utx::graph {
-
-Fnv1a64& Fnv1a64::add(std::string_view bytes) {
-  for (unsigned char c : bytes) {
-    state_ ^= c;
-    state_ *= 0x100000001b3ull;
-  }
-  return *this;
-}
-
-Fnv1a64& Fnv1a64::field(std::string_view bytes) {
-  add(std::to_string(bytes.size()));
-  add(":");
-  return add(bytes);
-}
-
-std::string to_hex(std::uint64_t key) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(key));
-  return text;
-}
 
 std::map<std::string, std::uint64_t> node_cache_keys(const Pipeline& pipeline) {
   std::map<std::string, std::uint64_t> keys;
   for (const auto& node : pipeline.nodes) {  // dependency order: upstream keys exist already
     const NodeDescriptor& d = *node.descriptor;
-    Fnv1a64 h;
+    core::Fnv1a64 h;
     h.field("utexgen-node-key-1").field(d.type).field(d.impl).field(std::to_string(d.version));
     // nlohmann's object is ordered by key, so dump() is canonical; numbers keep their JSON form.
     for (const auto& spec : d.params)
@@ -36,7 +16,7 @@ std::map<std::string, std::uint64_t> node_cache_keys(const Pipeline& pipeline) {
     for (const auto& [port, c] : node.inputs) {
       h.field(port);
       if (c.from_source) h.field("source").field(c.node);
-      else h.field(to_hex(keys.at(c.node))).field(c.port);
+      else h.field(core::to_hex(keys.at(c.node))).field(c.port);
     }
     keys[node.name] = h.value();
   }
@@ -44,11 +24,11 @@ std::map<std::string, std::uint64_t> node_cache_keys(const Pipeline& pipeline) {
 }
 
 std::uint64_t pipeline_fingerprint(const Pipeline& pipeline) {
-  Fnv1a64 h;
+  core::Fnv1a64 h;
   for (const auto& [name, key] : node_cache_keys(pipeline)) {
     const PipelineNode* node = pipeline.find(name);
     if (node != nullptr && node->scope() == Scope::AfterTiles) continue;
-    h.field(name).field(to_hex(key));
+    h.field(name).field(core::to_hex(key));
   }
   return h.value();
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Cache keys: a stable 64-bit FNV-1a hash per node of what determines its result — type, impl,
+// Cache keys: a stable 64-bit hash (core/hash.h) per node of what determines its result — type, impl,
 // version, the values of parameters that affect the result (defaults included), and the keys of
 // everything upstream. Run sources enter by name only: the caller combines a tile's key with the
 // hashes of its input files to decide whether a rerun may skip it.
@@ -7,24 +7,10 @@
 #include <cstdint>
 #include <map>
 #include <string>
-#include <string_view>
 
 #include "graph/pipeline.h"
 
 namespace utx::graph {
-
-class Fnv1a64 {
- public:
-  Fnv1a64& add(std::string_view bytes);
-  // Length-prefixed, so ("ab","c") and ("a","bc") differ.
-  Fnv1a64& field(std::string_view bytes);
-  std::uint64_t value() const { return state_; }
-
- private:
-  std::uint64_t state_ = 0xcbf29ce484222325ull;
-};
-
-std::string to_hex(std::uint64_t key);  // 16 lower-case hex digits
 
 // Keyed by node instance name.
 std::map<std::string, std::uint64_t> node_cache_keys(const Pipeline& pipeline);

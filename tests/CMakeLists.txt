@@ -14,6 +14,7 @@ function(utexgen_add_test name)
 endfunction()
 
 # --- test folders (one line each) ---
+add_subdirectory(core)
 add_subdirectory(graph)
 add_subdirectory(layers)
 add_subdirectory(nodes)

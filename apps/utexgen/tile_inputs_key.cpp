@@ -2,23 +2,26 @@
 
 #include <fstream>
 #include <sstream>
+#include <string_view>
+#include <type_traits>
 
 #include "core/atomic_file.h"
-#include "graph/cache_key.h"
+#include "core/hash.h"
+#include "scene/camera_fields.h"
 
 namespace utx::app {
 namespace {
 
 constexpr const char* kKeyFile = ".utexgen-key";
 
-void add_number(graph::Fnv1a64& h, double v) {
+void add_number(core::Fnv1a64& h, double v) {
   std::ostringstream s;
   s.precision(17);
   s << v;
   h.field(s.str());
 }
 
-void add_file_stamp(graph::Fnv1a64& h, const std::filesystem::path& file) {
+void add_file_stamp(core::Fnv1a64& h, const std::filesystem::path& file) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
   h.field(ec ? "missing" : std::to_string(size));
@@ -26,7 +29,7 @@ void add_file_stamp(graph::Fnv1a64& h, const std::filesystem::path& file) {
   h.field(ec ? "" : std::to_string(time.time_since_epoch().count()));
 }
 
-void add_file_content(graph::Fnv1a64& h, const std::filesystem::path& file) {
+void add_file_content(core::Fnv1a64& h, const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     h.field("missing");
@@ -42,24 +45,21 @@ void add_file_content(graph::Fnv1a64& h, const std::filesystem::path& file) {
 }  // namespace
 
 std::uint64_t scene_inputs_key(const scene::Scene& scene) {
-  graph::Fnv1a64 h;
+  core::Fnv1a64 h;
   for (const auto& view : scene.views) {
-    h.field(view.name);
-    const auto& c = view.camera;
-    const auto& k = c.intrinsics();
-    h.field(scene::to_string(k.model));
-    for (double v : {double(k.width), double(k.height), k.fx, k.fy, k.cx, k.cy, k.k1, k.k2, k.p1, k.p2}) add_number(h, v);
-    for (int i = 0; i < 9; ++i) add_number(h, c.rotation()(i / 3, i % 3));
-    for (int i = 0; i < 3; ++i) add_number(h, c.translation()(i));
+    scene::for_each_camera_field(view, [&](auto value) {
+      if constexpr (std::is_same_v<decltype(value), std::string_view>) h.field(value);
+      else add_number(h, static_cast<double>(value));
+    });
     add_file_stamp(h, view.image_path);
   }
   return h.value();
 }
 
 std::uint64_t tile_inputs_key(std::uint64_t pipeline_fingerprint, std::uint64_t scene_key, const scene::Tile& tile) {
-  graph::Fnv1a64 h;
-  h.field(graph::to_hex(pipeline_fingerprint));
-  h.field(graph::to_hex(scene_key));
+  core::Fnv1a64 h;
+  h.field(core::to_hex(pipeline_fingerprint));
+  h.field(core::to_hex(scene_key));
   h.field(tile.id);
   for (int i = 0; i < 3; ++i) {
     add_number(h, tile.box.min(i));
@@ -73,19 +73,15 @@ std::uint64_t tile_inputs_key(std::uint64_t pipeline_fingerprint, std::uint64_t 
 std::optional<std::uint64_t> read_stored_key(const std::filesystem::path& tile_dir) {
   std::ifstream in(tile_dir / kKeyFile);
   std::string hex;
-  if (!(in >> hex) || hex.size() != 16) return std::nullopt;
-  try {
-    return std::stoull(hex, nullptr, 16);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  if (!(in >> hex)) return std::nullopt;
+  return core::from_hex(hex);
 }
 
 void store_key(const std::filesystem::path& tile_dir, std::uint64_t key) {
   std::error_code ec;
   std::filesystem::create_directories(tile_dir, ec);  // a pipeline without Bake writes no folder
   if (ec) throw core::FileWriteError("cannot create the folder '" + tile_dir.string() + "': " + ec.message());
-  core::write_file_atomically(tile_dir / kKeyFile, [&](std::ostream& out) { out << graph::to_hex(key) << "\n"; });
+  core::write_file_atomically(tile_dir / kKeyFile, [&](std::ostream& out) { out << core::to_hex(key) << "\n"; });
 }
 
 }  // namespace utx::app

@@ -42,7 +42,7 @@ std::optional<IndexRecord> read_record(const std::filesystem::path& path) {
   if (!j.value("fingerprint", nlohmann::json()).is_string() || !f.value("size", nlohmann::json()).is_number_unsigned() ||
       !f.value("checksum", nlohmann::json()).is_string())
     return std::nullopt;
-  const auto checksum = core::checksum_from_hex(f["checksum"].get<std::string>());
+  const auto checksum = core::from_hex(f["checksum"].get<std::string>());
   if (!checksum) return std::nullopt;
   return IndexRecord{j["fingerprint"].get<std::string>(), {f["size"].get<std::uint64_t>(), *checksum}};
 }
@@ -101,7 +101,7 @@ class SceneIndexNode : public graph::Node {
                               {"voxel_size", voxel},
                               {"file", {{"name", vdb.filename().string()},
                                         {"size", stamp.size},
-                                        {"checksum", core::checksum_hex(stamp.checksum)}}}}
+                                        {"checksum", core::to_hex(stamp.checksum)}}}}
                    .dump(1)
             << '\n';
       });

@@ -16,7 +16,7 @@
 #include <tbb/task_group.h>
 
 #include "core/atomic_file.h"
-#include "graph/cache_key.h"
+#include "core/hash.h"
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/page_resample.h"
 #include "nodes/tileset/simplify.h"
@@ -42,7 +42,7 @@ std::string number_text(double v) {
 std::uint64_t file_hash(const std::filesystem::path& path, std::uint64_t* bytes = nullptr) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot read");
-  graph::Fnv1a64 h;
+  core::Fnv1a64 h;
   std::string buffer(1 << 20, '\0');
   std::uint64_t total = 0;
   while (in) {
@@ -97,8 +97,8 @@ struct Content {
 
   nlohmann::json to_json() const {
     return {{"uri", uri},
-            {"key", graph::to_hex(key)},
-            {"hash", graph::to_hex(hash)},
+            {"key", core::to_hex(key)},
+            {"hash", core::to_hex(hash)},
             {"bytes", bytes},
             {"box", {box.min.x(), box.min.y(), box.min.z(), box.max.x(), box.max.y(), box.max.z()}},
             {"geometric_error", geometric_error},
@@ -143,7 +143,7 @@ class Builder {
  public:
   Builder(const TilesetInput& input, const TilesetOptions& options, const TilesetHooks& hooks)
       : input_(input), options_(options), hooks_(hooks) {
-    graph::Fnv1a64 h;
+    core::Fnv1a64 h;
     h.field(std::to_string(kBuildVersion)).field(number_text(options.keep)).field(std::to_string(options.min_faces));
     h.field(std::to_string(options.min_page_side)).field(std::to_string(options.jpeg_quality));
     options_key_ = h.value();
@@ -195,8 +195,8 @@ class Builder {
   }
 
   std::uint64_t derived_key(std::uint64_t from, const std::string& what) const {
-    graph::Fnv1a64 h;
-    h.field(graph::to_hex(options_key_)).field(graph::to_hex(from)).field(what);
+    core::Fnv1a64 h;
+    h.field(core::to_hex(options_key_)).field(core::to_hex(from)).field(what);
     return h.value();
   }
 
@@ -322,10 +322,10 @@ class Builder {
   // The content of a node above the tiles: its children's contents together, one level coarser.
   TreeNode merge(TreeNode parent, const std::string& name) {
     cancel_point();
-    graph::Fnv1a64 h;
-    h.field(graph::to_hex(options_key_)).field("merge");
+    core::Fnv1a64 h;
+    h.field(core::to_hex(options_key_)).field("merge");
     for (const auto& child : parent.children) {
-      h.field(graph::to_hex(child.content.key));
+      h.field(core::to_hex(child.content.key));
       parent.box.extend(child.box);
     }
     const std::uint64_t key = h.value();
@@ -417,7 +417,7 @@ class Builder {
   }
 
   void write_record() const {
-    nlohmann::json j = {{"version", kBuildVersion}, {"options_key", graph::to_hex(options_key_)}};
+    nlohmann::json j = {{"version", kBuildVersion}, {"options_key", core::to_hex(options_key_)}};
     j["chains"] = nlohmann::json::object();
     for (const auto& [id, levels] : new_record_.chains) {
       nlohmann::json list = nlohmann::json::array();

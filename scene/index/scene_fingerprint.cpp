@@ -1,19 +1,15 @@
 #include "scene/index/scene_fingerprint.h"
 
 #include <bit>
-#include <cstdio>
 #include <filesystem>
+
+#include "scene/camera_fields.h"
 
 namespace utx::scene {
 
 Fingerprint& Fingerprint::add(std::string_view bytes) {
-  for (unsigned char c : bytes) {
-    state_ ^= c;
-    state_ *= 1099511628211ull;
-  }
-  // A separator, so ("ab", "c") and ("a", "bc") differ.
-  state_ ^= 0xff;
-  state_ *= 1099511628211ull;
+  constexpr unsigned char kSeparator = 0xff;
+  hash_.add(bytes).add_bytes(&kSeparator, 1);
   return *this;
 }
 
@@ -26,22 +22,9 @@ Fingerprint& Fingerprint::add(std::int64_t value) {
   return add(std::string_view(reinterpret_cast<const char*>(&value), sizeof value));
 }
 
-std::string Fingerprint::hex() const {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(state_));
-  return buf;
-}
-
 void add_cameras(Fingerprint& fp, const Scene& scene) {
   fp.add(static_cast<std::int64_t>(scene.views.size()));
-  for (const View& view : scene.views) {
-    const Intrinsics& in = view.camera.intrinsics();
-    fp.add(view.name).add(std::string_view(to_string(in.model)));
-    fp.add(static_cast<std::int64_t>(in.width)).add(static_cast<std::int64_t>(in.height));
-    for (double v : {in.fx, in.fy, in.cx, in.cy, in.k1, in.k2, in.p1, in.p2}) fp.add(v);
-    for (int i = 0; i < 9; ++i) fp.add(view.camera.rotation()(i / 3, i % 3));
-    for (int i = 0; i < 3; ++i) fp.add(view.camera.translation()[i]);
-  }
+  for (const View& view : scene.views) for_each_camera_field(view, [&](auto value) { fp.add(value); });
 }
 
 void add_tile_meshes(Fingerprint& fp, const Scene& scene) {

@@ -6,23 +6,26 @@
 #include <string>
 #include <string_view>
 
+#include "core/hash.h"
 #include "scene/scene.h"
 
 namespace utx::scene {
 
-// FNV-1a, 64 bit: stable across runs and machines (std::hash is not).
+// The fields of a fingerprint, hashed with core::Fnv1a64 from its manifest basis: bytes followed
+// by a 0xff separator, so ("ab", "c") and ("a", "bc") differ; numbers as their 8 bytes. The values
+// already written into manifests stay valid only while this encoding stays as it is.
 class Fingerprint {
  public:
   Fingerprint& add(std::string_view bytes);
   Fingerprint& add(double value);
   Fingerprint& add(std::int64_t value);
-  std::string hex() const;
+  std::string hex() const { return core::to_hex(hash_.value()); }
 
  private:
-  std::uint64_t state_ = 1469598103934665603ull;
+  core::Fnv1a64 hash_{core::Fnv1a64::kManifestBasis};
 };
 
-// Every camera (name, intrinsics, pose) in scene order.
+// The number of views, then every view's camera fields (scene/camera_fields.h) in scene order.
 void add_cameras(Fingerprint& fp, const Scene& scene);
 // Every tile's id, box and mesh file (path, size, modification time). Throws SceneError naming a
 // mesh file that cannot be read.

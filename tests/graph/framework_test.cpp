@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "core/hash.h"
 #include "graph/cache_key.h"
 #include "graph/dot_export.h"
 #include "graph/edit_distance.h"
@@ -195,7 +196,7 @@ TEST(CacheKey, ChangesWithResultAffectingInputsOnly) {
   register_test_nodes(r);
   const auto keys = node_cache_keys(load_test_pipeline(r, kPipeline));
   EXPECT_EQ(keys, node_cache_keys(load_test_pipeline(r, kPipeline)));
-  EXPECT_EQ(to_hex(keys.at("read")).size(), 16u);
+  EXPECT_EQ(core::to_hex(keys.at("read")).size(), 16u);
 
   const auto cache_size = node_cache_keys(load_test_pipeline(r, kPipeline, {"read.cache_mb=512"}));
   EXPECT_EQ(cache_size, keys);  // not_affecting_result
@@ -207,13 +208,6 @@ TEST(CacheKey, ChangesWithResultAffectingInputsOnly) {
 
   // Writing a default explicitly is the same pipeline.
   EXPECT_EQ(node_cache_keys(load_test_pipeline(r, kPipeline, {"read.scale=1.0"})), keys);
-}
-
-TEST(CacheKey, Fnv1aReferenceValues) {
-  // Published FNV-1a 64 test vectors.
-  EXPECT_EQ(Fnv1a64().add("").value(), 0xcbf29ce484222325ull);
-  EXPECT_EQ(Fnv1a64().add("a").value(), 0xaf63dc4c8601ec8cull);
-  EXPECT_EQ(Fnv1a64().add("foobar").value(), 0x85944171f73967e8ull);
 }
 
 TEST(Progress, JsonLinesKeepsStartFinishAndThrottlesFractions) {

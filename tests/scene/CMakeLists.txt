@@ -4,13 +4,14 @@ utexgen_add_test(utexgen_scene_tests
     atomic_file_test.cpp
     camera_test.cpp
     colmap_test.cpp
+    fingerprint_test.cpp
     image_test.cpp
     strip_cache_test.cpp
     mesh_test.cpp
     raycaster_test.cpp
     scene_test.cpp
     tiling_test.cpp
-  LIBS utexgen_scene)
+  LIBS utexgen_scene utexgen_scene_index)
 
 # Runs the `utexgen` binary (tile, info) as a user would.
 utexgen_add_test(utexgen_scene_cli_tests

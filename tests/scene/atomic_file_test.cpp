@@ -70,9 +70,9 @@ TEST(AtomicFile, StampIsTheSizeAndChecksumOfWhatIsOnDisk) {
   dir.write("data.bin", std::string(300000, 'y') + "enD");  // same size, one byte different
   EXPECT_NE(core::stamp_of_file(target)->checksum, written.checksum);
   EXPECT_FALSE(core::stamp_of_file(dir / "missing.bin"));
-  EXPECT_EQ(core::checksum_from_hex(core::checksum_hex(written.checksum)), written.checksum);
-  EXPECT_FALSE(core::checksum_from_hex("12345"));
-  EXPECT_FALSE(core::checksum_from_hex("zz00000000000000"));
+  // The checksum is FNV-1a from the manifest basis, so checksums in existing manifests stay valid.
+  dir.write("abc.bin", "abc");
+  EXPECT_EQ(core::stamp_of_file(dir / "abc.bin")->checksum, 0xe16801510db89efdull);
 }
 
 TEST(AtomicFile, TemporaryNamesAreRecognisedAndNothingElse) {
