@@ -17,9 +17,8 @@ option(UTEXGEN_BUILD_BENCH "Build the benchmarks" ON)
 # the fuzzer's coverage instrumentation and ASan + UBSan, and nothing else is built.
 option(UTEXGEN_FUZZ "Build only the fuzz targets and the parsers they test" OFF)
 # Most of the build time is spent instantiating the same nlohmann::json, Eigen and TBB templates
-# in every translation unit; compiling each target's sources in batches does that once per batch.
-# A from-scratch release build takes about 4 min on 2 cores this way; the whole CI run (two builds
-# and the tests) went from 1778 s to about 1000 s.
+# in every translation unit; compiling each target's sources in batches does that once per batch
+# (build times: docs/results.md, Build).
 option(UTEXGEN_UNITY_BUILD "Compile each target's sources in batches" ON)
 set(CMAKE_UNITY_BUILD ${UTEXGEN_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)

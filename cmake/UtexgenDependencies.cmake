@@ -1,6 +1,6 @@
-# Every third-party package, found once. See BUILD-NOTES for the pitfalls worked around here.
+# Every third-party package, found once. The comments say which packaging pitfall a workaround is for.
 if(UTEXGEN_FUZZ)
-  # The fuzz build compiles only graph/ and the scene's file formats: scripts/fuzz needs no more.
+  # The fuzz build compiles only core/, graph/ and the scene's file formats: scripts/fuzz needs no more.
   find_package(TBB 2021 CONFIG REQUIRED)
   find_package(nlohmann_json 3.11 CONFIG REQUIRED)
   find_package(Eigen3 3.4 CONFIG REQUIRED)

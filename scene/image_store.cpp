@@ -123,7 +123,7 @@ ImageStore::ImageStore() : ImageStore(Options{}) {}
 ImageStore::ImageStore(Options options) : impl_(std::make_unique<Impl>()) {
   // Decode EXR tiles in the reading thread. OpenEXR's own pool hands every 64x64 depth-map tile to
   // a worker and waits on a semaphore; with our readers already one per core that hand-off was
-  // more than half of a cold depth-window read (medium scene: 1.79 -> 0.85 s summed over threads).
+  // more than half of a cold depth-window read (docs/changelog.md).
   // The setting is process-wide (an OIIO global), and -1 is OIIO's value for "no OpenEXR pool".
   OIIO::attribute("exr_threads", -1);
   impl_->cache = OIIO::ImageCache::create(/*shared=*/false);

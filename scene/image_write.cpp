@@ -35,8 +35,8 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
   const std::string format = out->format_name();
   // Stated rather than left to the library default, so photos written here have a known quality.
   if (format == "jpeg") spec.attribute("Compression", "jpeg:95");
-  // Level 3 instead of zlib's 6: on the medium synth scene Bake went from 8.1 to 5.4 s summed over
-  // the tiles, for atlas pages 4% larger.
+  // Level 3 instead of zlib's 6: Bake spends a third less time on its pages, which come out a few
+  // per cent larger (docs/changelog.md).
   if (format == "png") spec.attribute("png:compressionLevel", 3);
   if (format == "openexr") {
     // Float maps (depth maps) are read back window by window many times: tiles, so a window reads

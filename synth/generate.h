@@ -16,7 +16,7 @@ struct SynthOptions {
   double photo_noise = 0.01;  // std. dev. of the pixel noise, linear RGB
   double tile_overlap = 0.01; // fraction of the tile size each tile mesh extends into its neighbours
   // Extension of the survey photos: "jpg" (what drone cameras deliver, quality 95) or "png"
-  // (lossless, but decoding it costs the pipeline about 3x more CPU per pixel).
+  // (lossless, but several times slower for the pipeline to decode per pixel).
   std::string photo_format = "jpg";
   std::function<void(const std::string& step, double fraction)> progress;  // optional
 };

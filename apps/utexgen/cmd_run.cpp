@@ -57,9 +57,9 @@ struct RunOptions {
   int holdout = 0;
   int holdout_fold = -1;
   int tiles_in_flight = 0;
-  // Each photo region is read by three nodes of a tile and by the neighbouring tiles. Medium
-  // scene (703 MiB of decoded JPEG photos): 192 MiB -> 31.4 s / 876 MiB peak, 256 -> 27.0 s /
-  // 916 MiB, 384 -> 24.3 s / 1015 MiB; the cap bounds the photo part of the peak, not the whole.
+  // Each photo region is read by three nodes of a tile and by the neighbouring tiles, so a larger
+  // cap saves decoding and costs memory; the cap bounds the photo part of the peak, not the whole
+  // (the default's trade-off on medium: docs/results.md, Memory).
   std::size_t cache_mib = 256;
   std::string progress = "auto";
   bool force = false;

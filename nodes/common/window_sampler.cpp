@@ -179,8 +179,7 @@ std::vector<WindowSample> sample_windows(const scene::Scene& scene, const scene:
   };
   // Photos in descending view order: PhotoConsistency has just read this tile's photos in
   // ascending order, so the last ones are those still in a cache smaller than the tile's photo set
-  // (cyclic access in the same order would miss on every photo). Medium scene, 384 MiB cache:
-  // VertexAdjust 16.3 s -> 9.7 s summed over the tiles.
+  // (cyclic access in the same order would miss on every photo; docs/changelog.md).
   const std::size_t num_views = view_begin.size() - 1;
   tbb::parallel_for(std::size_t{0}, num_views, [&](std::size_t r) {
     const std::size_t v = num_views - 1 - r;

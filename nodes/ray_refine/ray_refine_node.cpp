@@ -27,8 +27,8 @@ class RayRefineNode : public graph::Node {
     const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
     const TileInput& tile = ctx.in<TileInput>("tile");
     // Taken: where no other node reads CoarseVisibility's table (the shipped pipelines), it is moved
-    // here instead of copied. Copying a medium tile's 1.2-2.1 M entries (25-43 MB) into fresh pages
-    // took up to 0.14 s per tile on the development VM.
+    // here instead of copied: a medium tile's table has millions of entries, tens of MB written
+    // into fresh pages (docs/changelog.md).
     Candidates cands = ctx.take<Candidates>("candidates");
     const scene::TriangleMesh& mesh = *tile.mesh;
     if (cands.num_faces() != mesh.num_faces())

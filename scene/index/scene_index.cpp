@@ -1,4 +1,5 @@
-// The only translation unit that includes OpenVDB (BUILD-NOTES: ~30 s and 1.4 GB to compile).
+// The only translation unit that includes OpenVDB: its headers cost more compile time and memory than
+// any other file of the build (docs/results.md, Build).
 
 #include "scene/index/scene_index.h"
 
