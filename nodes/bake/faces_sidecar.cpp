@@ -1,12 +1,13 @@
 #include "nodes/bake/faces_sidecar.h"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
 
 namespace utx::nodes::bake {
 
@@ -67,10 +68,7 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
         {"chart_seconds", stats.chart_seconds},
         {"pack_seconds", stats.pack_seconds},
         {"sample_seconds", stats.sample_seconds}}}};
-  std::ofstream out(path, std::ios::binary);
-  out << doc.dump() << '\n';
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
+  core::write_file_atomically(path, [&](std::ostream& out) { out << doc.dump() << '\n'; });
 }
 
 }  // namespace utx::nodes::bake

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "nodes/common/glb_container.h"
 #include "scene/image_store.h"
 
@@ -148,10 +149,7 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
   gltf["bufferViews"] = views;
   gltf["buffers"] = nlohmann::json::array({{{"byteLength", bin.bytes().size()}}});
 
-  std::ofstream out(path, std::ios::binary);
-  write_glb_container(out, gltf.dump(), bin, path.string());
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
+  core::write_file_atomically(path, [&](std::ostream& out) { write_glb_container(out, gltf.dump(), bin, path.string()); });
 }
 
 }  // namespace utx::nodes::bake

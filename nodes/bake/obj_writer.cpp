@@ -1,9 +1,9 @@
 #include "nodes/bake/obj_writer.h"
 
 #include <charconv>
-#include <fstream>
-#include <stdexcept>
 #include <string>
+
+#include "core/atomic_file.h"
 
 namespace utx::nodes::bake {
 namespace {
@@ -33,10 +33,7 @@ class TextBuffer {
 };
 
 void save_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
+  core::write_file_atomically(path, [&](std::ostream& out) { out.write(text.data(), static_cast<std::streamsize>(text.size())); });
 }
 
 std::string material_name(int page) { return page < 0 ? "untextured" : "page" + std::to_string(page); }
