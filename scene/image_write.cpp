@@ -8,7 +8,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include "scene/atomic_file.h"
+#include "core/atomic_file.h"
 #include "scene/image_store.h"
 
 namespace utx::scene {
@@ -35,8 +35,8 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
   const std::string format = out->format_name();
   // Stated rather than left to the library default, so photos written here have a known quality.
   if (format == "jpeg") spec.attribute("Compression", "jpeg:95");
-  // Level 3 instead of zlib's 6: on the medium synth scene Bake went from 8.1 to 5.4 s summed over
-  // the tiles, for atlas pages 4% larger.
+  // Level 3 instead of zlib's 6: Bake spends a third less time on its pages, which come out a few
+  // per cent larger (docs/changelog.md).
   if (format == "png") spec.attribute("png:compressionLevel", 3);
   if (format == "openexr") {
     // Float maps (depth maps) are read back window by window many times: tiles, so a window reads
@@ -57,15 +57,15 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
     const bool ok = out->open(path.string(), spec) && out->write_image(type, data) && out->close();
     if (!ok) fail(path, out->geterror());
     try {
-      write_file_atomically(path, [&](std::ostream& file) {
+      core::write_file_atomically(path, [&](std::ostream& file) {
         file.write(reinterpret_cast<const char*>(memory.buffer().data()), static_cast<std::streamsize>(memory.buffer().size()));
       });
-    } catch (const FileWriteError& e) {
+    } catch (const core::FileWriteError& e) {
       throw ImageError(e.what());
     }
     return;
   }
-  const std::filesystem::path temp = temporary_sibling(path);
+  const std::filesystem::path temp = core::temporary_sibling(path);
   const bool ok = out->open(temp.string(), spec) && out->write_image(type, data) && out->close();
   if (!ok) {
     const std::string why = out->geterror();
@@ -74,8 +74,8 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
     fail(path, why);
   }
   try {
-    commit_temporary(temp, path);
-  } catch (const FileWriteError& e) {
+    core::commit_temporary(temp, path);
+  } catch (const core::FileWriteError& e) {
     throw ImageError(e.what());
   }
 }

@@ -14,7 +14,9 @@ function(utexgen_add_test name)
 endfunction()
 
 # --- test folders (one line each) ---
+add_subdirectory(core)
 add_subdirectory(graph)
+add_subdirectory(layers)
 add_subdirectory(nodes)
 add_subdirectory(scene)
 add_subdirectory(synth)

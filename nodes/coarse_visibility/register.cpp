@@ -1,9 +1,9 @@
 #include "nodes/coarse_visibility/register.h"
 
 #include "nodes/common/candidates.h"
+#include "nodes/common/depth_maps.h"
 #include "nodes/common/run_inputs.h"
-#include "nodes/depth_render/depth_maps.h"
-#include "nodes/scene_index/scene_index_packet.h"
+#include "nodes/common/scene_index_packet.h"
 
 namespace utx::nodes {
 

@@ -10,9 +10,9 @@
 
 #include "graph/param_table.h"
 #include "graph/registry.h"
+#include "nodes/common/depth_maps.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/depth_render/depth_manifest.h"
-#include "nodes/depth_render/depth_maps.h"
 #include "nodes/depth_render/depth_rasteriser.h"
 #include "nodes/depth_render/depth_raycast.h"
 #include "nodes/depth_render/register.h"

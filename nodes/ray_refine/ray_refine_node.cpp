@@ -10,9 +10,9 @@
 #include "graph/registry.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/scene_index_packet.h"
 #include "nodes/common/segment_occlusion_params.h"
 #include "nodes/ray_refine/register.h"
-#include "nodes/scene_index/scene_index_packet.h"
 #include "scene/index/segment_occlusion.h"
 #include "scene/raycaster.h"
 
@@ -28,8 +28,8 @@ class RayRefineNode : public graph::Node {
     const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
     const TileInput& tile = ctx.in<TileInput>("tile");
     // Taken: where no other node reads CoarseVisibility's table (the shipped pipelines), it is moved
-    // here instead of copied. Copying a medium tile's 1.2-2.1 M entries (25-43 MB) into fresh pages
-    // took up to 0.14 s per tile on the development VM.
+    // here instead of copied: a medium tile's table has millions of entries, tens of MB written
+    // into fresh pages (docs/changelog.md).
     Candidates cands = ctx.take<Candidates>("candidates");
     const scene::TriangleMesh& mesh = *tile.mesh;
     if (cands.num_faces() != mesh.num_faces())

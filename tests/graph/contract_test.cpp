@@ -4,7 +4,7 @@
 
 #include "graph/node_docs.h"
 #include "graph/param_table.h"
-#include "tests/graph/test_nodes.h"
+#include "graph/testing/test_nodes.h"
 
 namespace utx::graph::test {
 namespace {
