@@ -3,6 +3,7 @@ utexgen_node_library(utexgen_node_vertex_adjust
   patch_builder.cpp
   global_reference.cpp
   tile_leveling.cpp
+  pinned_vertices.cpp
 )
 target_link_libraries(utexgen_node_vertex_adjust PRIVATE TBB::tbb)
 

@@ -26,8 +26,16 @@ struct GlobalReferenceStats {
 // that see something else (a car, an occluder missing from the mesh, a misregistered photo).
 enum class TargetStatistic { Mean, Median };
 
+// Which vertices are moved to the target. PatchBorders: the paper's patch-boundary vertices (the
+// tile's mesh border included), inner vertices left to MVCInterpolate. TileBand: also every vertex
+// near another tile (pinned_vertices.h), so two tiles follow the same colour along their border. All:
+// every vertex, so MVCInterpolate only fills the vertices without a target.
+enum class PinnedVertices { PatchBorders, TileBand, All };
+
 struct GlobalReferenceOptions {
   int window = 5;  // side n of the n x n window
+  PinnedVertices pinned = PinnedVertices::TileBand;
+  double band_margin = 2.0;  // TileBand: how far beyond another tile's box the band reaches (scene units)
   TargetStatistic target = TargetStatistic::Mean;
   WindowFootprint footprint = WindowFootprint::Surface;
   AdjustmentModel model = AdjustmentModel::Offset;

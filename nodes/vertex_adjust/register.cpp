@@ -12,6 +12,7 @@
 #include "nodes/common/texture_patches.h"
 #include "nodes/vertex_adjust/global_reference.h"
 #include "nodes/vertex_adjust/patch_builder.h"
+#include "nodes/vertex_adjust/pinned_vertices.h"
 #include "nodes/vertex_adjust/tile_leveling.h"
 
 namespace utx::nodes {
@@ -51,6 +52,13 @@ class GlobalReferenceNode final : public graph::Node {
   void process(graph::NodeContext& ctx) const override {
     const TileData data = tile_data(ctx);
     TexturePatches patches = patches_of(ctx, data);
+    if (options_.pinned != PinnedVertices::PatchBorders) {
+      const std::vector<std::uint8_t> pinned =
+          options_.pinned == PinnedVertices::All
+              ? std::vector<std::uint8_t>(data.mesh.num_vertices(), 1)
+              : vertices_near_other_tiles(data.mesh, data.scene.tiles, ctx.in<TileInput>("tile").id, options_.band_margin);
+      ctx.stat("pinned_inner_vertices", static_cast<double>(pin_vertices(pinned, patches)));
+    }
     ctx.check_cancelled();
     const GlobalReferenceStats stats = adjust_boundaries_to_global_reference(
         data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), options_, patches);
@@ -107,6 +115,15 @@ const graph::ParamTable<GlobalReferenceOptions>& global_reference_params() {
   static const auto table =
       graph::ParamTable<GlobalReferenceOptions>()
           .integer("window", &GlobalReferenceOptions::window, 1, 64, kWindowDoc)
+          .choice("pinned", &GlobalReferenceOptions::pinned,
+                  {{"patch_borders", PinnedVertices::PatchBorders},
+                   {"tile_band", PinnedVertices::TileBand},
+                   {"all", PinnedVertices::All}},
+                  "which vertices are moved to the target: patch_borders (the paper: patch-boundary vertices, the "
+                  "rest interpolated by MVCInterpolate); tile_band (also every vertex within band_margin of another "
+                  "tile's box, so neighbouring tiles follow the same colour along their border); all (every vertex)")
+          .real("band_margin", &GlobalReferenceOptions::band_margin, 0.0, 1e6,
+                "tile_band only: how far beyond another tile's box the band reaches, in scene units (metres)")
           .choice("target", &GlobalReferenceOptions::target,
                   {{"mean", TargetStatistic::Mean}, {"median", TargetStatistic::Median}},
                   "how the candidate views' windows make the target: the paper's mean, or the per-channel median "

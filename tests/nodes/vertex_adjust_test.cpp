@@ -248,6 +248,76 @@ TEST(GlobalReference, TwoTilesSharingABorderVertexGetTheSameTarget) {
   }
 }
 
+TEST(GlobalReference, BandSharedWithANeighbourTileIsPinnedToTheTargetInBothTiles) {
+  testing::TempDir dir("utx_colour");
+  const std::vector<scene::Camera> cameras = {camera_at(2, 1), camera_at(3, 1)};
+  const std::vector<Eigen::Vector3f> offsets = {{0, 0, 0}, {0.1f, 0.05f, -0.05f}};
+  auto scene = testing::make_scene(dir.path(), cameras,
+                                   {ground_with_offset(cameras[0], offsets[0]), ground_with_offset(cameras[1], offsets[1])});
+  // Tile A covers [0, 3] x [0, 2] in view 0, tile B [2, 5] x [0, 2] in view 1: both hold [2, 3].
+  const scene::TriangleMesh mesh_a = grid_mesh(3, 2, 1.0, {0, 0});
+  const scene::TriangleMesh mesh_b = grid_mesh(3, 2, 1.0, {2, 0});
+  for (const auto& [id, mesh] : {std::pair{"a", &mesh_a}, std::pair{"b", &mesh_b}}) {
+    scene::Tile tile;
+    tile.id = id;
+    for (const auto& v : mesh->vertices) tile.box.extend(v.cast<double>());
+    scene->tiles.push_back(tile);
+  }
+  const SceneContext context = testing::scene_context(scene);
+  const TileInput tile_a = testing::tile_input("a", mesh_a, *scene), tile_b = testing::tile_input("b", mesh_b, *scene);
+  const Eigen::Vector3f mean_offset = (offsets[0] + offsets[1]) / 2.0f;
+
+  for (const bool pin : {true, false}) {
+    SCOPED_TRACE(pin ? "tile_band" : "patch_borders");
+    auto registry = colour_registry();
+    graph::NodeHarness harness_a(registry, "VertexAdjust"), harness_b(registry, "VertexAdjust");
+    for (graph::NodeHarness* h : {&harness_a, &harness_b})
+      h->param("pinned", pin ? "tile_band" : "patch_borders").param("band_margin", 0.0);
+    const TexturePatch& a = run_adjust(harness_a, context, tile_a, all_see(mesh_a, {0, 1}), uniform_labeling(mesh_a, 0)).patches.at(0);
+    const TexturePatch& b = run_adjust(harness_b, context, tile_b, all_see(mesh_b, {0, 1}), uniform_labeling(mesh_b, 1)).patches.at(0);
+    // The middle row (y = 1), whose vertices do not lie on a mesh border in y. x = 2 is inside both
+    // meshes, on neither mesh border, but in the band the two tiles share.
+    const std::uint32_t a_at_2 = 4 + 2, b_at_2 = 4, b_at_3 = 4 + 1, a_at_1 = 4 + 1;
+    ASSERT_EQ(mesh_a.vertices[a_at_2], mesh_b.vertices[b_at_2]);
+    EXPECT_EQ(a.boundary[static_cast<std::size_t>(a.local_index(a_at_2))], pin ? 1 : 0);
+    EXPECT_EQ(b.boundary[static_cast<std::size_t>(b.local_index(b_at_3))], pin ? 1 : 0);
+    if (pin) {  // photo colour + adjustment = ground + mean offset in both tiles
+      expect_near(offsets[0] + adjustment_of(a, a_at_2), mean_offset, 2e-6f);
+      expect_near(offsets[1] + adjustment_of(b, b_at_2), mean_offset, 2e-6f);
+      expect_near(offsets[1] + adjustment_of(b, b_at_3), mean_offset, 2e-6f);
+    }
+    // x = 1 lies in tile A alone: left to interpolation either way.
+    EXPECT_EQ(a.boundary[static_cast<std::size_t>(a.local_index(a_at_1))], 0);
+  }
+  // A margin of 1.5 reaches x = 1, 1 from tile B's box, but not x = 0.
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "VertexAdjust");
+  harness.param("band_margin", 1.5);
+  const TexturePatch& a = run_adjust(harness, context, tile_a, all_see(mesh_a, {0, 1}), uniform_labeling(mesh_a, 0)).patches.at(0);
+  EXPECT_EQ(a.boundary[static_cast<std::size_t>(a.local_index(4 + 1))], 1);
+  expect_near(offsets[0] + adjustment_of(a, 4 + 1), mean_offset, 2e-6f);
+}
+
+TEST(GlobalReference, PinnedAllGivesEveryVertexItsTarget) {
+  testing::TempDir dir("utx_colour");
+  const std::vector<scene::Camera> cameras = {camera_at(2, 2), camera_at(2.4, 1.6)};
+  const std::vector<Eigen::Vector3f> offsets = {{0, 0, 0}, {0.1f, 0.05f, -0.05f}};
+  auto scene = testing::make_scene(dir.path(), cameras,
+                                   {ground_with_offset(cameras[0], offsets[0]), ground_with_offset(cameras[1], offsets[1])});
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(4, 4, 1.0);
+  const TileInput tile = testing::tile_input("t", mesh, *scene);
+  auto registry = colour_registry();
+  graph::NodeHarness harness(registry, "VertexAdjust");
+  harness.param("pinned", "all");
+  const TexturePatch& patch = run_adjust(harness, context, tile, all_see(mesh, {0, 1}), uniform_labeling(mesh, 1)).patches.at(0);
+  const Eigen::Vector3f mean_offset = (offsets[0] + offsets[1]) / 2.0f;
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) {
+    EXPECT_EQ(patch.boundary[static_cast<std::size_t>(patch.local_index(v))], 1) << "vertex " << v;
+    expect_near(offsets[1] + adjustment_of(patch, v), mean_offset, 2e-6f);
+  }
+}
+
 TEST(NoAdjustment, AllZeroAndComplete) {
   testing::TempDir dir("utx_colour");
   auto scene = testing::make_scene(dir.path(), {camera_at(2, 2), camera_at(2.4, 2)},
