@@ -34,7 +34,7 @@ enum class PinnedVertices { PatchBorders, TileBand, All };
 
 struct GlobalReferenceOptions {
   int window = 5;  // side n of the n x n window
-  PinnedVertices pinned = PinnedVertices::TileBand;
+  PinnedVertices pinned = PinnedVertices::All;
   double band_margin = 2.0;  // TileBand: how far beyond another tile's box the band reaches (scene units)
   TargetStatistic target = TargetStatistic::Mean;
   WindowFootprint footprint = WindowFootprint::Surface;

@@ -285,6 +285,7 @@ TEST(GlobalReferenceWithMvc, ConstantOffsetsAreRemovedEverywhere) {
 
   auto registry = colour_registry();
   graph::NodeHarness adjust(registry, "VertexAdjust");
+  adjust.param("pinned", "patch_borders");  // the paper's split: targets on patch borders, MVC inside
   adjust.input("scene", context).input("tile", tile).input("candidates", testing::all_see(mesh, {0, 1}));
   adjust.input("labeling", labeling).run();
   graph::NodeHarness mvc(registry, "MVCInterpolate");
