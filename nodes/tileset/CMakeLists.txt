@@ -14,6 +14,7 @@ utexgen_node_library(utexgen_node_tileset
   page_resample.cpp
   register.cpp
   simplify.cpp
+  stale_contents.cpp
   viewer_files.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
 )

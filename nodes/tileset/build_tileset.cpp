@@ -7,6 +7,7 @@
 #include <iterator>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,6 +21,7 @@
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/page_resample.h"
 #include "nodes/tileset/simplify.h"
+#include "nodes/tileset/stale_contents.h"
 #include "scene/mesh.h"
 
 namespace utx::nodes::tileset {
@@ -172,6 +174,10 @@ class Builder {
     if (hooks_.progress) hooks_.progress(0.95, "tileset.json");
     write_tileset_json(root);
     write_record();
+    // Only now: until the new tileset.json is in place, the old one may still reference them.
+    std::set<std::string> referenced;
+    collect_uris(root, referenced);
+    result.removed = remove_stale_contents(input_.out_dir, referenced);
     count(root, 0, result);
     result.tileset_json = input_.out_dir / "tileset.json";
     result.root_bytes = root.content.bytes;
@@ -435,6 +441,11 @@ class Builder {
     j["merged"] = nlohmann::json::array();
     for (const auto& [uri, c] : new_record_.merged) j["merged"].push_back(c.to_json());
     core::write_file_atomically(input_.out_dir / kBuildRecord, [&](std::ostream& out) { out << j.dump(1) << "\n"; });
+  }
+
+  static void collect_uris(const TreeNode& node, std::set<std::string>& uris) {
+    uris.insert(node.content.uri);
+    for (const auto& child : node.children) collect_uris(child, uris);
   }
 
   static void count(const TreeNode& node, std::size_t depth, TilesetResult& result) {

@@ -52,6 +52,7 @@ struct TilesetResult {
   std::size_t depth = 0;           // levels from the root to the deepest full-resolution content
   std::size_t built = 0;           // content files written by this run
   std::size_t reused = 0;          // content files verified and kept from an earlier run
+  std::size_t removed = 0;         // files of an earlier run the new tileset no longer references
   std::size_t level0_faces = 0;    // faces of all full-resolution contents: the run's faces
   std::uint64_t level0_bytes = 0;  // bytes of the full-resolution .glb files
   std::uint64_t coarse_bytes = 0;  // bytes of the coarser levels written under OUT/3dtiles
@@ -59,7 +60,9 @@ struct TilesetResult {
 };
 
 // Throws std::runtime_error naming the file and the problem; nothing is renamed into place for
-// a content that failed, and tileset.json is written last.
+// a content that failed, and tileset.json is written after every content it references. Only once
+// it (and build.json) are in place are the node's files it no longer references removed
+// (stale_contents.h), so a tileset.json on disk never references a missing file.
 TilesetResult build_tileset(const TilesetInput& input, const TilesetOptions& options, const TilesetHooks& hooks = {});
 
 }  // namespace utx::nodes::tileset

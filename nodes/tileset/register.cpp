@@ -66,6 +66,7 @@ class QuadtreeLodTileset : public graph::Node {
     ctx.stat("tileset_depth", static_cast<double>(result.depth));
     ctx.stat("tileset_built", static_cast<double>(result.built));
     ctx.stat("tileset_reused", static_cast<double>(result.reused));
+    ctx.stat("tileset_removed", static_cast<double>(result.removed));
     ctx.stat("tileset_level0_faces", static_cast<double>(result.level0_faces));
     ctx.stat("tileset_level0_bytes", static_cast<double>(result.level0_bytes));
     ctx.stat("tileset_coarse_bytes", static_cast<double>(result.coarse_bytes));
@@ -104,7 +105,9 @@ void register_tileset(graph::Registry& registry) {
       "halved per level, JPEG); above the tiles a quadtree of nodes merges the coarsest levels of their children, one "
       "level coarser again. Bounding boxes per node, geometric errors from the measured simplification error and "
       "texel size, refine REPLACE, the root transform from the scene's georeference (ENU to ECEF) or none. A rerun "
-      "rebuilds only the levels whose source .glb changed. Also writes the browser viewer to OUT/viewer/.";
+      "rebuilds only the levels whose source .glb changed, and once the new tileset.json is written removes the "
+      "levels and merged nodes of earlier runs that it no longer references. Also writes the browser viewer to "
+      "OUT/viewer/.";
   d.concurrency = 1;
   d.params = graph::concat_params(tileset::tileset_option_params().specs(), viewer_option_params().specs());
   d.create = [](const graph::Params& p) -> std::unique_ptr<graph::Node> {

@@ -1,7 +1,8 @@
 // The tileset: 3D Tiles 1.1 structure (every content parses with tinygltf, boxes contain their
 // children, errors fall with depth, the finest level holds exactly the input faces), no cracks
 // (tiles that share a border still share it at every level), +Y up contents, pages halved per
-// level, reruns that rebuild only what changed, and the same files whatever the thread count.
+// level, reruns that rebuild only what changed and remove only the node's own files the new tileset no
+// longer references, and the same files whatever the thread count.
 
 #include <cmath>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/page_resample.h"
 #include "nodes/tileset/simplify.h"
+#include "nodes/tileset/stale_contents.h"
 #include "scene/georeference.h"
 #include "scene/image_write.h"
 
@@ -297,6 +299,96 @@ TEST(Tileset, RerunRebuildsOnlyWhatChanged) {
   EXPECT_EQ(repaired.built, 2u);
   EXPECT_EQ(file_bytes(damaged), intact);
   EXPECT_EQ(file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb"), other_before);
+}
+
+// Every regular file below `dir`, relative and '/'-separated.
+std::set<std::string> files_below(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file()) out.insert(fs::relative(entry.path(), dir).generic_string());
+  return out;
+}
+
+void collect_content_uris(const nlohmann::json& node, std::set<std::string>& uris) {
+  uris.insert(node.at("content").at("uri").get<std::string>());
+  if (node.contains("children"))
+    for (const auto& child : node.at("children")) collect_content_uris(child, uris);
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+TEST(Tileset, RerunRemovesTheContentsItNoLongerReferencesAndKeepsUsersFiles) {
+  Scene2x2 s = make_scene("stale");
+  build_tileset(s.input, small_options());
+  const fs::path dir = s.input.out_dir;
+  ASSERT_TRUE(fs::exists(dir / "tiles" / "1_1" / "L2.glb"));
+  // Files that are not the node's: they must survive whatever the rerun drops.
+  write_text(dir / "NOTES.txt", "user");
+  write_text(dir / "tiles" / "0_0" / "L1.glb.bak", "user");
+  write_text(dir / "merged" / "readme.txt", "user");
+  // The node's own names that no tileset references: a merged node of a grid the scene once had,
+  // and the temporary of a level write a killed run left.
+  fs::copy_file(dir / "merged" / "r.glb", dir / "merged" / "r3.glb");
+  write_text(dir / "tiles" / "0_0" / "L2.tmp999_0.glb", "partial");
+
+  // The rerun drops tile 1_1 and, with min_faces above level 1's 1152 faces, every level 2.
+  s.input.tiles.pop_back();
+  TilesetOptions fewer = small_options();
+  fewer.min_faces = 2000;
+  const TilesetResult rerun = build_tileset(s.input, fewer);
+
+  const std::set<std::string> expected = {"build.json",       "tileset.json",       "NOTES.txt",
+                                          "merged/r.glb",     "merged/readme.txt",  "tiles/0_0/L1.glb",
+                                          "tiles/0_0/L1.glb.bak", "tiles/0_1/L1.glb", "tiles/1_0/L1.glb"};
+  EXPECT_EQ(files_below(dir), expected);
+  EXPECT_EQ(rerun.removed, 3u + 2 + 2);  // three L2, 1_1's L1 and L2, r3 and the temporary
+  EXPECT_FALSE(fs::exists(dir / "tiles" / "1_1"));  // emptied by the rerun, so removed
+  // Every file the node owns is referenced by the new tileset.json, and every reference exists.
+  std::set<std::string> uris;
+  collect_content_uris(read_json(dir / "tileset.json").at("root"), uris);
+  for (const std::string& file : files_below(dir))
+    if (is_tileset_content_name(file)) {
+      EXPECT_TRUE(uris.count(file)) << file << " is not referenced";
+    }
+  for (const std::string& uri : uris) EXPECT_TRUE(fs::is_regular_file(dir / uri)) << uri;
+  EXPECT_EQ(uris.size(), 3u * 2 + 1);  // three tiles with levels 0 and 1, one merged root
+}
+
+TEST(Tileset, FailedRerunLeavesThePreviousTilesetWhole) {
+  Scene2x2 s = make_scene("stale_failed");
+  build_tileset(s.input, small_options());
+  const fs::path dir = s.input.out_dir;
+  const auto before = files_below(dir);
+  { std::ofstream(s.input.tiles[3].glb, std::ios::trunc) << "not a glb"; }
+  TilesetOptions fewer = small_options();
+  fewer.min_faces = 2000;
+  EXPECT_THROW(build_tileset(s.input, fewer), std::runtime_error);
+  // Nothing was removed: the old tileset.json still finds every content it references.
+  EXPECT_EQ(files_below(dir), before);
+  std::set<std::string> uris;
+  collect_content_uris(read_json(dir / "tileset.json").at("root"), uris);
+  for (const std::string& uri : uris) EXPECT_TRUE(fs::is_regular_file(dir / uri)) << uri;
+}
+
+TEST(Tileset, OwnContentNamesAreOnlyTheNamesItWrites) {
+  EXPECT_TRUE(is_tileset_content_name("tiles/0_0/L1.glb"));
+  EXPECT_TRUE(is_tileset_content_name("tiles/a-b.c/L12.glb"));
+  EXPECT_TRUE(is_tileset_content_name("merged/r.glb"));
+  EXPECT_TRUE(is_tileset_content_name("merged/r0312.glb"));
+  EXPECT_TRUE(is_tileset_content_name("merged/r01.tmp4_7.glb"));
+  EXPECT_FALSE(is_tileset_content_name("tiles/0_0/L0.glb"));  // level 0 is Bake's, never here
+  EXPECT_FALSE(is_tileset_content_name("tiles/0_0/L1.glb.bak"));
+  EXPECT_FALSE(is_tileset_content_name("tiles/0_0/l1.glb"));
+  EXPECT_FALSE(is_tileset_content_name("tiles/L1.glb"));
+  EXPECT_FALSE(is_tileset_content_name("tiles/0_0/sub/L1.glb"));
+  EXPECT_FALSE(is_tileset_content_name("merged/r4.glb"));
+  EXPECT_FALSE(is_tileset_content_name("merged/root.glb"));
+  EXPECT_FALSE(is_tileset_content_name("L1.glb"));
+  EXPECT_FALSE(is_tileset_content_name("tileset.json"));
+  EXPECT_FALSE(is_tileset_content_name("build.json"));
 }
 
 TEST(Tileset, SameFilesWithOneAndTwoThreads) {
