@@ -11,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "graph/interrupter.h"
 #include "nodes/bake/bake_tile.h"
 #include "scene/image_write.h"
 
@@ -135,7 +136,8 @@ void BM_Bake(benchmark::State& state) {
   nodes::bake::BakeOptions options;
   nodes::BakedTile result;
   for (auto _ : state) {
-    result = nodes::bake::bake_tile(tile->scene, tile->tile, tile->labeling, tile->patches, options);
+    result = nodes::bake::bake_tile(tile->scene, tile->tile, tile->labeling, tile->patches, options,
+                                    graph::no_interrupter());
   }
   state.counters["faces"] = static_cast<double>(result.faces);
   state.counters["charts"] = static_cast<double>(result.charts);

@@ -7,6 +7,7 @@ add_library(utexgen_graph SHARED
   dot_export.cpp
   edit_distance.cpp
   executor.cpp
+  interrupter.cpp
   harness.cpp
   json_limits.cpp
   json_location.cpp

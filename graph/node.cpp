@@ -20,9 +20,9 @@ Packet& NodeContext::input_to_take(std::string_view port) {
   return const_cast<Packet&>(std::as_const(*this).input(port));  // inputs_ itself is not const
 }
 
-void NodeContext::progress(double fraction, std::string message) const {
+void NodeContext::progress(double fraction, std::string_view message) const {
   if (!progress_) return;
-  progress_(ProgressEvent{node_name_, tile_id_, fraction, std::move(message)});
+  progress_(ProgressEvent{node_name_, tile_id_, fraction, std::string(message)});
 }
 
 }  // namespace utx::graph

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "graph/interrupter.h"
 #include "graph/packet.h"
 #include "graph/param.h"
 
@@ -85,12 +86,6 @@ struct NodeDescriptor {
   std::function<std::unique_ptr<Node>(const Params&)> create;
 };
 
-// Thrown by NodeContext::check_cancelled(); the executor treats it as "stopped", not "failed".
-class Cancelled : public std::runtime_error {
- public:
-  Cancelled() : std::runtime_error("cancelled") {}
-};
-
 // Progress of long work: node, tile, fraction in [0, 1].
 struct ProgressEvent {
   std::string node;  // instance name in the pipeline
@@ -101,8 +96,9 @@ struct ProgressEvent {
 using ProgressFn = std::function<void(const ProgressEvent&)>;
 
 // What one process() call sees: its inputs, parameters, tile, and where its outputs, statistics
-// and warnings go.
-class NodeContext {
+// and warnings go. It is the Interrupter a node hands to its inner functions: progress goes to the
+// run's ProgressFn, check_cancelled() throws Cancelled once the run's cancel flag is set.
+class NodeContext : public Interrupter {
  public:
   NodeContext(std::string node_name, std::string tile_id, const Params* params,
               std::map<std::string, Packet> inputs, ProgressFn progress = {},
@@ -145,9 +141,9 @@ class NodeContext {
   void stat(std::string key, double value) { stats_[std::move(key)] = value; }
   void warn(std::string message) { warnings_.push_back(std::move(message)); }
 
-  void progress(double fraction, std::string message = {}) const;
+  void progress(double fraction, std::string_view message) const override;
   bool cancelled() const { return cancel_flag_ != nullptr && cancel_flag_->load(std::memory_order_relaxed); }
-  void check_cancelled() const {
+  void check_cancelled() const override {
     if (cancelled()) throw Cancelled();
   }
 

@@ -167,18 +167,13 @@ void BakeOptions::check() const {
 }
 
 BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labeling& labeling,
-                    const TexturePatches& patches, const BakeOptions& options, const BakeHooks& hooks) {
+                    const TexturePatches& patches, const BakeOptions& options, const graph::Interrupter& interrupter,
+                    const BakeWarnFn& warn_fn) {
   const auto start = Clock::now();
   options.check();
   check_inputs(scene, tile, labeling, patches);
   const auto warn = [&](const std::string& m) {
-    if (hooks.warn) hooks.warn(m);
-  };
-  const auto progress = [&](double f, const std::string& m) {
-    if (hooks.progress) hooks.progress(f, m);
-  };
-  const auto check_cancelled = [&] {
-    if (hooks.check_cancelled) hooks.check_cancelled();
+    if (warn_fn) warn_fn(m);
   };
   if (!patches.adjustments_complete)
     warn("Bake: tile " + tile.id + ": colour adjustments are incomplete; inner vertices get no adjustment");
@@ -216,8 +211,8 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   std::vector<Eigen::Vector3f> fill_colour;
   if (options.fill_unseen) fill_colour = add_fill_charts(scene, tile, patches, options, layout, result, warn);
   result.chart_seconds = seconds_since(start);
-  progress(0.15, "charts");
-  check_cancelled();
+  interrupter.progress(0.15, "charts");
+  interrupter.check_cancelled();
 
   const auto pack_start = Clock::now();
   std::vector<RectSize> rects;
@@ -239,7 +234,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   for (const Chart& chart : layout.charts)
     if (chart.view >= 0) result.textured_faces += chart.faces.size();
   result.untextured_faces = result.faces - result.textured_faces - result.filled_faces;
-  progress(0.2, "packed");
+  interrupter.progress(0.2, "packed");
 
   TileStaging staging(tile.output_dir);
   std::vector<std::vector<std::uint32_t>> page_charts(layout.pages.size());
@@ -248,7 +243,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   std::vector<std::size_t> covered(layout.charts.size(), 0);
   std::vector<std::string> files;
   for (std::size_t p = 0; p < layout.pages.size(); ++p) {
-    check_cancelled();
+    interrupter.check_cancelled();
     const auto sample_start = Clock::now();
     PageImage page;
     page.width = layout.pages[p].width;
@@ -272,7 +267,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     files.push_back(layout.page_file(static_cast<int>(p)));
     scene::write_srgb8_image(staging.dir() / files.back(), page.width, page.height, 3, page.srgb8);
     result.write_seconds += seconds_since(write_start);
-    progress(0.2 + 0.7 * static_cast<double>(p + 1) / layout.pages.size(), "page " + std::to_string(p));
+    interrupter.progress(0.2 + 0.7 * static_cast<double>(p + 1) / layout.pages.size(), "page " + std::to_string(p));
   }
   std::size_t covered_texels = 0;
   for (auto n : covered) covered_texels += n;
@@ -298,7 +293,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   result.faces_json_path = dir / (tile.id + ".faces.json");
   for (std::size_t p = 0; p < layout.pages.size(); ++p) result.page_paths.push_back(dir / layout.page_file(static_cast<int>(p)));
   result.total_seconds = seconds_since(start);
-  progress(1.0, "written");
+  interrupter.progress(1.0, "written");
   return result;
 }
 

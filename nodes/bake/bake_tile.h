@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "graph/interrupter.h"
 #include "graph/param_table.h"
 #include "nodes/bake/baked_tile.h"
 #include "nodes/common/labeling.h"
@@ -29,14 +30,12 @@ struct BakeOptions {
 // check() applies to options built in code.
 const graph::ParamTable<BakeOptions>& bake_option_params();
 
-struct BakeHooks {
-  std::function<void(const std::string&)> warn;
-  std::function<void(double fraction, const std::string& message)> progress;
-  std::function<void()> check_cancelled;
-};
+using BakeWarnFn = std::function<void(const std::string& message)>;
 
-// Throws std::invalid_argument naming the item when the inputs disagree with each other or the mesh.
+// Throws std::invalid_argument naming the item when the inputs disagree with each other or the mesh,
+// graph::Cancelled when `interrupter` says so (between stages and pages; nothing is written then).
 BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labeling& labeling,
-                    const TexturePatches& patches, const BakeOptions& options, const BakeHooks& hooks = {});
+                    const TexturePatches& patches, const BakeOptions& options, const graph::Interrupter& interrupter,
+                    const BakeWarnFn& warn = {});
 
 }  // namespace utx::nodes::bake

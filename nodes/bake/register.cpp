@@ -11,12 +11,9 @@ class AtlasBake : public graph::Node {
   explicit AtlasBake(bake::BakeOptions options) : options_(options) { options_.check(); }
 
   void process(graph::NodeContext& ctx) const override {
-    bake::BakeHooks hooks;
-    hooks.warn = [&](const std::string& m) { ctx.warn(m); };
-    hooks.progress = [&](double f, const std::string& m) { ctx.progress(f, m); };
-    hooks.check_cancelled = [&] { ctx.check_cancelled(); };
-    BakedTile baked = bake::bake_tile(ctx.in<SceneContext>("scene"), ctx.in<TileInput>("tile"),
-                                      ctx.in<Labeling>("labeling"), ctx.in<TexturePatches>("patches"), options_, hooks);
+    BakedTile baked =
+        bake::bake_tile(ctx.in<SceneContext>("scene"), ctx.in<TileInput>("tile"), ctx.in<Labeling>("labeling"),
+                        ctx.in<TexturePatches>("patches"), options_, ctx, [&](const std::string& m) { ctx.warn(m); });
     ctx.stat("bake_faces", static_cast<double>(baked.faces));
     ctx.stat("bake_filled_faces", static_cast<double>(baked.filled_faces));
     ctx.stat("bake_untextured_faces", static_cast<double>(baked.untextured_faces));

@@ -8,7 +8,7 @@
 namespace utx::nodes {
 
 ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std::int32_t> initial, int max_cycles,
-                                const std::function<void()>& check_cancelled) {
+                                const graph::Interrupter& interrupter) {
   const std::size_t num_faces = problem.num_faces();
   // Faces that may take each view, with the slot of that view in the face's label list.
   std::vector<std::int32_t> views(problem.labels.begin(), problem.labels.end());
@@ -66,7 +66,7 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
     const Cost energy_before_cycle = result.energy;
     for (std::size_t r = 0; r < views.size(); ++r) {
       if (!dirty[r]) continue;
-      if (check_cancelled) check_cancelled();
+      interrupter.check_cancelled();
       const std::int32_t alpha = views[r];
       active_faces.clear();
       alpha_slot.clear();

@@ -5,9 +5,9 @@
 // views repeat until one brings no decrease.
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
+#include "graph/interrupter.h"
 #include "nodes/graph_cut_select/selection_problem.h"
 
 namespace utx::nodes {
@@ -19,9 +19,9 @@ struct ExpansionResult {
   std::size_t moves_accepted = 0;  // expansions that lowered the energy
 };
 
-// `initial` must be a valid labeling of `problem` (e.g. best_view_labeling). `check_cancelled` is
-// called between expansions and may throw.
+// `initial` must be a valid labeling of `problem` (e.g. best_view_labeling). `interrupter` is asked
+// before each expansion and may throw graph::Cancelled; it reports no progress.
 ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std::int32_t> initial, int max_cycles,
-                                const std::function<void()>& check_cancelled = {});
+                                const graph::Interrupter& interrupter);
 
 }  // namespace utx::nodes

@@ -38,7 +38,7 @@ class SelectNode : public graph::Node {
     const Cost best_view_energy = energy(problem, face_view);
     Cost final_energy = best_view_energy;
     if (solver_ == Solver::AlphaExpansion) {
-      ExpansionResult r = alpha_expansion(problem, std::move(face_view), iterations_, [&] { ctx.check_cancelled(); });
+      ExpansionResult r = alpha_expansion(problem, std::move(face_view), iterations_, ctx);
       face_view = std::move(r.face_view);
       final_energy = r.energy;
       ctx.stat("cycles", r.cycles);

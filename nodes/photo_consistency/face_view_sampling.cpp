@@ -217,7 +217,7 @@ void sample_one_view(const scene::View& view, const scene::ImageStore& images, c
 }  // namespace
 
 FaceViewSamples sample_face_views(const SceneContext& scene, const scene::TriangleMesh& mesh,
-                                  const Candidates& candidates, const std::function<void()>& check_cancelled) {
+                                  const Candidates& candidates, const graph::Interrupter& interrupter) {
   if (candidates.num_faces() != mesh.num_faces())
     throw std::invalid_argument("candidates cover " + std::to_string(candidates.num_faces()) +
                                 " faces but the tile mesh has " + std::to_string(mesh.num_faces()));
@@ -238,7 +238,7 @@ FaceViewSamples sample_face_views(const SceneContext& scene, const scene::Triang
   std::atomic<std::size_t> pixels_read{0};
   // Each view writes only its own entries: the result does not depend on the schedule.
   tbb::parallel_for(std::size_t{0}, active_views.size(), [&](std::size_t i) {
-    if (check_cancelled) check_cancelled();
+    interrupter.check_cancelled();
     const std::size_t v = active_views[i];
     sample_one_view(views[v], *scene.images, mesh, groups, v, out, pixels_read);
   });

@@ -4,11 +4,11 @@
 // parallel): each photo's region under the tile is read once and its gradient computed once.
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "graph/interrupter.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/run_inputs.h"
 #include "scene/mesh.h"
@@ -23,8 +23,8 @@ struct FaceViewSamples {  // aligned with Candidates::entries
   std::size_t pixels_read = 0;           // over all views: the cost of the image reads
 };
 
-// `check_cancelled` is called between views and may throw.
+// `interrupter` is asked before each view (from the worker threads) and may throw graph::Cancelled.
 FaceViewSamples sample_face_views(const SceneContext& scene, const scene::TriangleMesh& mesh,
-                                  const Candidates& candidates, const std::function<void()>& check_cancelled);
+                                  const Candidates& candidates, const graph::Interrupter& interrupter);
 
 }  // namespace utx::nodes

@@ -63,7 +63,7 @@ class MeanShiftPhotoConsistency : public graph::Node {
     if (!scene.scene || !scene.images) throw std::invalid_argument("PhotoConsistency: the scene has no views or image store");
     if (!tile.mesh) throw std::invalid_argument("PhotoConsistency: tile " + tile.id + " has no mesh");
 
-    FaceViewSamples samples = sample_face_views(scene, *tile.mesh, candidates, [&] { ctx.check_cancelled(); });
+    FaceViewSamples samples = sample_face_views(scene, *tile.mesh, candidates, ctx);
     ctx.progress(0.8, "colour outlier test");
 
     PhotoScores scores;

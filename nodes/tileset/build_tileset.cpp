@@ -145,8 +145,8 @@ struct BuildRecord {
 
 class Builder {
  public:
-  Builder(const TilesetInput& input, const TilesetOptions& options, const TilesetHooks& hooks)
-      : input_(input), options_(options), hooks_(hooks) {
+  Builder(const TilesetInput& input, const TilesetOptions& options, const graph::Interrupter& interrupter)
+      : input_(input), options_(options), interrupter_(interrupter) {
     core::Fnv1a64 h;
     h.field(std::to_string(kBuildVersion)).field(number_text(options.keep)).field(std::to_string(options.min_faces));
     h.field(std::to_string(options.min_page_side)).field(std::to_string(options.jpeg_quality));
@@ -158,18 +158,18 @@ class Builder {
     TilesetResult result;
     result.tiles = input_.tiles.size();
     std::vector<TreeNode> chains(input_.tiles.size());
-    std::atomic<std::size_t> finished{0};
+    std::size_t finished = 0;
     tbb::parallel_for(std::size_t{0}, input_.tiles.size(), [&](std::size_t i) {
-      cancel_point();
+      interrupter_.check_cancelled();
       chains[i] = tile_chain(input_.tiles[i]);
+      // Counted under the lock so that the fractions reported never decrease.
+      std::lock_guard lock(progress_mutex_);
       const std::size_t n = ++finished;
-      if (hooks_.progress) {
-        std::lock_guard lock(progress_mutex_);
-        hooks_.progress(0.8 * static_cast<double>(n) / static_cast<double>(input_.tiles.size()), "tile " + input_.tiles[i].id);
-      }
+      interrupter_.progress(0.8 * static_cast<double>(n) / static_cast<double>(input_.tiles.size()),
+                            "tile " + input_.tiles[i].id);
     });
     TreeNode root = quadtree(std::move(chains), "r");
-    if (hooks_.progress) hooks_.progress(0.95, "tileset.json");
+    interrupter_.progress(0.95, "tileset.json");
     write_tileset_json(root);
     write_record();
     count(root, 0, result);
@@ -181,10 +181,6 @@ class Builder {
   }
 
  private:
-  void cancel_point() const {
-    if (hooks_.check_cancelled) hooks_.check_cancelled();
-  }
-
   // Whether a recorded content may be reused: built from the same key, and its file unchanged.
   bool verified(const Content& recorded, std::uint64_t key) const {
     if (recorded.key != key) return false;
@@ -274,7 +270,7 @@ class Builder {
     levels[0].box = scene_bounds(level);
     levels[0].faces = level.faces();
     while (level.faces() > static_cast<std::size_t>(options_.min_faces)) {
-      cancel_point();
+      interrupter_.check_cancelled();
       SimplifyResult r = coarser(level);
       if (static_cast<double>(r.mesh.faces()) > kMinReduction * static_cast<double>(level.faces())) break;
       const Content& finer = levels.back();
@@ -325,7 +321,7 @@ class Builder {
 
   // The content of a node above the tiles: its children's contents together, one level coarser.
   TreeNode merge(TreeNode parent, const std::string& name) {
-    cancel_point();
+    interrupter_.check_cancelled();
     core::Fnv1a64 h;
     h.field(core::to_hex(options_key_)).field("merge");
     for (const auto& child : parent.children) {
@@ -451,7 +447,7 @@ class Builder {
 
   const TilesetInput& input_;
   const TilesetOptions& options_;
-  const TilesetHooks& hooks_;
+  const graph::Interrupter& interrupter_;
   std::uint64_t options_key_ = 0;
   BuildRecord record_;
   BuildRecord new_record_;
@@ -476,11 +472,12 @@ const graph::ParamTable<TilesetOptions>& tileset_option_params() {
 
 std::string TilesetOptions::check() const { return tileset_option_params().check(*this); }
 
-TilesetResult build_tileset(const TilesetInput& input, const TilesetOptions& options, const TilesetHooks& hooks) {
+TilesetResult build_tileset(const TilesetInput& input, const TilesetOptions& options,
+                            const graph::Interrupter& interrupter) {
   if (const std::string problem = options.check(); !problem.empty()) throw std::invalid_argument(problem);
   if (input.tiles.empty()) throw std::runtime_error("no tile has a .glb to build the tileset from");
   std::filesystem::create_directories(input.out_dir);
-  Builder builder(input, options, hooks);
+  Builder builder(input, options, interrupter);
   return builder.run();
 }
 

@@ -5,13 +5,13 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "graph/interrupter.h"
 #include "graph/param_table.h"
 
 namespace utx::nodes::tileset {
@@ -40,11 +40,6 @@ struct TilesetInput {
   std::optional<Eigen::Matrix4d> root_transform;  // ENU -> ECEF when the scene is georeferenced
 };
 
-struct TilesetHooks {
-  std::function<void(double, const std::string&)> progress;
-  std::function<void()> check_cancelled;
-};
-
 struct TilesetResult {
   std::filesystem::path tileset_json;
   std::size_t tiles = 0;
@@ -59,7 +54,9 @@ struct TilesetResult {
 };
 
 // Throws std::runtime_error naming the file and the problem; nothing is renamed into place for
-// a content that failed, and tileset.json is written last.
-TilesetResult build_tileset(const TilesetInput& input, const TilesetOptions& options, const TilesetHooks& hooks = {});
+// a content that failed, and tileset.json is written last. Throws graph::Cancelled when
+// `interrupter` says so, checked before each tile's pyramid.
+TilesetResult build_tileset(const TilesetInput& input, const TilesetOptions& options,
+                            const graph::Interrupter& interrupter);
 
 }  // namespace utx::nodes::tileset

@@ -53,10 +53,7 @@ class QuadtreeLodTileset : public graph::Node {
       throw std::runtime_error("no tile of the scene has a .glb in " + (sc.out_dir / "tiles").string() +
                                ": nothing to build a tileset from");
     if (sc.scene->georeference) input.root_transform = scene::enu_to_ecef(*sc.scene->georeference);
-    tileset::TilesetHooks hooks;
-    hooks.progress = [&](double f, const std::string& m) { ctx.progress(f, m); };
-    hooks.check_cancelled = [&] { ctx.check_cancelled(); };
-    tileset::TilesetResult result = tileset::build_tileset(input, options_, hooks);
+    tileset::TilesetResult result = tileset::build_tileset(input, options_, ctx);
     if (viewer_) {
       const std::string missing = tileset::write_viewer(sc.out_dir / "viewer", viewer_error_);
       if (!missing.empty()) ctx.warn(missing);

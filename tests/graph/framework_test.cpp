@@ -9,6 +9,7 @@
 #include "graph/dot_export.h"
 #include "graph/edit_distance.h"
 #include "graph/harness.h"
+#include "graph/interrupter.h"
 #include "graph/progress.h"
 #include "graph/testing/test_nodes.h"
 
@@ -221,6 +222,28 @@ TEST(CacheKey, ChangesWithResultAffectingInputsOnly) {
 
   // Writing a default explicitly is the same pipeline.
   EXPECT_EQ(node_cache_keys(load_test_pipeline(r, kPipeline, {"read.scale=1.0"})), keys);
+}
+
+// What an inner function sees through the Interrupter a NodeContext is: its reports reach the run's
+// ProgressFn naming node and tile, and the run's cancel flag turns into Cancelled.
+TEST(Interrupter, NodeContextForwardsProgressAndThrowsCancelledOnceTheFlagIsSet) {
+  std::vector<ProgressEvent> events;
+  std::atomic<bool> cancel{false};
+  Params params;
+  NodeContext ctx("bake", "t3", &params, {}, [&](const ProgressEvent& e) { events.push_back(e); }, &cancel);
+  const Interrupter& interrupter = ctx;
+  interrupter.progress(0.25, "charts");
+  EXPECT_NO_THROW(interrupter.check_cancelled());
+  cancel = true;
+  EXPECT_THROW(interrupter.check_cancelled(), Cancelled);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].node, "bake");
+  EXPECT_EQ(events[0].tile, "t3");
+  EXPECT_DOUBLE_EQ(events[0].fraction, 0.25);
+  EXPECT_EQ(events[0].message, "charts");
+
+  EXPECT_NO_THROW(no_interrupter().check_cancelled());
+  EXPECT_NO_THROW(no_interrupter().progress(0.5, "ignored"));
 }
 
 TEST(Progress, JsonLinesKeepsStartFinishAndThrottlesFractions) {

@@ -12,6 +12,8 @@
 #include "bake_test_scene.h"
 #include "graph/harness.h"
 #include "graph/registry.h"
+#include "graph/testing/recording_interrupter.h"
+#include "nodes/bake/bake_tile.h"
 #include "nodes/bake/baked_tile.h"
 #include "nodes/bake/register.h"
 #include "scene/image_store.h"
@@ -367,6 +369,52 @@ TEST(Bake, InconsistentInputFailsNamingTheItemAndWritesNothing) {
   auto out_of_range = patches;
   out_of_range.patches[1].view = 7;
   EXPECT_THROW(run_bake(fx, out_of_range, tile), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(tile.output_dir));
+  if (std::filesystem::exists(tile.output_dir.parent_path()))
+    for (const auto& entry : std::filesystem::directory_iterator(tile.output_dir.parent_path()))
+      ADD_FAILURE() << "left behind: " << entry.path();
+}
+
+// Pages small enough that the two halves of the plane need several of them.
+nodes::bake::BakeOptions several_page_options() {
+  nodes::bake::BakeOptions options;
+  options.max_page_size = 64;
+  options.texel_density = 4.0;
+  return options;
+}
+
+TEST(Bake, ReportsProgressInOrderFromChartsToWritten) {
+  Fixture fx = two_view_plane("progress");
+  const auto patches = bake_test::patches_for(*fx.mesh, fx.labeling, &no_adjustment);
+  const graph::testing::RecordingInterrupter interrupter;
+  const nodes::BakedTile result =
+      nodes::bake::bake_tile(fx.context(), fx.tile(), fx.labeling, patches, several_page_options(), interrupter);
+  ASSERT_GE(result.pages, 2u);
+  const auto reports = interrupter.reports();
+  // charts, packed, one report per page, written.
+  ASSERT_EQ(reports.size(), result.pages + 3);
+  EXPECT_EQ(reports.front().message, "charts");
+  EXPECT_EQ(reports[1].message, "packed");
+  for (std::size_t p = 0; p < result.pages; ++p) EXPECT_EQ(reports[2 + p].message, "page " + std::to_string(p));
+  EXPECT_EQ(reports.back().message, "written");
+  EXPECT_DOUBLE_EQ(reports.back().fraction, 1.0);
+  EXPECT_GT(reports.front().fraction, 0.0);
+  for (std::size_t k = 1; k < reports.size(); ++k)
+    EXPECT_LT(reports[k - 1].fraction, reports[k].fraction) << reports[k].message;
+}
+
+TEST(Bake, CancelledBetweenPagesStopsThereAndWritesNothing) {
+  Fixture fx = two_view_plane("cancel");
+  const auto patches = bake_test::patches_for(*fx.mesh, fx.labeling, &no_adjustment);
+  const auto tile = fx.tile();
+  // Checks come after the charts and before each page: the third is the one before page 1.
+  const graph::testing::RecordingInterrupter interrupter(3);
+  EXPECT_THROW(nodes::bake::bake_tile(fx.context(), tile, fx.labeling, patches, several_page_options(), interrupter),
+               graph::Cancelled);
+  EXPECT_EQ(interrupter.checks(), 3u);
+  const auto reports = interrupter.reports();
+  ASSERT_FALSE(reports.empty());
+  EXPECT_EQ(reports.back().message, "page 0");
   EXPECT_FALSE(std::filesystem::exists(tile.output_dir));
   if (std::filesystem::exists(tile.output_dir.parent_path()))
     for (const auto& entry : std::filesystem::directory_iterator(tile.output_dir.parent_path()))

@@ -13,10 +13,12 @@
 
 #include "graph/harness.h"
 #include "graph/registry.h"
+#include "graph/testing/recording_interrupter.h"
 #include "nodes/common/candidates.h"
 #include "nodes/common/labeling.h"
 #include "nodes/common/photo_scores.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/graph_cut_select/alpha_expansion.h"
 #include "nodes/graph_cut_select/max_flow.h"
 #include "nodes/graph_cut_select/register.h"
 
@@ -173,6 +175,30 @@ TEST_F(GraphCutSelectTest, AlphaExpansionBeatsIcmAndBestViewOnNoisyData) {
   const auto pairs = grid_neighbours(cols, rows);
   std::vector<int> got(ae.face_view.begin(), ae.face_view.end());
   EXPECT_NEAR(brute_force_energy(quality, pairs, 0.5, got), ae.energy, quality.size() * 1e-4);
+}
+
+TEST(AlphaExpansionTest, StopsWithCancelledAtTheCheckThatSaysSo) {
+  const int cols = 12, rows = 12;
+  const auto mesh = grid_mesh(cols, rows);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> q(0.0f, 1.0f);
+  std::vector<std::vector<float>> quality(2 * cols * rows, std::vector<float>(6));
+  for (auto& f : quality)
+    for (auto& v : f) v = q(rng);
+  const Problem p = make_problem(quality);
+  const SelectionProblem problem = build_selection_problem(*mesh, p.candidates, p.scores, SelectionOptions{0.5});
+  const std::vector<std::int32_t> initial = best_view_labeling(problem);
+
+  const graph::testing::RecordingInterrupter never;
+  const ExpansionResult full = alpha_expansion(problem, initial, 10, never);
+  // Every view is expanded at least once in the first cycle, each after a check.
+  ASSERT_GE(never.checks(), 6u);
+  EXPECT_TRUE(never.reports().empty());
+  EXPECT_EQ(alpha_expansion(problem, initial, 10, graph::no_interrupter()).face_view, full.face_view);
+
+  const graph::testing::RecordingInterrupter at_fourth(4);
+  EXPECT_THROW(alpha_expansion(problem, initial, 10, at_fourth), graph::Cancelled);
+  EXPECT_EQ(at_fourth.checks(), 4u);
 }
 
 TEST_F(GraphCutSelectTest, FaceWithoutCandidatesStaysUntextured) {

@@ -185,7 +185,7 @@ nlohmann::json read_json(const fs::path& path) {
 
 TEST(Tileset, StructureIsA3dTiles11TreeOverTheInputFaces) {
   const Scene2x2 s = make_scene("structure");
-  const TilesetResult result = build_tileset(s.input, small_options());
+  const TilesetResult result = build_tileset(s.input, small_options(), graph::no_interrupter());
   const nlohmann::json tileset = read_json(result.tileset_json);
   EXPECT_EQ(tileset.at("asset").at("version"), "1.1");
   EXPECT_FALSE(tileset.at("root").contains("transform"));  // no georeference: identity
@@ -221,7 +221,7 @@ std::set<Key> borders(const LodMesh& mesh, const std::string& tile) {
 
 TEST(Tileset, NeighboursStillShareTheirBorderAtEveryLevel) {
   const Scene2x2 s = make_scene("cracks");
-  build_tileset(s.input, small_options());
+  build_tileset(s.input, small_options(), graph::no_interrupter());
   // The points of the shared edge x = 1 between tiles 0_0 and 1_0 (glTF: x = 1, z in [-1, 0]).
   std::set<Key> shared;
   const LodMesh left0 = read_lod_glb(s.input.tiles[0].glb);
@@ -250,7 +250,7 @@ TEST(Tileset, NeighboursStillShareTheirBorderAtEveryLevel) {
 
 TEST(Tileset, ContentsAreYUpAndPagesHalvePerLevel) {
   const Scene2x2 s = make_scene("yup");
-  build_tileset(s.input, small_options());
+  build_tileset(s.input, small_options(), graph::no_interrupter());
   const LodMesh l1 = read_lod_glb(s.input.out_dir / "tiles" / "1_1" / "L1.glb");
   ASSERT_EQ(l1.pages.size(), 1u);
   EXPECT_EQ(page_size(l1.pages[0]).width, 32);
@@ -269,18 +269,18 @@ TEST(Tileset, ContentsAreYUpAndPagesHalvePerLevel) {
 
 TEST(Tileset, RerunRebuildsOnlyWhatChanged) {
   Scene2x2 s = make_scene("rerun");
-  const TilesetResult first = build_tileset(s.input, small_options());
+  const TilesetResult first = build_tileset(s.input, small_options(), graph::no_interrupter());
   EXPECT_EQ(first.reused, 0u);
   EXPECT_EQ(first.built, 4u * 2 + 1);
   const auto root_before = file_bytes(s.input.out_dir / "merged" / "r.glb");
-  const TilesetResult again = build_tileset(s.input, small_options());
+  const TilesetResult again = build_tileset(s.input, small_options(), graph::no_interrupter());
   EXPECT_EQ(again.built, 0u);
   EXPECT_EQ(again.reused, 4u * 2 + 1);
   // One tile rebaked with different content: its levels and the root are rebuilt, nothing else.
   const fs::path dir = s.out / "tiles" / "1_0";
   write_lod_glb(grid_tile("1_0-changed", 1, 0, 40, dir), s.input.tiles[1].glb);
   const auto other_before = file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb");
-  const TilesetResult changed = build_tileset(s.input, small_options());
+  const TilesetResult changed = build_tileset(s.input, small_options(), graph::no_interrupter());
   EXPECT_EQ(changed.built, 2u + 1);
   EXPECT_EQ(changed.reused, 3u * 2);
   EXPECT_NE(file_bytes(s.input.out_dir / "merged" / "r.glb"), root_before);
@@ -293,7 +293,7 @@ TEST(Tileset, RerunRebuildsOnlyWhatChanged) {
     std::ofstream damage(damaged, std::ios::binary | std::ios::app);
     damage << "x";
   }
-  const TilesetResult repaired = build_tileset(s.input, small_options());
+  const TilesetResult repaired = build_tileset(s.input, small_options(), graph::no_interrupter());
   EXPECT_EQ(repaired.built, 2u);
   EXPECT_EQ(file_bytes(damaged), intact);
   EXPECT_EQ(file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb"), other_before);
@@ -305,7 +305,7 @@ TEST(Tileset, SameFilesWithOneAndTwoThreads) {
     const Scene2x2 s = make_scene("threads" + std::to_string(threads));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     tbb::task_arena arena(threads);
-    arena.execute([&] { build_tileset(s.input, small_options()); });
+    arena.execute([&] { build_tileset(s.input, small_options(), graph::no_interrupter()); });
     for (const auto& entry : fs::recursive_directory_iterator(s.input.out_dir))
       if (entry.is_regular_file())
         results[threads - 1][fs::relative(entry.path(), s.input.out_dir).generic_string()] = file_bytes(entry.path());
@@ -317,7 +317,7 @@ TEST(Tileset, SameFilesWithOneAndTwoThreads) {
 TEST(Tileset, GeoreferencedRootTransformIsEnuToEcef) {
   Scene2x2 s = make_scene("georef");
   s.input.root_transform = scene::enu_to_ecef({50.0, 10.0, 100.0});
-  const nlohmann::json tileset = read_json(build_tileset(s.input, small_options()).tileset_json);
+  const nlohmann::json tileset = read_json(build_tileset(s.input, small_options(), graph::no_interrupter()).tileset_json);
   const auto& m = tileset.at("root").at("transform");
   ASSERT_EQ(m.size(), 16u);
   // Column-major: the translation is the ECEF position of 50 N 10 E, 100 m above the ellipsoid,
@@ -334,7 +334,7 @@ TEST(Tileset, UnreadableTileGlbIsAnErrorNamingTheFile) {
   Scene2x2 s = make_scene("broken");
   { std::ofstream(s.input.tiles[2].glb, std::ios::trunc) << "not a glb"; }
   try {
-    build_tileset(s.input, small_options());
+    build_tileset(s.input, small_options(), graph::no_interrupter());
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr(s.input.tiles[2].glb.string()));
