@@ -322,7 +322,7 @@ void write_text(const fs::path& path, const std::string& text) {
 
 TEST(Tileset, RerunRemovesTheContentsItNoLongerReferencesAndKeepsUsersFiles) {
   Scene2x2 s = make_scene("stale");
-  build_tileset(s.input, small_options());
+  build_tileset(s.input, small_options(), graph::no_interrupter());
   const fs::path dir = s.input.out_dir;
   ASSERT_TRUE(fs::exists(dir / "tiles" / "1_1" / "L2.glb"));
   // Files that are not the node's: they must survive whatever the rerun drops.
@@ -338,7 +338,7 @@ TEST(Tileset, RerunRemovesTheContentsItNoLongerReferencesAndKeepsUsersFiles) {
   s.input.tiles.pop_back();
   TilesetOptions fewer = small_options();
   fewer.min_faces = 2000;
-  const TilesetResult rerun = build_tileset(s.input, fewer);
+  const TilesetResult rerun = build_tileset(s.input, fewer, graph::no_interrupter());
 
   const std::set<std::string> expected = {"build.json",       "tileset.json",       "NOTES.txt",
                                           "merged/r.glb",     "merged/readme.txt",  "tiles/0_0/L1.glb",
@@ -359,13 +359,13 @@ TEST(Tileset, RerunRemovesTheContentsItNoLongerReferencesAndKeepsUsersFiles) {
 
 TEST(Tileset, FailedRerunLeavesThePreviousTilesetWhole) {
   Scene2x2 s = make_scene("stale_failed");
-  build_tileset(s.input, small_options());
+  build_tileset(s.input, small_options(), graph::no_interrupter());
   const fs::path dir = s.input.out_dir;
   const auto before = files_below(dir);
   { std::ofstream(s.input.tiles[3].glb, std::ios::trunc) << "not a glb"; }
   TilesetOptions fewer = small_options();
   fewer.min_faces = 2000;
-  EXPECT_THROW(build_tileset(s.input, fewer), std::runtime_error);
+  EXPECT_THROW(build_tileset(s.input, fewer, graph::no_interrupter()), std::runtime_error);
   // Nothing was removed: the old tileset.json still finds every content it references.
   EXPECT_EQ(files_below(dir), before);
   std::set<std::string> uris;
