@@ -357,7 +357,8 @@ TEST_F(TinySurvey, SceneFarFromTheOriginTexturesAsTheSameSceneAtTheOrigin) {
     while (!stack.empty()) {
       const json node = stack.back();
       stack.pop_back();
-      for (const auto& gltf_node : glb_json(out / "3dtiles" / node["content"]["uri"].get<std::string>())["nodes"])
+      const json gltf = glb_json(out / "3dtiles" / node["content"]["uri"].get<std::string>());
+      for (const auto& gltf_node : gltf["nodes"])
         EXPECT_EQ(gltf_node.value("translation", json()), json::array({offset.x(), offset.z(), -offset.y()}))
             << node["content"]["uri"];
       ++contents;
