@@ -67,7 +67,8 @@ class GlobalReferenceNode final : public graph::Node {
     ctx.stat("window_samples", static_cast<double>(stats.samples));
     if (stats.vertices_without_target > 0)
       ctx.warn(std::to_string(stats.vertices_without_target) +
-               " boundary vertices are seen by no candidate view; MVCInterpolate fills them from their neighbours");
+               " vertices that should get a target are seen by no candidate view; MVCInterpolate fills them "
+               "from their neighbours");
     ctx.out("patches", std::move(patches));
   }
 
