@@ -23,7 +23,7 @@ def tiled_scene(binary, preset, seed, out):
     return path
 
 
-def untiled_scene(tiled, out):
+def untiled_scene(tiled):
     """One tile over the whole truth mesh; the photos, cameras and truth are the tiled scene's."""
     path = tiled + "_untiled"
     shutil.rmtree(path, ignore_errors=True)
@@ -64,7 +64,7 @@ def main():
     print("|---|---|---|---|---|---|---|")
     for seed in [int(s) for s in args.seeds.split(",")]:
         tiled = tiled_scene(args.utexgen, args.preset, seed, args.out)
-        untiled = untiled_scene(tiled, args.out)
+        untiled = untiled_scene(tiled)
         name = f"{args.preset} seed {seed}"
         results = {}
         for label, scene_dir in (("tiled", tiled), ("untiled", untiled)):

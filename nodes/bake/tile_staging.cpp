@@ -15,6 +15,13 @@
 namespace utx::nodes::bake {
 namespace {
 std::atomic<unsigned> staging_counter{0};
+
+// A fresh sibling name of the form is_staging_folder_name() recognises.
+std::filesystem::path staging_folder_name(const std::filesystem::path& output) {
+  const std::filesystem::path parent = output.parent_path().empty() ? "." : output.parent_path();
+  return parent / ("." + output.filename().string() + ".bake-" + std::to_string(::getpid()) + "-" +
+                   std::to_string(staging_counter.fetch_add(1)));
+}
 }
 
 bool is_staging_folder_name(const std::string& name) {
@@ -36,8 +43,7 @@ TileStaging::TileStaging(std::filesystem::path output_dir) : output_(std::move(o
   std::error_code ec;
   std::filesystem::create_directories(parent, ec);
   if (ec) throw std::runtime_error(parent.string() + ": cannot create the folder: " + ec.message());
-  staging_ = parent / ("." + output_.filename().string() + ".bake-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(staging_counter.fetch_add(1)));
+  staging_ = staging_folder_name(output_);
   std::filesystem::remove_all(staging_, ec);
   std::filesystem::create_directory(staging_, ec);
   if (ec) throw std::runtime_error(staging_.string() + ": cannot create the staging folder: " + ec.message());
@@ -51,11 +57,6 @@ TileStaging::~TileStaging() {
 
 namespace {
 
-std::filesystem::path retired_folder_name(const std::filesystem::path& output) {
-  return output.parent_path() / ("." + output.filename().string() + ".bake-" + std::to_string(::getpid()) + "-" +
-                                 std::to_string(staging_counter.fetch_add(1)));
-}
-
 // Puts `incoming` where `current` is; afterwards `incoming` names the old folder.
 void swap_folders(const std::filesystem::path& incoming, const std::filesystem::path& current) {
 #ifdef RENAME_EXCHANGE
@@ -63,7 +64,7 @@ void swap_folders(const std::filesystem::path& incoming, const std::filesystem::
   if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP)
     throw std::runtime_error(current.string() + ": cannot replace the tile folder: " + std::strerror(errno));
 #endif
-  const std::filesystem::path retired = retired_folder_name(current);
+  const std::filesystem::path retired = staging_folder_name(current);
   std::error_code ec;
   std::filesystem::rename(current, retired, ec);
   if (ec) throw std::runtime_error(current.string() + ": cannot move the old tile folder aside: " + ec.message());

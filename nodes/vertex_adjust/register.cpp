@@ -174,9 +174,9 @@ void register_vertex_adjust(graph::Registry& registry) {
   global.type = "VertexAdjust";
   global.impl = "global_reference";
   global.doc =
-      "Moves every patch-boundary vertex (tile border included) to a globally consistent target: the mean (or "
-      "median) n x n window colour over the vertex's candidate views (paper, equation 1). Inner vertices are left "
-      "to MVCInterpolate.";
+      "Moves vertices to a globally consistent target: the mean (or median) n x n window colour over the vertex's "
+      "candidate views (paper, equation 1). Which vertices: see 'pinned' (all by default; the paper's patch-boundary "
+      "vertices with MVCInterpolate inside, or those and a band along the tile borders).";
   global.default_impl = true;
   global.required_inputs = {"candidates"};
   global.params = global_reference_params().specs();
