@@ -13,6 +13,9 @@ endif()
 option(UTEXGEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UTEXGEN_BUILD_TESTS "Build the test suite" ON)
 option(UTEXGEN_BUILD_BENCH "Build the benchmarks" ON)
+# `mpirun -np N utexgen run ...` (docs/distributed.md); on when an MPI library is found. Without it
+# utexgen runs in one process exactly as before and refuses to start under an MPI launcher.
+option(UTEXGEN_MPI "Distributed runs with MPI, when an MPI library is found" ON)
 # libFuzzer targets (fuzz/, scripts/fuzz): needs clang; the libraries they test are compiled with
 # the fuzzer's coverage instrumentation and ASan + UBSan, and nothing else is built.
 option(UTEXGEN_FUZZ "Build only the fuzz targets and the parsers they test" OFF)
@@ -69,6 +72,7 @@ add_subdirectory(synth)
 add_subdirectory(eval)
 add_subdirectory(scene/index)
 add_subdirectory(report)
+add_subdirectory(distributed)
 # --- end more library folders ---
 add_subdirectory(nodes)
 add_subdirectory(plugins)

@@ -22,6 +22,7 @@ add_library(utexgen_graph SHARED
   progress.cpp
   registry.cpp
   run_report.cpp
+  work_share.cpp
 )
 utexgen_include_view(utexgen_graph PUBLIC core graph)
 target_link_libraries(utexgen_graph PUBLIC utexgen_core TBB::tbb nlohmann_json::nlohmann_json PRIVATE ${CMAKE_DL_LIBS})

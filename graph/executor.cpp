@@ -23,7 +23,9 @@ std::string output_key(const std::string& node, const std::string& port) { retur
 
 // One tile on its way through the graph. Every flow message is a pointer to it.
 struct TileState {
-  std::size_t index = 0;
+  std::size_t slot = 0;   // the order of entering the graph: the key that joins a tile's branches
+  std::size_t index = 0;  // position in TileSource::tile_ids; kNoTile once the source ran dry
+  static constexpr std::size_t kNoTile = static_cast<std::size_t>(-1);
   std::string id;
   Clock::time_point entered;
   std::atomic<int> status{static_cast<int>(TileStatus::Done)};  // Done until something goes wrong
@@ -70,8 +72,11 @@ struct RunState {
   std::vector<TileNodePlan> plan;
   std::vector<TileReport>* reports = nullptr;
   std::atomic<bool> stop{false};  // on_error: stop, after a failure
-  std::atomic<std::size_t> next_tile{0};
-  std::mutex done_mutex;  // serialises on_tile_done
+  std::atomic<std::size_t> next_tile{0};  // TileSource::next unset: tiles in order
+  std::atomic<std::size_t> next_slot{0};
+  std::atomic<bool> source_dry{false};
+  std::mutex done_mutex;  // serialises on_tile_done; guards claim_error
+  std::string claim_error;  // TileSource::next failed: the run ends with this failure
   int sinks = 0;
 
   bool cancel_requested() const { return options->cancel != nullptr && options->cancel->load(); }
@@ -88,6 +93,7 @@ NodeRunStatus invoke(const PipelineNode& node, const Node& instance, const std::
   ProgressFn progress_fn;
   if (options.progress != nullptr) progress_fn = [sink = options.progress](const ProgressEvent& e) { sink->progress(e); };
   NodeContext ctx(node.name, tile_id, &node.params, std::move(inputs), std::move(progress_fn), options.cancel);
+  ctx.set_share(options.share);
   if (options.progress != nullptr) options.progress->node_started(node.name, tile_id);
   const auto start = Clock::now();
   try {
@@ -113,18 +119,18 @@ NodeRunStatus invoke(const PipelineNode& node, const Node& instance, const std::
   return run.status;
 }
 
+// Emits one slot per tile that may enter; which tile fills it is decided behind the limiter (in
+// AdmitBody), when there is room for it: input_node holds one message ahead, and a tile claimed
+// there would wait while another process of a distributed run has room for it.
 struct TileSourceBody {
   RunState* state;
   TileMsg operator()(tbb::flow_control& control) const {
-    const std::size_t index = state->next_tile.load();
-    if (index >= state->tiles->tile_ids.size() || state->stopping()) {
+    if (state->source_dry.load() || state->stopping()) {
       control.stop();
       return {};
     }
-    state->next_tile.store(index + 1);  // input_node calls its body serially
     auto tile = std::make_shared<TileState>();
-    tile->index = index;
-    tile->id = state->tiles->tile_ids[index];
+    tile->slot = state->next_slot.fetch_add(1);
     tile->runs.resize(state->plan.size());
     tile->unfinished_consumers = std::vector<std::atomic<int>>(state->plan.size());
     for (std::size_t i = 0; i < state->plan.size(); ++i) {
@@ -136,16 +142,42 @@ struct TileSourceBody {
   }
 };
 
-// First stage behind the limiter: the tile is admitted (or turned away when the run is
-// stopping: input_node may already hold the next tile when the stop comes) and loaded.
+std::optional<std::size_t> claim_tile(RunState& state) {
+  if (state.tiles->next) {
+    const std::optional<std::size_t> index = state.tiles->next();
+    if (index && *index >= state.tiles->tile_ids.size())
+      throw std::out_of_range("TileSource::next gave tile " + std::to_string(*index) + " of " +
+                              std::to_string(state.tiles->tile_ids.size()));
+    return index;
+  }
+  const std::size_t index = state.next_tile.fetch_add(1);
+  if (index >= state.tiles->tile_ids.size()) return std::nullopt;
+  return index;
+}
+
+// First stage behind the limiter: the slot gets its tile (or none when the run is stopping or no
+// tile is left), and the tile is loaded.
 struct AdmitBody {
   RunState* state;
   TileMsg operator()(TileMsg tile) const {
     tile->entered = Clock::now();
-    if (state->stopping()) {
+    tile->index = TileState::kNoTile;
+    if (!state->stopping()) {
+      try {
+        if (const auto index = claim_tile(*state)) tile->index = *index;
+      } catch (const std::exception& e) {
+        // No tile to name: the run itself cannot go on.
+        state->stop.store(true);
+        std::lock_guard lock(state->done_mutex);
+        if (state->claim_error.empty()) state->claim_error = e.what();
+      }
+    }
+    if (tile->index == TileState::kNoTile) {
+      state->source_dry.store(true);
       tile->status.store(static_cast<int>(TileStatus::NotRun));
       return tile;
     }
+    tile->id = state->tiles->tile_ids[tile->index];
     try {
       if (state->tiles->load) tile->packets = state->tiles->load(tile->id);
       for (const auto& source : state->pipeline->sources)
@@ -222,10 +254,15 @@ struct TileDoneBody {
   RunState* state;
   void operator()(const TileMsg& tile, DoneNode::output_ports_type& ports) const {
     if (tile->unfinished_sinks.fetch_sub(1) > 1) return;  // another branch of this tile is still running
+    if (tile->index == TileState::kNoTile) {
+      std::get<0>(ports).try_put(flow::continue_msg());
+      return;
+    }
     TileReport& report = (*state->reports)[tile->index];
     report.status = tile->current();
     if (report.status != TileStatus::NotRun) {
       report.seconds = seconds_since(tile->entered);
+      report.rank = state->options->share != nullptr ? state->options->share->rank() : 0;
       report.nodes = std::move(tile->runs);
       std::lock_guard lock(tile->mutex);
       report.failed_node = tile->failed_node;
@@ -261,7 +298,7 @@ using JoinNode = flow::join_node<std::tuple<TileMsg, TileMsg>, flow::key_matchin
 using MergeNode = flow::function_node<std::tuple<TileMsg, TileMsg>, TileMsg>;
 using TileNode = flow::function_node<TileMsg, TileMsg>;
 
-std::size_t tile_key(const TileMsg& tile) { return tile->index; }
+std::size_t tile_key(const TileMsg& tile) { return tile->slot; }
 
 }  // namespace
 
@@ -417,8 +454,20 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
 
   source.activate();
   g.wait_for_all();
+  if (!state.claim_error.empty()) {
+    report.failure = "the tile hand-out failed: " + state.claim_error;
+    return finish();
+  }
   report.stopped_on_error = state.stop.load();
-  if (!report.stopped_on_error)
+  if (options.after_tile_phase) {
+    try {
+      options.after_tile_phase();
+    } catch (const std::exception& e) {
+      report.failure = std::string("after the tile phase: ") + e.what();
+      return finish();
+    }
+  }
+  if (!report.stopped_on_error && options.run_after_tiles_nodes)
     for (const auto& node : pipeline_.nodes)
       if (node.scope() == Scope::AfterTiles && !run_once(node)) break;
   return finish();

@@ -32,12 +32,14 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "graph/pipeline.h"
 #include "graph/progress.h"
 #include "graph/run_report.h"
+#include "graph/work_share.h"
 
 namespace utx::graph {
 
@@ -48,6 +50,10 @@ namespace utx::graph {
 struct TileSource {
   std::vector<std::string> tile_ids;
   std::function<std::map<std::string, Packet>(const std::string& tile_id)> load;
+  // Which tile comes next, as an index into tile_ids, asked each time the graph has room for one
+  // more tile (so a process never holds a tile it cannot start); nullopt when there is none left.
+  // Empty: every tile, in order. A distributed run hands tiles out through it (docs/distributed.md).
+  std::function<std::optional<std::size_t>()> next;
 };
 
 inline constexpr const char* kTileSourceNode = "<tile source>";
@@ -70,6 +76,13 @@ struct ExecutorOptions {
   // whichever thread finished the tile. An exception it throws fails that tile's report entry
   // (after the node's error, if a node had failed the tile already).
   std::function<void(const TileOutcome&)> on_tile_done;
+  // How the ranks of a distributed run share the global nodes' work; null: one process.
+  WorkShare* share = nullptr;
+  // Called once the tile phase is over here, before the after-tiles nodes: a distributed run
+  // waits there for the tiles of the other ranks.
+  std::function<void()> after_tile_phase;
+  // False on the ranks of a distributed run that do not write the run's shared products.
+  bool run_after_tiles_nodes = true;
 };
 
 class Executor {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "graph/interrupter.h"
+#include "graph/work_share.h"
 #include "graph/packet.h"
 #include "graph/param.h"
 
@@ -147,6 +148,11 @@ class NodeContext : public Interrupter {
     if (cancelled()) throw Cancelled();
   }
 
+  // How the ranks of a distributed run share a global node's work (docs/distributed.md); the
+  // single-process share unless the executor was given another.
+  WorkShare& share() const { return *share_; }
+  void set_share(WorkShare* share) { share_ = share != nullptr ? share : &single_process_share(); }
+
   std::map<std::string, Packet>& outputs() { return outputs_; }
   const std::map<std::string, double>& stats() const { return stats_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -163,6 +169,7 @@ class NodeContext : public Interrupter {
   std::vector<std::string> warnings_;
   ProgressFn progress_;
   const std::atomic<bool>* cancel_flag_;
+  WorkShare* share_ = &single_process_share();
 };
 
 class Node {

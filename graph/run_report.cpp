@@ -1,7 +1,9 @@
 #include "graph/run_report.h"
 
 #include <algorithm>
+#include <initializer_list>
 #include <sstream>
+#include <stdexcept>
 
 namespace utx::graph {
 
@@ -43,7 +45,57 @@ nlohmann::json node_json(const NodeRun& run) {
   return j;
 }
 
+template <class Status>
+Status status_from_string(const std::string& text, std::initializer_list<Status> all, const char* what) {
+  for (Status s : all)
+    if (text == to_string(s)) return s;
+  std::string message = "unknown ";
+  message.append(what).append(" status '").append(text).append("'");
+  throw std::invalid_argument(message);
+}
+
+NodeRun node_from_json(const nlohmann::json& j) {
+  NodeRun run;
+  run.node = j.at("node").get<std::string>();
+  run.status = status_from_string(j.at("status").get<std::string>(),
+                                  {NodeRunStatus::Ok, NodeRunStatus::Failed, NodeRunStatus::Cancelled, NodeRunStatus::Skipped},
+                                  "node");
+  run.seconds = j.at("seconds").get<double>();
+  run.stats = j.at("stats").get<std::map<std::string, double>>();
+  run.warnings = j.at("warnings").get<std::vector<std::string>>();
+  run.error = j.value("error", std::string());
+  return run;
+}
+
 }  // namespace
+
+nlohmann::json tile_report_to_json(const TileReport& t) {
+  nlohmann::json tj = {{"tile", t.tile}, {"status", to_string(t.status)}, {"seconds", t.seconds}, {"rank", t.rank}};
+  if (t.status == TileStatus::Failed) {
+    tj["failed_node"] = t.failed_node;
+    tj["error"] = t.error;
+  }
+  tj["nodes"] = nlohmann::json::array();
+  for (const auto& n : t.nodes) tj["nodes"].push_back(node_json(n));
+  return tj;
+}
+
+TileReport tile_report_from_json(const nlohmann::json& j) {
+  try {
+    TileReport t;
+    t.tile = j.at("tile").get<std::string>();
+    t.status = status_from_string(j.at("status").get<std::string>(),
+                                  {TileStatus::Done, TileStatus::Failed, TileStatus::Cancelled, TileStatus::NotRun}, "tile");
+    t.seconds = j.at("seconds").get<double>();
+    t.rank = j.value("rank", 0);
+    t.failed_node = j.value("failed_node", std::string());
+    t.error = j.value("error", std::string());
+    for (const auto& n : j.at("nodes")) t.nodes.push_back(node_from_json(n));
+    return t;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("not a tile report: ") + e.what());
+  }
+}
 
 nlohmann::json RunReport::to_json() const {
   nlohmann::json j;
@@ -56,16 +108,7 @@ nlohmann::json RunReport::to_json() const {
   j["global_nodes"] = nlohmann::json::array();
   for (const auto& n : global_nodes) j["global_nodes"].push_back(node_json(n));
   j["tiles"] = nlohmann::json::array();
-  for (const auto& t : tiles) {
-    nlohmann::json tj = {{"tile", t.tile}, {"status", to_string(t.status)}, {"seconds", t.seconds}};
-    if (t.status == TileStatus::Failed) {
-      tj["failed_node"] = t.failed_node;
-      tj["error"] = t.error;
-    }
-    tj["nodes"] = nlohmann::json::array();
-    for (const auto& n : t.nodes) tj["nodes"].push_back(node_json(n));
-    j["tiles"].push_back(std::move(tj));
-  }
+  for (const auto& t : tiles) j["tiles"].push_back(tile_report_to_json(t));
   return j;
 }
 

@@ -31,8 +31,14 @@ struct TileReport {
   std::string failed_node;  // Failed: the node that threw ("<tile source>" when loading failed)
   std::string error;        // Failed: the cause
   double seconds = 0;       // from entering the graph to the last node
+  int rank = 0;             // the process of a distributed run that ran it (docs/distributed.md)
   std::vector<NodeRun> nodes;  // the per-tile nodes in pipeline order; empty when NotRun
 };
+
+// One tile's entry of run.json, and back (a distributed run sends its tiles' reports to rank 0 so).
+// from_json throws std::invalid_argument naming what is missing or unknown.
+nlohmann::json tile_report_to_json(const TileReport& tile);
+TileReport tile_report_from_json(const nlohmann::json& j);
 
 struct RunReport {
   std::string pipeline;

@@ -23,5 +23,6 @@ target_link_libraries(utexgen PRIVATE CLI11::CLI11 utexgen_nodes
   utexgen_synth
   utexgen_scene
   utexgen_eval
+  utexgen_distributed
   # --- end command libraries ---
 )

@@ -27,6 +27,10 @@
 #include "apps/utexgen/run_report_writer.h"
 #include "apps/utexgen/tile_inputs_key.h"
 #include "core/atomic_file.h"
+#include "distributed/launcher.h"
+#ifdef UTEXGEN_WITH_MPI
+#include "distributed/mpi_run.h"
+#endif
 #include "eval/holdout.h"
 #include "graph/cache_key.h"
 #include "graph/executor.h"
@@ -91,7 +95,8 @@ std::string mesh_file_stamp(const std::filesystem::path& mesh) {
 // tile, with its cause, instead of the global stage and with it every tile. Meshes that loaded in
 // an earlier run and are unchanged since (OUT/global/mesh_check.json) are not read again, so
 // a rerun of a large scene does not load every mesh once more.
-std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std::filesystem::path& record_file) {
+std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std::filesystem::path& record_file,
+                                                bool write_record) {
   std::ifstream in(record_file);
   const nlohmann::json previous = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   std::vector<std::string> stamps(scene.tiles.size()), problems(scene.tiles.size());
@@ -122,7 +127,7 @@ std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std:
     broken.push_back(std::move(r));
   }
   scene.tiles = std::move(usable);
-  core::write_file_atomically(record_file, [&](std::ostream& out) { out << checked.dump(1) << "\n"; });
+  if (write_record) core::write_file_atomically(record_file, [&](std::ostream& out) { out << checked.dump(1) << "\n"; });
   return broken;
 }
 
@@ -136,7 +141,40 @@ void remove_outdated_results(const std::filesystem::path& tile_dir, std::optiona
   if (ec) throw core::FileWriteError("cannot remove the outdated results in '" + tile_dir.string() + "': " + ec.message());
 }
 
-int run_pipeline(const RunOptions& options) {
+#ifdef UTEXGEN_WITH_MPI
+using Distributed = distributed::MpiRun;
+#else
+// Never made: without MPI there is only the one process.
+struct Distributed {
+  int rank() const { return 0; }
+  int ranks() const { return 1; }
+};
+#endif
+
+#ifdef UTEXGEN_WITH_MPI
+// Mesh files larger first: the proxy for a tile's work that a distributed run hands out by.
+std::vector<std::size_t> largest_first(const std::vector<std::string>& ids,
+                                       const std::map<std::string, const scene::Tile*>& tile_by_id) {
+  std::vector<std::uintmax_t> bytes(ids.size(), 0);
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(tile_by_id.at(ids[i])->mesh_path, ec);
+    if (!ec) bytes[i] = size;
+  }
+  std::vector<std::size_t> order(ids.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
+  return order;
+}
+#endif
+
+int run_pipeline(const RunOptions& options, Distributed* ranks) {
+  // Rank 0 of a distributed run (or the only process) writes what belongs to the whole run.
+  const bool lead = ranks == nullptr || ranks->rank() == 0;
+  graph::WorkShare* share = &graph::single_process_share();
+#ifdef UTEXGEN_WITH_MPI
+  if (ranks != nullptr) share = &ranks->share();
+#endif
   std::optional<tbb::global_control> thread_limit;
   if (options.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
 
@@ -193,19 +231,25 @@ int run_pipeline(const RunOptions& options) {
     }
 
   const std::filesystem::path out = options.out;
+  std::optional<OutputLock> lock;
   try {
-    // 2. The output folder: locked for this run, cleared of what a killed run left behind.
-    const OutputLock lock(out);
-    if (!lock.taken_over_from().empty())
-      std::cerr << "utexgen run: took over the lock of a run that is no longer running (" << lock.taken_over_from() << ")\n";
-    create_output_folders({out / "tiles", out / "global", out / "records"});
-    const std::vector<std::filesystem::path> leftovers = remove_leftovers(out);
-    if (!leftovers.empty())
-      std::cerr << "utexgen run: removed " << leftovers.size() << " leftover(s) of an interrupted run (e.g. "
-                << leftovers.front().string() << ")\n";
-
-    // 3. Broken meshes fail their tiles before the global stage, which reads every mesh.
-    std::vector<graph::TileReport> broken = check_tile_meshes(*scene, out / "global" / "mesh_check.json");
+    // 2. The output folder: locked for this run, cleared of what a killed run left behind; by rank
+    //    0 alone, the other ranks wait for it.
+    // 3. Broken meshes fail their tiles before the global stage, which reads every mesh; the other
+    //    ranks then read the record of rank 0's check and load only what it did not.
+    std::vector<graph::TileReport> broken;
+    share->on_first_rank("<output folder>", [&] {
+      lock.emplace(out);
+      if (!lock->taken_over_from().empty())
+        std::cerr << "utexgen run: took over the lock of a run that is no longer running (" << lock->taken_over_from() << ")\n";
+      create_output_folders({out / "tiles", out / "global", out / "records"});
+      const std::vector<std::filesystem::path> leftovers = remove_leftovers(out);
+      if (!leftovers.empty())
+        std::cerr << "utexgen run: removed " << leftovers.size() << " leftover(s) of an interrupted run (e.g. "
+                  << leftovers.front().string() << ")\n";
+      broken = check_tile_meshes(*scene, out / "global" / "mesh_check.json", /*write_record=*/true);
+    });
+    if (!lead) broken = check_tile_meshes(*scene, out / "global" / "mesh_check.json", /*write_record=*/false);
 
     std::vector<const scene::Tile*> tiles;
     for (const auto& tile : scene->tiles)
@@ -235,12 +279,18 @@ int run_pipeline(const RunOptions& options) {
 
     std::unique_ptr<graph::ProgressSink> progress;
     const bool terminal = isatty(STDERR_FILENO) != 0;
-    if (options.progress == "json") progress = graph::make_json_lines_progress(std::cout);
-    else if (options.progress == "bar" || (options.progress == "auto" && terminal)) progress = graph::make_terminal_progress(std::cerr);
+    if (!lead) {
+      // The display is rank 0's; it learns of this rank's tiles from their reports.
+    } else if (options.progress == "json") {
+      progress = graph::make_json_lines_progress(std::cout);
+    } else if (options.progress == "bar" || (options.progress == "auto" && terminal)) {
+      progress = graph::make_terminal_progress(std::cerr);
+    }
 
     RunReportWriter writer(out, pipeline_origin, options.scene, *scene);
     writer.set_held_out(held_out);
     writer.set_skipped(skipped);
+    writer.set_ranks(ranks != nullptr ? ranks->ranks() : 1);
 
     // Installed until the run record and the report are written: Ctrl-C stops the tiles, never
     // the writing of what they did.
@@ -255,15 +305,58 @@ int run_pipeline(const RunOptions& options) {
     exec_options.cancel = &g_interrupted;
     exec_options.progress = progress.get();
     exec_options.max_tiles_in_flight = options.tiles_in_flight;
+    exec_options.share = share;
+    exec_options.run_after_tiles_nodes = lead;
+    // Reports of the tiles other ranks ran, by tile id (rank 0 of a distributed run).
+    std::mutex remote_mutex;
+    std::map<std::string, graph::TileReport> remote_reports;
     exec_options.on_tile_done = [&](const graph::TileOutcome& outcome) {
       const auto& id = outcome.report.tile;
       if (outcome.report.status == graph::TileStatus::Done) store_key(out / "tiles" / id, tile_keys.at(id));
       else remove_outdated_results(out / "tiles" / id, tile_keys.at(id));
+#ifdef UTEXGEN_WITH_MPI
+      if (ranks != nullptr && !lead) {
+        ranks->send_to_first_rank({{"tile_report", graph::tile_report_to_json(outcome.report)}});
+        return;
+      }
+      if (ranks != nullptr && outcome.report.status == graph::TileStatus::Failed && pipeline->on_error == graph::OnError::Stop)
+        ranks->halt_tiles();
+#endif
       writer.tile_finished(outcome);
     };
+#ifdef UTEXGEN_WITH_MPI
+    if (ranks != nullptr && lead)
+      ranks->set_message_handler([&](int rank, const nlohmann::json& message) {
+        graph::TileReport tile = graph::tile_report_from_json(message.at("tile_report"));
+        if (tile.status == graph::TileStatus::Failed && pipeline->on_error == graph::OnError::Stop) ranks->halt_tiles();
+        if (tile.status == graph::TileStatus::Failed && tile.error.find("(rank ") == std::string::npos)
+          tile.error += " (rank " + std::to_string(rank) + ")";
+        writer.tile_finished_elsewhere(tile);
+        if (progress) progress->tile_finished(tile.tile, tile.status);
+        std::lock_guard guard(remote_mutex);
+        remote_reports[tile.tile] = std::move(tile);
+      });
+#endif
 
     graph::TileSource source;
     source.tile_ids = to_run;
+#ifdef UTEXGEN_WITH_MPI
+    // A distributed run: whether this rank reached the end of the tile phase with the others, and
+    // what failed on some rank's run, if anything.
+    bool tile_phase_over = false;
+    std::string ranks_failure;
+    if (ranks != nullptr) {
+      source.next = [&, order = largest_first(to_run, tile_by_id)]() -> std::optional<std::size_t> {
+        const auto k = ranks->next_tile(order.size());
+        if (!k) return std::nullopt;
+        return order.at(*k);
+      };
+      exec_options.after_tile_phase = [&] {
+        ranks_failure = ranks->tiles_finished({});
+        tile_phase_over = true;
+      };
+    }
+#endif
     source.load = [&](const std::string& id) {
       const scene::Tile& tile = *tile_by_id.at(id);
       nodes::TileInput input;
@@ -285,6 +378,31 @@ int run_pipeline(const RunOptions& options) {
     } else if (!to_run.empty() || after_tiles) {
       graph::Executor executor(*pipeline);
       report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
+    }
+#ifdef UTEXGEN_WITH_MPI
+    if (ranks != nullptr) {
+      if (!tile_phase_over) {
+        // The run ended before its tile phase (a global node failed, a cancel): the others must not
+        // wait for this rank in a stage it will not reach.
+        if (!report.failure.empty()) ranks->stop_everything(report.failure);
+        ranks_failure = ranks->tiles_finished(report.failure);
+      }
+      if (report.failure.empty() && !ranks_failure.empty()) report.failure = ranks_failure;
+      std::lock_guard guard(remote_mutex);
+      for (graph::TileReport& tile : report.tiles) {
+        auto it = remote_reports.find(tile.tile);
+        if (it != remote_reports.end()) tile = std::move(it->second);
+      }
+    }
+#endif
+    if (!lead) {
+      // Rank 0 records and reports the whole run; this rank's status is that of its own part.
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      if (report.cancelled || g_interrupted.load()) return 130;
+      const bool own_part_ok = report.failure.empty() && report.count(graph::TileStatus::Failed) == 0 &&
+                               report.count(graph::TileStatus::Cancelled) == 0;
+      return own_part_ok ? 0 : 1;
     }
     for (graph::TileReport& r : broken) {
       // Their old results, if any, were made from another mesh.
@@ -322,6 +440,29 @@ int run_pipeline(const RunOptions& options) {
 
 }  // namespace
 
+// One process, or one rank of `mpirun -np N utexgen run ...`.
+int run_command(const RunOptions& options) {
+  if (!distributed::launched_with_several_ranks()) return run_pipeline(options, nullptr);
+#ifdef UTEXGEN_WITH_MPI
+  std::unique_ptr<distributed::MpiRun> ranks;
+  try {
+    ranks = distributed::MpiRun::start(&g_interrupted);
+  } catch (const std::exception& e) {
+    std::cerr << "utexgen run: " << e.what() << "\nnothing was run\n";
+    return 2;
+  }
+  const int status = run_pipeline(options, ranks.get());
+  // Status 2: this rank found a problem before its run began; the others may already wait in a
+  // stage it will never reach.
+  if (status == 2) ranks->stop_everything("rank " + std::to_string(ranks->rank()) + " could not start its run");
+  return status;
+#else
+  std::cerr << "utexgen run: started as one of several MPI ranks, but this utexgen was built without MPI "
+               "(install libopenmpi-dev and build again); nothing was run\n";
+  return 2;
+#endif
+}
+
 void add_run_command(CLI::App& app, CommandStatus& status) {
   auto options = std::make_shared<RunOptions>();
   CLI::App* run = app.add_subcommand("run", "Texture every tile of a scene with a pipeline");
@@ -343,7 +484,7 @@ void add_run_command(CLI::App& app, CommandStatus& status) {
       ->check(CLI::IsMember({"auto", "bar", "json", "none"}));
   run->add_flag("--force", options->force, "Redo every tile, even unchanged ones");
   run->add_flag("!--no-report", options->report, "Do not write the HTML report");
-  run->callback([options, &status] { status.exit_code = run_pipeline(*options); });
+  run->callback([options, &status] { status.exit_code = run_command(*options); });
 }
 
 }  // namespace utx::app

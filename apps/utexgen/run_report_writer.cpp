@@ -14,12 +14,6 @@ void write_json_atomically(const std::filesystem::path& file, const nlohmann::js
   core::write_file_atomically(file, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
-nlohmann::json tile_json(const graph::TileReport& tile) {
-  graph::RunReport single;
-  single.tiles.push_back(tile);
-  return single.to_json()["tiles"][0];
-}
-
 }  // namespace
 
 double peak_rss_mib() {
@@ -46,7 +40,7 @@ std::filesystem::path RunReportWriter::record_file(const std::string& tile) cons
 void RunReportWriter::tile_finished(const graph::TileOutcome& outcome) { tile_failed_before_start(outcome.report); }
 
 void RunReportWriter::tile_failed_before_start(const graph::TileReport& tile) {
-  write_json_atomically(record_file(tile.tile), tile_json(tile));
+  write_json_atomically(record_file(tile.tile), graph::tile_report_to_json(tile));
 }
 
 bool RunReportWriter::finish(const graph::RunReport& report, bool write_report) {
@@ -58,7 +52,8 @@ bool RunReportWriter::finish(const graph::RunReport& report, bool write_report) 
   run["local_origin"] = {scene_.origin.x(), scene_.origin.y(), scene_.origin.z()};
   run["held_out_views"] = held_out_;
   run["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  run["peak_rss_mib"] = peak_rss_mib();
+  run["peak_rss_mib"] = peak_rss_mib();  // of this process (rank 0 of a distributed run)
+  run["ranks"] = ranks_;
   // Skipped tiles keep the record of the run that made them, so run.json always covers every tile.
   for (const auto& id : skipped_) {
     std::ifstream in(record_file(id));

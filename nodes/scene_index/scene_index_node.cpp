@@ -82,46 +82,20 @@ class SceneIndexNode : public graph::Node {
     const std::filesystem::path manifest = sc.global_dir / "scene_index.json";
 
     std::shared_ptr<const scene::SceneIndex> index;
-    const std::optional<IndexRecord> record = read_record(manifest);
-    if (record && record->fingerprint == fp.hex()) {
-      // Same inputs: reuse the index only if it is the file the record describes and it loads.
-      const std::optional<core::FileStamp> on_disk = core::stamp_of_file(vdb);
-      if (!on_disk) {
-        ctx.warn(vdb.string() + " is missing or unreadable; rebuilding the scene index");
-      } else if (!(*on_disk == record->stamp)) {
-        ctx.warn(vdb.string() + " does not match its completion record (" + std::to_string(on_disk->size) + " bytes, " +
-                 std::to_string(record->stamp.size) + " written); rebuilding the scene index");
-      } else {
-        try {
-          index = std::make_shared<const scene::SceneIndex>(scene::SceneIndex::load(vdb));
-        } catch (const scene::SceneIndexError& e) {
-          ctx.warn(std::string(e.what()) + "; rebuilding the scene index");
-        }
-      }
-    }
-    const bool reuse = index != nullptr;
-    if (!reuse) {
-      // The record goes first and comes back last: an interrupted rebuild leaves no record.
-      std::error_code ignored;
-      std::filesystem::remove(manifest, ignored);
-      scene::SceneIndex::Builder builder(voxel);
-      for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
-        ctx.check_cancelled();
-        builder.add_mesh(scene.load_tile_mesh(scene.tiles[t]));
-        ctx.progress(double(t + 1) / scene.tiles.size(), "tile " + scene.tiles[t].id);
-      }
-      auto built = std::make_shared<scene::SceneIndex>(builder.finish());
-      const core::FileStamp stamp = built->save(vdb);
-      core::write_file_atomically(manifest, [&](std::ostream& out) {
-        out << nlohmann::json{{"fingerprint", fp.hex()},
-                              {"voxel_size", voxel},
-                              {"file", {{"name", vdb.filename().string()},
-                                        {"size", stamp.size},
-                                        {"checksum", core::to_hex(stamp.checksum)}}}}
-                   .dump(1)
-            << '\n';
-      });
-      index = std::move(built);
+    bool reuse = false;
+    // Rank 0 checks and, when needed, builds; the other ranks of a distributed run then load what it
+    // wrote. One process: rank 0 is this one.
+    ctx.share().on_first_rank("SceneIndex", [&] {
+      index = load_recorded_index(ctx, manifest, vdb, fp.hex(), /*warn=*/true);
+      reuse = index != nullptr;
+      if (!reuse) index = build_and_save(ctx, scene, voxel, manifest, vdb, fp.hex());
+    });
+    if (!index) {
+      index = load_recorded_index(ctx, manifest, vdb, fp.hex(), /*warn=*/false);
+      if (!index)
+        throw std::runtime_error(vdb.string() + " or its record " + manifest.string() +
+                                 " is not readable here after rank 0 wrote it (is OUT on a file system every rank shares?)");
+      reuse = true;
     }
     ctx.stat("recomputed", reuse ? 0.0 : 1.0);
     ctx.stat("voxel_size", index->voxel_size());
@@ -132,6 +106,60 @@ class SceneIndexNode : public graph::Node {
   }
 
  private:
+  // The index the record describes, if the record matches the inputs and the file is the one it
+  // describes and loads; null otherwise (with a warning where an index was expected).
+  static std::shared_ptr<const scene::SceneIndex> load_recorded_index(graph::NodeContext& ctx,
+                                                                      const std::filesystem::path& manifest,
+                                                                      const std::filesystem::path& vdb,
+                                                                      const std::string& fingerprint, bool warn) {
+    const std::optional<IndexRecord> record = read_record(manifest);
+    if (!record || record->fingerprint != fingerprint) return nullptr;
+    const std::optional<core::FileStamp> on_disk = core::stamp_of_file(vdb);
+    if (!on_disk) {
+      if (warn) ctx.warn(vdb.string() + " is missing or unreadable; rebuilding the scene index");
+      return nullptr;
+    }
+    if (!(*on_disk == record->stamp)) {
+      if (warn)
+        ctx.warn(vdb.string() + " does not match its completion record (" + std::to_string(on_disk->size) + " bytes, " +
+                 std::to_string(record->stamp.size) + " written); rebuilding the scene index");
+      return nullptr;
+    }
+    try {
+      return std::make_shared<const scene::SceneIndex>(scene::SceneIndex::load(vdb));
+    } catch (const scene::SceneIndexError& e) {
+      if (warn) ctx.warn(std::string(e.what()) + "; rebuilding the scene index");
+      return nullptr;
+    }
+  }
+
+  static std::shared_ptr<const scene::SceneIndex> build_and_save(graph::NodeContext& ctx, const scene::Scene& scene,
+                                                                 double voxel, const std::filesystem::path& manifest,
+                                                                 const std::filesystem::path& vdb,
+                                                                 const std::string& fingerprint) {
+    // The record goes first and comes back last: an interrupted rebuild leaves no record.
+    std::error_code ignored;
+    std::filesystem::remove(manifest, ignored);
+    scene::SceneIndex::Builder builder(voxel);
+    for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
+      ctx.check_cancelled();
+      builder.add_mesh(scene.load_tile_mesh(scene.tiles[t]));
+      ctx.progress(double(t + 1) / scene.tiles.size(), "tile " + scene.tiles[t].id);
+    }
+    auto built = std::make_shared<scene::SceneIndex>(builder.finish());
+    const core::FileStamp stamp = built->save(vdb);
+    core::write_file_atomically(manifest, [&](std::ostream& out) {
+      out << nlohmann::json{{"fingerprint", fingerprint},
+                            {"voxel_size", voxel},
+                            {"file", {{"name", vdb.filename().string()},
+                                      {"size", stamp.size},
+                                      {"checksum", core::to_hex(stamp.checksum)}}}}
+                 .dump(1)
+          << '\n';
+    });
+    return built;
+  }
+
   double voxel_size_;
   std::int64_t resolution_;
 };
