@@ -65,7 +65,7 @@ class TerminalProgress final : public ProgressSink {
     if (!running_.empty()) line += " | running:";
     for (const auto& [name, fraction] : running_) {
       line += " " + name;
-      if (fraction > 0) line += " " + std::to_string(static_cast<int>(std::lround(fraction * 100))) + "%";
+      if (fraction > 0) line.append(" ").append(std::to_string(static_cast<int>(std::lround(fraction * 100)))).append("%");
     }
     out_ << line << "\x1b[K" << std::flush;  // erase what a longer previous line left
   }

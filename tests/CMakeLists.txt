@@ -15,6 +15,7 @@ endfunction()
 
 # --- test folders (one line each) ---
 add_subdirectory(core)
+add_subdirectory(distributed)
 add_subdirectory(graph)
 add_subdirectory(layers)
 add_subdirectory(nodes)

@@ -152,6 +152,25 @@ struct Distributed {
 #endif
 
 #ifdef UTEXGEN_WITH_MPI
+// Rank 0's display of a distributed run: its executor knows only rank 0's tiles when it finishes,
+// so the end of the run is announced once the other ranks' reports are merged in.
+class RunEndAfterMerge final : public graph::ProgressSink {
+ public:
+  explicit RunEndAfterMerge(graph::ProgressSink& sink) : sink_(sink) {}
+  void run_started(const std::string& pipeline, std::size_t tiles) override { sink_.run_started(pipeline, tiles); }
+  void node_started(const std::string& node, const std::string& tile) override { sink_.node_started(node, tile); }
+  void node_finished(const std::string& node, const std::string& tile, graph::NodeRunStatus status) override {
+    sink_.node_finished(node, tile, status);
+  }
+  void progress(const graph::ProgressEvent& event) override { sink_.progress(event); }
+  void tile_finished(const std::string& tile, graph::TileStatus status) override { sink_.tile_finished(tile, status); }
+  void run_finished(const graph::RunReport&) override {}
+  void merged_run_finished(const graph::RunReport& report) { sink_.run_finished(report); }
+
+ private:
+  graph::ProgressSink& sink_;
+};
+
 // Mesh files larger first: the proxy for a tile's work that a distributed run hands out by.
 std::vector<std::size_t> largest_first(const std::vector<std::string>& ids,
                                        const std::map<std::string, const scene::Tile*>& tile_by_id) {
@@ -306,6 +325,10 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
     exec_options.progress = progress.get();
     exec_options.max_tiles_in_flight = options.tiles_in_flight;
     exec_options.share = share;
+#ifdef UTEXGEN_WITH_MPI
+    std::optional<RunEndAfterMerge> merged_progress;
+    if (ranks != nullptr && progress) exec_options.progress = &merged_progress.emplace(*progress);
+#endif
     exec_options.run_after_tiles_nodes = lead;
     // Reports of the tiles other ranks ran, by tile id (rank 0 of a distributed run).
     std::mutex remote_mutex;
@@ -393,6 +416,7 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
         auto it = remote_reports.find(tile.tile);
         if (it != remote_reports.end()) tile = std::move(it->second);
       }
+      if (merged_progress) merged_progress->merged_run_finished(report);
     }
 #endif
     if (!lead) {

@@ -459,5 +459,117 @@ TEST(AfterTilesValidation, OutputsAndInputsKeepToTheirScope) {
   EXPECT_THAT(feeds_a_tile.format("p.json"), HasSubstr("node 'sum' is fed by 'summary.summary', which runs after the tiles"));
 }
 
+
+// --- the tile hand-out of a distributed run (TileSource::next) -----------------------------------
+
+TEST(Executor, NextTileIsAskedOnlyWhenATileCanStart) {
+  constexpr int kLimit = 2;
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, R"({"max_tiles_in_flight": 2, "nodes": {
+    "read": {"type": "Read", "inputs": {"tile": "tile"}}}})");
+  TileSource tiles = numbered_tiles(7);
+  std::mutex mutex;
+  int given = 0, finished = 0, most_unfinished_when_asked = 0;
+  std::vector<std::size_t> handed;
+  // Backwards, so that the order is visibly the hand-out's and not the list's.
+  tiles.next = [&]() -> std::optional<std::size_t> {
+    std::lock_guard lock(mutex);
+    most_unfinished_when_asked = std::max(most_unfinished_when_asked, given - finished);
+    if (given == 7) return std::nullopt;
+    handed.push_back(static_cast<std::size_t>(6 - given));
+    return 6 - given++;
+  };
+  ExecutorOptions options;
+  std::vector<std::string> done_order;
+  options.on_tile_done = [&](const TileOutcome& t) {
+    std::lock_guard lock(mutex);
+    ++finished;
+    done_order.push_back(t.report.tile);
+  };
+  Executor executor(p);
+  const RunReport report = executor.run({{"scene", Packet::make(TestConfig{1})}}, tiles, options);
+  ASSERT_TRUE(report.ok()) << report.summary();
+  // Asked with a free slot only: never while kLimit tiles it was given are unfinished.
+  EXPECT_LT(most_unfinished_when_asked, kLimit);
+  EXPECT_EQ(handed, (std::vector<std::size_t>{6, 5, 4, 3, 2, 1, 0}));
+  ASSERT_EQ(report.tiles.size(), 7u);
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(report.tiles[i].tile, tiles.tile_ids[i]) << "reports stay in list order";
+}
+
+TEST(Executor, TilesTheHandOutNeverGivesAreNotRun) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline);
+  TileSource tiles = numbered_tiles(5);
+  std::atomic<int> calls{0};
+  tiles.next = [&]() -> std::optional<std::size_t> {
+    const int n = calls++;
+    if (n < 2) return static_cast<std::size_t>(2 * n + 1);  // tiles 1 and 3 only: another rank has the rest
+    return std::nullopt;
+  };
+  Collected out;
+  Executor executor(p);
+  const RunReport report = executor.run({{"scene", Packet::make(TestConfig{10})}}, tiles, out.options());
+  EXPECT_EQ(report.count(TileStatus::Done), 2u);
+  EXPECT_EQ(report.count(TileStatus::NotRun), 3u);
+  EXPECT_EQ(report.tiles[1].status, TileStatus::Done);
+  EXPECT_EQ(report.tiles[3].status, TileStatus::Done);
+  EXPECT_EQ(out.texts.size(), 2u);
+  EXPECT_TRUE(report.failure.empty()) << report.failure;
+}
+
+TEST(Executor, HandOutGivingAnUnknownTileFailsTheRun) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline);
+  TileSource tiles = numbered_tiles(2);
+  tiles.next = []() -> std::optional<std::size_t> { return 9; };
+  Executor executor(p);
+  const RunReport report = executor.run({{"scene", Packet::make(TestConfig{10})}}, tiles, {});
+  EXPECT_THAT(report.failure, HasSubstr("the tile hand-out failed: TileSource::next gave tile 9 of 2"));
+  EXPECT_FALSE(report.ok());
+}
+
+TEST(Executor, AfterTilePhaseRunsBeforeTheAfterTilesNodesAndTheyCanBeLeftToAnotherRank) {
+  for (const bool run_after_tiles : {true, false}) {
+    Registry registry;
+    register_test_nodes(registry);
+    std::atomic<int> marks{0}, runs{0};
+    add_after_tiles_node(registry, &marks, &runs);
+    const Pipeline p = load_test_pipeline(registry, kAfterTilesPipeline);
+    ExecutorOptions options;
+    int runs_when_phase_ended = -1;
+    options.after_tile_phase = [&] { runs_when_phase_ended = runs.load(); };
+    options.run_after_tiles_nodes = run_after_tiles;
+    Executor executor(p);
+    const RunReport report = executor.run({{"scene", Packet::make(TestConfig{10})}}, numbered_tiles(3), options);
+    ASSERT_TRUE(report.ok()) << report.summary();
+    EXPECT_EQ(runs_when_phase_ended, 0);
+    EXPECT_EQ(runs.load(), run_after_tiles ? 1 : 0);
+  }
+}
+
+TEST(Executor, NodesSeeTheWorkShareOfTheRun) {
+  struct TwoRanks : WorkShare {
+    int rank() const override { return 1; }
+    int ranks() const override { return 2; }
+  } share;
+  Registry registry;
+  std::atomic<int> seen_rank{-1}, seen_ranks{-1};
+  add_hook_node(registry, "Probe", "share", kUnlimited, {"tile"}, {"value"}, [&](NodeContext& ctx) {
+    seen_rank = ctx.share().rank();
+    seen_ranks = ctx.share().ranks();
+  });
+  const Pipeline p = load_test_pipeline(registry, R"({"nodes": {"probe": {"type": "Probe", "inputs": {"tile": "tile"}}}})");
+  ExecutorOptions options;
+  options.share = &share;
+  const RunReport report = run_test_pipeline(p, 1, options);
+  ASSERT_TRUE(report.ok()) << report.summary();
+  EXPECT_EQ(seen_rank.load(), 1);
+  EXPECT_EQ(seen_ranks.load(), 2);
+  EXPECT_EQ(report.tiles[0].rank, 1);
+}
+
 }  // namespace
 }  // namespace utx::graph::test

@@ -1,0 +1,1 @@
+utexgen_add_test(utexgen_distributed_tests SOURCES coordinator_test.cpp LIBS utexgen_distributed)
