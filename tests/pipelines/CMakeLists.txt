@@ -13,3 +13,12 @@ set_tests_properties(utexgen_fault_tests PROPERTIES TIMEOUT 900)
 add_test(NAME utexgen_errors_doc_current
          COMMAND ${CMAKE_COMMAND} -DTESTS=${CMAKE_CURRENT_SOURCE_DIR}/faults_test.cpp -DDOC=${PROJECT_SOURCE_DIR}/docs/errors.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/errors_doc_test.cmake)
+
+# A run over three MPI ranks on this machine against one process, a killed job, an interrupted rank.
+if(UTEXGEN_MPI)
+  utexgen_add_test(utexgen_distributed_run_tests SOURCES distributed_test.cpp fault_harness.cpp LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(utexgen_distributed_run_tests PRIVATE
+    UTEXGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UTEXGEN_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(utexgen_distributed_run_tests utexgen)
+  set_tests_properties(utexgen_distributed_run_tests PROPERTIES TIMEOUT 600)
+endif()

@@ -40,7 +40,7 @@ Outcome run_utexgen(const Spawn& spawn) {
   if (piped && ::pipe(pipe_fds) != 0) return {};
   std::vector<std::string> argv_strings;
   if (spawn.mount_setup.empty()) {
-    argv_strings.push_back(utexgen_binary().string());
+    argv_strings.push_back(spawn.program.empty() ? utexgen_binary().string() : spawn.program.string());
     argv_strings.insert(argv_strings.end(), spawn.args.begin(), spawn.args.end());
   } else {
     // The full-disk case once hung for ever: a hang fails the test (exit 137) instead of hanging it.

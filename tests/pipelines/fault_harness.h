@@ -25,6 +25,7 @@ struct Spawn {
   std::function<void()> while_stopped;
   // Run inside a private mount namespace after this shell snippet (e.g. mounting a tmpfs).
   std::string mount_setup;
+  std::filesystem::path program;  // empty: the utexgen binary; else e.g. mpirun (without mount_setup)
 };
 
 struct Outcome {

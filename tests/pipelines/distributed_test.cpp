@@ -1,0 +1,178 @@
+// A run spread over three MPI ranks on this machine (mpirun --oversubscribe, loopback), on the
+// tiny synthetic survey with the CI pipeline: its tiles are the tiles of one process byte for byte,
+// a job killed mid-run resumes on rerun with the same tiles, and an interrupt of one rank stops
+// every rank with the run recorded by rank 0 (docs/distributed.md).
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <unistd.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/pipelines/fault_harness.h"
+
+namespace utx::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+const fs::path kPipeline = fs::path(UTEXGEN_SOURCE_DIR) / "pipelines" / "ci.json";
+constexpr int kRanks = 3;
+
+class Distributed : public ::testing::Test {
+ protected:
+  static fs::path root() { return fs::temp_directory_path() / ("utexgen_distributed_" + std::to_string(::getpid())); }
+  static fs::path scene() { return root() / "scene"; }
+  static fs::path reference() { return root() / "reference"; }
+
+  static void SetUpTestSuite() {
+    fs::remove_all(root());
+    fs::create_directories(root());
+    const Outcome synth = run_utexgen({{"synth", "--preset", "tiny", "--seed", "5", "--out", scene().string()}, root() / "synth.log"});
+    ASSERT_EQ(synth.exit_code, 0) << synth.log;
+    Spawn one;
+    one.args = run_args(reference());
+    one.log = root() / "reference.log";
+    const Outcome ref = run_utexgen(one);
+    ASSERT_EQ(ref.exit_code, 0) << ref.log;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root()); }
+
+  static std::vector<std::string> run_args(const fs::path& out) {
+    // One tile in flight per rank, so that the four tiles spread over the ranks.
+    return {"run", kPipeline.string(), "--scene", scene().string(), "--out", out.string(),
+            "--set", "scene_index.resolution=256", "--tiles-in-flight", "1", "--progress", "json"};
+  }
+
+  // `mpirun -np 3 utexgen run ...` into `out`. The kill escalation is stretched so that an
+  // interrupt is answered by the ranks themselves, not by mpirun's SIGKILL (docs/distributed.md).
+  static Spawn mpi_run(const fs::path& out) {
+    Spawn s;
+    s.program = UTEXGEN_MPIEXEC;
+    s.args = {"--allow-run-as-root", "--oversubscribe", "--mca", "odls_base_sigkill_timeout", "3",
+              "-np", std::to_string(kRanks), utexgen_binary().string()};
+    for (const auto& a : run_args(out)) s.args.push_back(a);
+    s.log = out.string() + ".log";
+    return s;
+  }
+
+  // The tiles' files, byte for byte, except the timings in faces.json's "stats".
+  static std::map<std::string, std::string> tiles_of(const fs::path& out) {
+    std::map<std::string, std::string> files = read_tree(out / "tiles");
+    for (auto& [name, content] : files)
+      if (name.size() > 11 && name.compare(name.size() - 11, 11, ".faces.json") == 0) {
+        json j = json::parse(content);
+        j.erase("stats");
+        content = j.dump();
+      }
+    return files;
+  }
+
+  // The process of rank `rank` of the job writing into `out`, found by its command line and its
+  // launcher's environment; 0 when there is none.
+  static pid_t rank_process(int rank, const fs::path& out) {
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      const std::string cmdline = read_text(entry.path() / "cmdline");
+      if (cmdline.rfind(utexgen_binary().string(), 0) != 0 || cmdline.find(out.string()) == std::string::npos) continue;
+      const std::string environ = read_text(entry.path() / "environ");
+      if (environ.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') != std::string::npos)
+        return static_cast<pid_t>(std::stol(name));
+    }
+    return 0;
+  }
+};
+
+TEST_F(Distributed, ThreeRanksWriteTheTilesOfOneProcessByteForByte) {
+  const fs::path out = root() / "three";
+  const Outcome r = run_utexgen(mpi_run(out));
+  ASSERT_EQ(r.exit_code, 0) << r.log;
+  EXPECT_TRUE(tiles_of(out) == tiles_of(reference())) << "tiles differ from the single-process run";
+  EXPECT_EQ(leftovers(out), std::vector<std::string>{});
+  const json run = json::parse(read_text(out / "run.json"));
+  EXPECT_EQ(run["ranks"], kRanks);
+  EXPECT_TRUE(run["ok"].get<bool>()) << run.dump(1);
+  for (const auto& tile : run["tiles"]) {
+    EXPECT_EQ(tile["status"], "done") << tile.dump();
+    EXPECT_GE(tile["rank"].get<int>(), 0);
+    EXPECT_LT(tile["rank"].get<int>(), kRanks);
+  }
+  // The depth maps were rendered in batches handed to the ranks, and assembled into the same set.
+  EXPECT_EQ(read_tree(out / "global" / "depth").count("manifest.json"), 1u);
+  for (const auto& [name, content] : read_tree(reference() / "global" / "depth"))
+    if (name != "manifest.json") EXPECT_TRUE(fs::exists(out / "global" / "depth" / name)) << name;
+  // Rank 0 alone wrote the run's record, report and tileset.
+  EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
+  EXPECT_TRUE(fs::exists(out / "3dtiles" / "tileset.json"));
+
+  // A second distributed run finds every tile unchanged.
+  const Outcome again = run_utexgen(mpi_run(out));
+  EXPECT_EQ(again.exit_code, 0) << again.log;
+  EXPECT_THAT(again.log, HasSubstr("tile(s) skipped: unchanged since the last run"));
+}
+
+TEST_F(Distributed, JobKilledMidRunResumesOnRerunWithTheSameTiles) {
+  const fs::path out = root() / "killed";
+  Spawn s = mpi_run(out);
+  bool killed = false;
+  // kill -9 of rank 0 once a tile is done, as when its machine goes down: mpirun ends the job.
+  s.on_stdout_line = [&](const std::string& line) {
+    const json e = json::parse(line, nullptr, false);
+    if (!killed && !e.is_discarded() && e.value("event", "") == "tile_finished") {
+      const pid_t rank0 = rank_process(0, out);
+      if (rank0 > 0) killed = ::kill(rank0, SIGKILL) == 0;
+    }
+    return false;
+  };
+  const Outcome first = run_utexgen(s);
+  ASSERT_TRUE(killed) << "no tile finished before the end\n" << first.log;
+  EXPECT_NE(first.exit_code, 0) << first.log;
+
+  const Outcome again = run_utexgen(mpi_run(out));
+  ASSERT_EQ(again.exit_code, 0) << again.log;
+  EXPECT_THAT(again.log, HasSubstr("took over the lock of a run that is no longer running"));
+  EXPECT_TRUE(tiles_of(out) == tiles_of(reference())) << "tiles differ from the undisturbed run";
+  EXPECT_EQ(leftovers(out), std::vector<std::string>{});
+  const json run = json::parse(read_text(out / "run.json"));
+  EXPECT_TRUE(run["ok"].get<bool>()) << run.dump(1);
+}
+
+TEST_F(Distributed, InterruptOfOneRankStopsEveryRankAndRankZeroRecordsTheRun) {
+  const fs::path out = root() / "interrupted";
+  Spawn s = mpi_run(out);
+  bool signalled = false;
+  // SIGTERM to rank 1 alone, as a scheduler stopping one node's task, when rank 0 starts a tile.
+  s.on_stdout_line = [&](const std::string& line) {
+    const json e = json::parse(line, nullptr, false);
+    if (!signalled && !e.is_discarded() && e.value("event", "") == "node_started" && e.value("tile", "") != "") {
+      const pid_t rank1 = rank_process(1, out);
+      if (rank1 > 0) signalled = ::kill(rank1, SIGTERM) == 0;
+    }
+    return false;
+  };
+  const Outcome r = run_utexgen(s);
+  ASSERT_TRUE(signalled) << r.log;
+  EXPECT_EQ(r.exit_code, 130) << r.log;
+  ASSERT_TRUE(fs::exists(out / "run.json")) << r.log;
+  const json run = json::parse(read_text(out / "run.json"));
+  EXPECT_TRUE(run["cancelled"].get<bool>()) << run.dump(1);
+  EXPECT_EQ(leftovers(out), std::vector<std::string>{});
+  for (const auto& tile : run["tiles"])
+    if (tile["status"] != "done") EXPECT_FALSE(fs::exists(out / "tiles" / tile["tile"].get<std::string>() / ".utexgen-key"));
+
+  const Outcome again = run_utexgen(mpi_run(out));
+  ASSERT_EQ(again.exit_code, 0) << again.log;
+  EXPECT_TRUE(tiles_of(out) == tiles_of(reference())) << "tiles differ from the undisturbed run";
+}
+
+}  // namespace
+}  // namespace utx::test
