@@ -35,12 +35,21 @@ void Coordinator::finish(int rank, const std::string& stage_name, const std::str
       stage.halted = true;
     }
     stage.finished.insert(rank);
-    (wait == Wait::ForEveryRank ? stage.waiting_every : stage.waiting).push_back(std::move(done));
+    switch (wait) {
+      case Wait::UnlessStopped: stage.waiting.push_back(std::move(done)); break;
+      case Wait::ForEveryRank: stage.waiting_every.push_back(std::move(done)); break;
+      case Wait::ForFirstRank: stage.waiting_first.push_back(std::move(done)); break;
+    }
     const bool everyone = static_cast<int>(stage.finished.size()) == ranks_;
     if (everyone || stopped_) to_call.swap(stage.waiting);
-    if (everyone)
+    if (everyone) {
       for (auto& call : stage.waiting_every) to_call.push_back(std::move(call));
-    if (everyone) stage.waiting_every.clear();
+      stage.waiting_every.clear();
+    }
+    if (stage.finished.contains(0) || stopped_) {
+      for (auto& call : stage.waiting_first) to_call.push_back(std::move(call));
+      stage.waiting_first.clear();
+    }
     failure = stage.failure.empty() && stopped_ ? stop_reason_ : stage.failure;
     cancelled = cancelled_;
   }
@@ -65,7 +74,9 @@ void Coordinator::stop(int rank, const std::string& reason, bool cancelled) {
     for (auto& [name, stage] : stages_) {
       stage.halted = true;
       for (auto& call : stage.waiting) to_call.push_back(std::move(call));
+      for (auto& call : stage.waiting_first) to_call.push_back(std::move(call));
       stage.waiting.clear();
+      stage.waiting_first.clear();
     }
   }
   for (auto& call : to_call) call(why, cancelled);

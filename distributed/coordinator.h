@@ -26,8 +26,9 @@ class Coordinator {
   // must give the same count; a rank that gives another fails the stage.
   std::optional<std::size_t> claim(int rank, const std::string& stage, std::size_t count);
   enum class Wait {
-    UnlessStopped,  // a stop (cancel or failure) elsewhere ends the wait at once
+    UnlessStopped,  // for every rank; a stop (cancel or failure) elsewhere ends the wait at once
     ForEveryRank,   // always for every rank: the run's last stage, whose reports must all arrive
+    ForFirstRank,   // for rank 0 only (what it produced is there to read); a stop ends it too
   };
   // `rank` is through with `stage` (`error` empty: it succeeded). `done` is called once, when the
   // last rank is through, from the thread of that rank's call (at once if it is this one).
@@ -50,6 +51,7 @@ class Coordinator {
     std::set<int> finished;
     std::vector<StageDone> waiting;        // Wait::UnlessStopped
     std::vector<StageDone> waiting_every;  // Wait::ForEveryRank
+    std::vector<StageDone> waiting_first;  // Wait::ForFirstRank
   };
 
   int ranks_;

@@ -61,6 +61,14 @@ std::string receive_text(MPI_Comm comm, int from, int tag) {
   return text;
 }
 
+Coordinator::Wait wait_from_message(int value) {
+  switch (value) {
+    case static_cast<int>(Coordinator::Wait::ForEveryRank): return Coordinator::Wait::ForEveryRank;
+    case static_cast<int>(Coordinator::Wait::ForFirstRank): return Coordinator::Wait::ForFirstRank;
+    default: return Coordinator::Wait::UnlessStopped;
+  }
+}
+
 struct Outcome {
   std::string failure;
   bool cancelled = false;
@@ -137,7 +145,7 @@ class MpiRun::Impl : public graph::WorkShare {
         error = e.what();
       }
     }
-    settle(stage, error, own, Coordinator::Wait::UnlessStopped);
+    settle(stage, error, own, Coordinator::Wait::ForFirstRank);
   }
 
   std::optional<std::size_t> claim(const std::string& stage, std::size_t count) {
@@ -153,7 +161,7 @@ class MpiRun::Impl : public graph::WorkShare {
       const nlohmann::json reply = call({{"op", "finish"},
                                          {"stage", stage},
                                          {"error", error},
-                                         {"every_rank", wait == Coordinator::Wait::ForEveryRank}});
+                                         {"wait", static_cast<int>(wait)}});
       note_cancel(reply);
       return {reply.at("failure").get<std::string>(), reply.at("cancelled").get<bool>()};
     }
@@ -265,7 +273,7 @@ class MpiRun::Impl : public graph::WorkShare {
           [this, from, tag](const std::string& failure, bool cancelled) {
             reply(from, tag, {{"failure", failure}, {"cancelled", cancelled}});
           },
-          message.value("every_rank", false) ? Coordinator::Wait::ForEveryRank : Coordinator::Wait::UnlessStopped);
+          wait_from_message(message.value("wait", 0)));
     } else if (op == "cancel") {
       coordinator_->stop(from, {}, true);
       if (cancel_ != nullptr) cancel_->store(true);

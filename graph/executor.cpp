@@ -1,5 +1,6 @@
 #include "graph/executor.h"
 
+#include <algorithm>
 #include <chrono>
 #include <mutex>
 #include <set>
@@ -300,6 +301,35 @@ using TileNode = flow::function_node<TileMsg, TileMsg>;
 
 std::size_t tile_key(const TileMsg& tile) { return tile->slot; }
 
+// The global nodes in dependency order. In a distributed run, a node rank 0 produces alone
+// (NodeType::produced_on_first_rank) comes as early as its inputs allow on rank 0 and as late as
+// possible on the other ranks: they do the shared work meanwhile instead of waiting for it.
+std::vector<const PipelineNode*> global_order(const Pipeline& pipeline, const WorkShare* share) {
+  std::vector<const PipelineNode*> pending, order;
+  for (const auto& node : pipeline.nodes)
+    if (node.scope() == Scope::Global) pending.push_back(&node);
+  if (share == nullptr || share->ranks() == 1) return pending;
+  const bool first_rank = share->rank() == 0;
+  std::set<std::string> done;
+  const auto ready = [&](const PipelineNode* node) {
+    for (const auto& [port, c] : node->inputs)
+      if (!c.from_source && !done.contains(c.node)) return false;
+    return true;
+  };
+  while (!pending.empty()) {
+    auto pick = std::find_if(pending.begin(), pending.end(), [&](const PipelineNode* n) {
+      return ready(n) && n->descriptor->produced_on_first_rank == first_rank;
+    });
+    // Pipeline order is a dependency order, so the first ready node always exists.
+    if (pick == pending.end()) pick = std::find_if(pending.begin(), pending.end(), ready);
+    if (pick == pending.end()) pick = pending.begin();
+    done.insert((*pick)->name);
+    order.push_back(*pick);
+    pending.erase(pick);
+  }
+  return order;
+}
+
 }  // namespace
 
 Executor::Executor(const Pipeline& pipeline) : pipeline_(pipeline) {}
@@ -374,10 +404,9 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
       for (const auto& [port, c] : it->inputs)
         if (!c.from_source) needed_without_tiles.insert(c.node);
     }
-  for (const auto& node : pipeline_.nodes) {
-    if (node.scope() != Scope::Global) continue;
-    if (tiles.tile_ids.empty() && !needed_without_tiles.contains(node.name)) continue;
-    if (!run_once(node)) return finish();
+  for (const PipelineNode* node : global_order(pipeline_, options.share)) {
+    if (tiles.tile_ids.empty() && !needed_without_tiles.contains(node->name)) continue;
+    if (!run_once(*node)) return finish();
   }
 
   RunState state;

@@ -53,6 +53,9 @@ struct NodeType {
   std::vector<PortSpec> inputs;
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;  // shared by every implementation
+  // Global only: rank 0 of a distributed run computes it (WorkShare::on_first_rank) while the
+  // other ranks do the rest of the global work first, and load it afterwards (docs/distributed.md).
+  bool produced_on_first_rank = false;
 };
 
 // What an implementation adds to its type's contract (Registry::add_impl).
@@ -82,6 +85,7 @@ struct NodeDescriptor {
   std::vector<ParamSpec> params;
   int concurrency = kUnlimited;  // at most this many tiles inside process() at once
   bool default_impl = false;     // chosen when the pipeline names the type without "impl"
+  bool produced_on_first_rank = false;  // NodeType::produced_on_first_rank
   // Builds one instance from validated parameters. The instance is shared by all tiles, so
   // process() must be safe to call concurrently (up to `concurrency` calls at once).
   std::function<std::unique_ptr<Node>(const Params&)> create;

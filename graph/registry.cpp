@@ -124,6 +124,7 @@ void Registry::add_impl(NodeImpl impl) {
   d.params.insert(d.params.end(), impl.params.begin(), impl.params.end());
   d.concurrency = impl.concurrency;
   d.default_impl = impl.default_impl;
+  d.produced_on_first_rank = t->produced_on_first_rank;
   d.create = std::move(impl.create);
   add_merged(std::move(d));
 }

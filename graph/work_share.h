@@ -34,8 +34,8 @@ class WorkShare {
   // the items in order.
   virtual void split(const std::string& stage, std::size_t count, const std::function<void(std::size_t)>& item);
 
-  // `produce` runs on rank 0; every rank returns once it has finished (its files are then there to
-  // read), and throws WorkShareError on the other ranks if it failed.
+  // `produce` runs on rank 0, which goes on as soon as it is done; the other ranks return once it
+  // has finished (its files are then there to read), and throw WorkShareError if it failed.
   virtual void on_first_rank(const std::string& stage, const std::function<void()>& produce);
 };
 

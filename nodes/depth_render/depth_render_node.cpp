@@ -78,7 +78,7 @@ class DepthRenderNode : public graph::Node {
     }
     const BatchPlan plan = plan_batches(scene, ctx.share().ranks());
     std::map<std::size_t, RenderedBatch> rendered;
-    ctx.share().split("DepthRender", maps ? 0 : plan.count(), [&](std::size_t b) {
+    ctx.share().split(ctx.node_name(), maps ? 0 : plan.count(), [&](std::size_t b) {
       rendered[b] = render_batch(ctx, scene, dir, plan, b, plan.count() > 1);
       if (ctx.share().ranks() > 1) write_batch_record(batch_record_path(dir, plan.first(b)), fp.hex(), rendered[b]);
     });

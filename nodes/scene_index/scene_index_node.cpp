@@ -85,7 +85,7 @@ class SceneIndexNode : public graph::Node {
     bool reuse = false;
     // Rank 0 checks and, when needed, builds; the other ranks of a distributed run then load what it
     // wrote. One process: rank 0 is this one.
-    ctx.share().on_first_rank("SceneIndex", [&] {
+    ctx.share().on_first_rank(ctx.node_name(), [&] {
       index = load_recorded_index(ctx, manifest, vdb, fp.hex(), /*warn=*/true);
       reuse = index != nullptr;
       if (!reuse) index = build_and_save(ctx, scene, voxel, manifest, vdb, fp.hex());
@@ -174,6 +174,7 @@ void register_scene_index(graph::Registry& registry) {
   t.scope = graph::Scope::Global;
   t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: tile meshes")};
   t.outputs = {graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
+  t.produced_on_first_rank = true;
   registry.add_type(std::move(t));
 
   graph::NodeImpl d;

@@ -108,5 +108,22 @@ TEST(Coordinator, AFailedRunOutsideAnyStageStopsTheOthersWithItsReason) {
   EXPECT_EQ(zero.failure, "rank 1: global node 'depth_render' failed: no space left");
 }
 
+TEST(Coordinator, WhatRankZeroProducesIsThereOnceRankZeroIsThroughWhoeverElseIsNot) {
+  Coordinator c(3);
+  Finished early, zero, late;
+  c.finish(1, "scene_index", "", early.callback(), Coordinator::Wait::ForFirstRank);
+  EXPECT_EQ(early.calls, 0) << "rank 0 has not produced it yet";
+  c.finish(0, "scene_index", "", zero.callback(), Coordinator::Wait::ForFirstRank);
+  EXPECT_EQ(early.calls, 1);
+  EXPECT_EQ(zero.calls, 1) << "rank 0 waits for nobody: rank 2 is still busy elsewhere";
+  c.finish(2, "scene_index", "", late.callback(), Coordinator::Wait::ForFirstRank);
+  EXPECT_EQ(late.calls, 1);
+  Coordinator failing(2);
+  Finished follower;
+  failing.finish(1, "scene_index", "", follower.callback(), Coordinator::Wait::ForFirstRank);
+  failing.finish(0, "scene_index", "cannot write scene_index.vdb", Finished().callback(), Coordinator::Wait::ForFirstRank);
+  EXPECT_EQ(follower.failure, "rank 0: cannot write scene_index.vdb");
+}
+
 }  // namespace
 }  // namespace utx::distributed
