@@ -21,6 +21,7 @@ PLANTED = [
     ("nodes/ray_refine/planted_bake_use.cpp", '#include "nodes/bake/bake_tile.h"\n', "node-folder"),
     ("nodes/common/planted_eval_use.h", '#pragma once\n#include "eval/compare.h"\n', "nodes-common"),
     ("eval/planted_node_use.cpp", '// a comment line first\n#include <nodes/bake/bake_tile.h>\n', "eval"),
+    ("distributed/planted_node_use.cpp", '#include "nodes/common/run_inputs.h"\n', "distributed"),
     ("bench/planted_app_use.cpp", '#include "apps/utexgen/commands.h"\n', "no-apps"),
     ("nodes/bake/planted_testing_use.cpp", '#include "nodes/vertex_adjust/testing/colour_test_scene.h"\n',
      "testing-helpers"),
