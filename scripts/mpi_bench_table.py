@@ -47,6 +47,74 @@ def run(binary, scene, out, ranks, threads):
     return {"wall": wall, "rss": rss, "global": nodes, "tiles": record["tiles"]}
 
 
+# The source paper's Goheung scene, which the projection scales to.
+GOHEUNG = {"faces": 18.5e6, "photos": 1659, "photo_megapixels": 5472 * 3648 / 1e6, "tiles": 48}
+
+
+def scene_size(scene):
+    """Faces, photos and photo megapixels of a synth scene, from its files."""
+    with open(os.path.join(scene, "tiles.json")) as f:
+        tiles = json.load(f)["tiles"]
+    faces = 0
+    for t in tiles:
+        with open(os.path.join(scene, t["mesh"]), "rb") as f:
+            header = f.read(4096).split(b"end_header")[0].decode("ascii", "replace")
+        faces += int(re.search(r"element face (\d+)", header).group(1))
+    cams = os.path.join(scene, "colmap", "cameras.txt")
+    with open(cams) as f:
+        size = [line.split() for line in f if line.strip() and not line.startswith("#")][0]
+    photos = len(os.listdir(os.path.join(scene, "images")))
+    return {"faces": faces, "photos": photos, "photo_megapixels": int(size[2]) * int(size[3]) / 1e6, "tiles": len(tiles)}
+
+
+# Per-tile nodes whose work grows with the photo pixels a face covers (windows read, texels baked),
+# not with the faces alone.
+READS_PHOTO_PIXELS = {"coarse_visibility", "photo_consistency", "vertex_adjust", "bake"}
+
+
+def projection(record_dir, scene):
+    """Node seconds of the one-rank run scaled to Goheung. DepthRender by photo pixels; SceneIndex and
+    the per-tile nodes by faces; and, as the upper column, the nodes that read photos also by the
+    photo pixels per face (Goheung has more of them per face than the synthetic scene)."""
+    size = scene_size(scene)
+    with open(os.path.join(record_dir, "run.json")) as f:
+        record = json.load(f)
+    per_node = {}
+    for t in record["tiles"]:
+        for n in t["nodes"]:
+            per_node[n["node"]] = per_node.get(n["node"], 0) + n["seconds"]
+    pixels = size["photos"] * size["photo_megapixels"]
+    goheung_pixels = GOHEUNG["photos"] * GOHEUNG["photo_megapixels"]
+    pixels_per_face = (goheung_pixels / GOHEUNG["faces"]) / (pixels / size["faces"])
+    rows = []
+    for n in record["global_nodes"]:
+        if n["node"] == "depth_render":
+            p = n["seconds"] / pixels * goheung_pixels
+            rows.append((n["node"], n["seconds"], n["seconds"] / pixels, "photo megapixel", p, p))
+        elif n["node"] == "scene_index":
+            p = n["seconds"] / size["faces"] * GOHEUNG["faces"]
+            rows.append((n["node"], n["seconds"], n["seconds"] / size["faces"] * 1e6, "million faces", p, p))
+    for node, seconds in sorted(per_node.items()):
+        p = seconds / size["faces"] * GOHEUNG["faces"]
+        rows.append((node, seconds, seconds / size["faces"] * 1e6, "million faces", p,
+                     p * pixels_per_face if node in READS_PHOTO_PIXELS else p))
+    print(f"\nProjection to Goheung ({GOHEUNG['faces'] / 1e6:.1f}M faces, {GOHEUNG['photos']} photos of "
+          f"{GOHEUNG['photo_megapixels']:.1f} MP) from the 1-rank run ({size['faces']} faces, {size['photos']} photos of "
+          f"{size['photo_megapixels']:.2f} MP); Goheung has {pixels_per_face:.1f}x the photo pixels per face\n")
+    print("| node | measured s | s per unit | unit | projected core-hours, by faces | "
+          "projected core-hours, photo-reading nodes also by pixels per face |")
+    print("|---|---|---|---|---|---|")
+    low = high = 0
+    for node, seconds, per_unit, unit, by_faces, by_pixels in rows:
+        low += by_faces
+        high += by_pixels
+        print(f"| {node} | {seconds:.2f} | {per_unit:.3g} | {unit} | {by_faces / 3600:.2f} | {by_pixels / 3600:.2f} |")
+    print(f"| total | | | | {low / 3600:.2f} | {high / 3600:.2f} |")
+    for machines, cores in ((1, 16), (4, 16), (16, 16)):
+        print(f"- {machines} machine(s) x {cores} cores, at this run's per-core speed: "
+              f"{low / (machines * cores) / 60:.0f} to {high / (machines * cores) / 60:.0f} min")
+
+
 def comparable_tiles(folder):
     files = {}
     for root, _, names in os.walk(folder):
@@ -99,6 +167,7 @@ def main():
               f"{max(r['rss'] for r in rs):.0f} | {statistics.median(r['global'].get('depth_render', 0) for r in rs):.2f} | "
               f"{statistics.median(r['global'].get('scene_index', 0) for r in rs):.2f} | "
               f"{spread} | {'yes' if same else 'NO'} |")
+    projection(os.path.join(a.out, f"run_{configs[0][1]}x{configs[0][2]}"), scene)
 
 
 if __name__ == "__main__":
