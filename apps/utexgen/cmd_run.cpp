@@ -348,6 +348,13 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
       writer.tile_finished(outcome);
     };
 #ifdef UTEXGEN_WITH_MPI
+    // The handler reads this scope's writer and reports: it goes with them.
+    struct HandlerReset {
+      Distributed* ranks;
+      ~HandlerReset() {
+        if (ranks != nullptr) ranks->set_message_handler({});
+      }
+    } handler_reset{lead ? ranks : nullptr};
     if (ranks != nullptr && lead)
       ranks->set_message_handler([&](int rank, const nlohmann::json& message) {
         graph::TileReport tile = graph::tile_report_from_json(message.at("tile_report"));
