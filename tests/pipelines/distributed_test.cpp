@@ -54,10 +54,13 @@ class Distributed : public ::testing::Test {
 
   // `mpirun -np 3 utexgen run ...` into `out`. The kill escalation is stretched so that an
   // interrupt is answered by the ranks themselves, not by mpirun's SIGKILL (docs/distributed.md).
+  // Shared-memory messages are copied twice instead of read across processes, which containers
+  // without ptrace rights refuse.
   static Spawn mpi_run(const fs::path& out) {
     Spawn s;
     s.program = UTEXGEN_MPIEXEC;
     s.args = {"--allow-run-as-root", "--oversubscribe", "--mca", "odls_base_sigkill_timeout", "3",
+              "--mca", "btl_vader_single_copy_mechanism", "none",
               "-np", std::to_string(kRanks), utexgen_binary().string()};
     for (const auto& a : run_args(out)) s.args.push_back(a);
     s.log = out.string() + ".log";
