@@ -1,6 +1,7 @@
 #include "scene/image_write.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <string>
 #include <system_error>
@@ -14,30 +15,84 @@
 namespace utx::scene {
 namespace {
 
+// libpng's PNG_FILTER_UP, which OIIO's "png:filter" passes on to png_set_filter.
+constexpr int kPngFilterUp = 0x20;
+
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& why) {
   throw ImageError("image '" + path.string() + "': cannot write (" + why + ")");
 }
 
 }  // namespace
 
-std::uint8_t srgb8_from_linear(float linear) {
+namespace {
+
+std::uint8_t srgb8_by_formula(float linear) {
   return static_cast<std::uint8_t>(linear_to_srgb(std::clamp(linear, 0.0f, 1.0f)) * 255.0f + 0.5f);
+}
+
+// The code is a step function of the linear value, so it is found from the 255 values where it
+// steps (found once by bisection over the floats, so each step is where the formula steps) instead
+// of a pow per channel: the same bytes at a fraction of the cost, which matters for atlas pages.
+class Srgb8Steps {
+ public:
+  Srgb8Steps() {
+    for (int code = 1; code < 256; ++code) {
+      // The smallest float in [0, 1] whose code is at least `code`; floats of one sign order
+      // like their bit patterns.
+      std::uint32_t lo = 0, hi = std::bit_cast<std::uint32_t>(1.0f);
+      while (lo < hi) {
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        if (srgb8_by_formula(std::bit_cast<float>(mid)) >= code) hi = mid;
+        else lo = mid + 1;
+      }
+      step_[code] = std::bit_cast<float>(lo);
+    }
+    step_[0] = 0.0f;
+    for (int b = 0; b < kBuckets; ++b) {
+      const float start = static_cast<float>(b) / kBuckets;
+      int code = 0;
+      while (code < 255 && step_[code + 1] <= start) ++code;
+      bucket_code_[b] = static_cast<std::uint8_t>(code);
+    }
+  }
+  std::uint8_t operator()(float linear) const {
+    if (!(linear > 0.0f)) return 0;  // NaN too
+    if (linear >= 1.0f) return 255;
+    int code = bucket_code_[static_cast<int>(linear * kBuckets)];
+    while (code < 255 && linear >= step_[code + 1]) ++code;
+    return static_cast<std::uint8_t>(code);
+  }
+
+ private:
+  static constexpr int kBuckets = 4096;
+  float step_[256] = {};
+  std::uint8_t bucket_code_[kBuckets] = {};
+};
+
+}  // namespace
+
+std::uint8_t srgb8_from_linear(float linear) {
+  static const Srgb8Steps steps;
+  return steps(linear);
 }
 
 namespace {
 
 void write_typed(const std::filesystem::path& path, int width, int height, int channels, OIIO::TypeDesc type,
-                 const void* data, Encoding encoding) {
+                 const void* data, Encoding encoding, const Srgb8Compression& compression = {}) {
   auto out = OIIO::ImageOutput::create(path.string());  // format from the target's extension
   if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
   OIIO::ImageSpec spec(width, height, channels, type);
   if (encoding != Encoding::LinearFloat) spec.attribute("oiio:ColorSpace", "sRGB");
   const std::string format = out->format_name();
   // Stated rather than left to the library default, so photos written here have a known quality.
-  if (format == "jpeg") spec.attribute("Compression", "jpeg:95");
-  // Level 3 instead of zlib's 6: Bake spends a third less time on its pages, which come out a few
-  // per cent larger (docs/changelog.md).
-  if (format == "png") spec.attribute("png:compressionLevel", 3);
+  if (format == "jpeg") spec.attribute("Compression", "jpeg:" + std::to_string(std::clamp(compression.jpeg_quality, 1, 100)));
+  // Level 3 instead of zlib's 6 by default: Bake spends a third less time on its pages, which come
+  // out a few per cent larger (docs/changelog.md).
+  if (format == "png") {
+    spec.attribute("png:compressionLevel", std::clamp(compression.png_level, 0, 9));
+    if (compression.png_up_filter_only) spec.attribute("png:filter", kPngFilterUp);
+  }
   if (format == "openexr") {
     // Float maps (depth maps) are read back window by window many times: tiles, so a window reads
     // only what it covers, and no compression, since inflating them dominated those reads.
@@ -117,9 +172,9 @@ void write_image(const std::filesystem::path& path, int width, int height, int c
 }
 
 void write_srgb8_image(const std::filesystem::path& path, int width, int height, int channels,
-                       const std::vector<std::uint8_t>& srgb8) {
+                       const std::vector<std::uint8_t>& srgb8, const Srgb8Compression& compression) {
   checked_count(path, width, height, channels, srgb8.size());
-  write_typed(path, width, height, channels, OIIO::TypeDesc::UINT8, srgb8.data(), Encoding::Srgb8);
+  write_typed(path, width, height, channels, OIIO::TypeDesc::UINT8, srgb8.data(), Encoding::Srgb8, compression);
 }
 
 }  // namespace utx::scene

@@ -24,8 +24,15 @@ void write_image(const std::filesystem::path& path, int width, int height, int c
 // so large images can be held already encoded (one byte per channel instead of four).
 std::uint8_t srgb8_from_linear(float linear);
 
+// How 8-bit images are compressed, for writers that trade file size for encoding time.
+struct Srgb8Compression {
+  int jpeg_quality = 95;           // 1-100
+  int png_level = 3;               // zlib level 0-9
+  bool png_up_filter_only = false; // one PNG filter (each row minus the one above) instead of libpng's adaptive choice
+};
+
 // `srgb8` holds width*height*channels sRGB-encoded bytes (alpha, if any, stored as is).
 void write_srgb8_image(const std::filesystem::path& path, int width, int height, int channels,
-                       const std::vector<std::uint8_t>& srgb8);
+                       const std::vector<std::uint8_t>& srgb8, const Srgb8Compression& compression = {});
 
 }  // namespace utx::scene

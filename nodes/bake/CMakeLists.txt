@@ -3,6 +3,7 @@ utexgen_node_library(utexgen_node_bake
   atlas_packer.cpp
   bake_tile.cpp
   chart.cpp
+  chart_footprint.cpp
   chart_sampler.cpp
   faces_sidecar.cpp
   fill_chart.cpp

@@ -1,8 +1,11 @@
 #pragma once
-// Packs chart rectangles into atlas pages with a skyline packer (bottom-left, best fit), largest
-// first. Pages are at most max_size on each side; the last page is shrunk to what it holds.
+// Packs chart shapes into atlas pages with a profile skyline: each chart is described, column by
+// column, by the rows its texels span, and is dropped onto the skyline of what the page already
+// holds at the lowest position where no column collides (ties: least area left under it, then
+// leftmost), tallest first. Charts interlock with the outline of the charts below them instead
+// of stacking bounding rectangles, so the empty corners of irregular charts are used. Pages are
+// at most max_size on each side; each is shrunk to what it holds.
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -12,19 +15,31 @@ struct RectSize {
   int width = 0, height = 0;
 };
 
+// A shape inside a width x height rectangle: per column i, the rows [top[i], bottom[i]) it may
+// write (top == bottom: none). Texels of the rectangle outside those spans may hold other charts.
+struct ColumnProfile {
+  int width = 0, height = 0;
+  std::vector<int> top, bottom;
+  std::uint64_t texels() const;
+  static ColumnProfile rectangle(int width, int height);
+};
+
 struct Placement {
   int page = -1, x = 0, y = 0;
 };
 
 struct PackedAtlas {
-  std::vector<Placement> placements;  // one per input rectangle, same order
+  std::vector<Placement> placements;  // one per input shape, same order
   std::vector<RectSize> pages;
-  std::uint64_t used_texels = 0;  // sum of the rectangles' areas
+  std::uint64_t used_texels = 0;  // sum of the shapes' column spans
   std::uint64_t page_texels = 0;  // sum of the pages' areas
   double fill() const { return page_texels == 0 ? 0.0 : static_cast<double>(used_texels) / page_texels; }
 };
 
-// Throws std::invalid_argument when a rectangle is larger than max_size.
+// Throws std::invalid_argument naming the shape when one is larger than max_size or malformed.
+PackedAtlas pack_profiles(const std::vector<ColumnProfile>& shapes, int max_size);
+
+// Rectangles as full shapes.
 PackedAtlas pack_rectangles(const std::vector<RectSize>& rects, int max_size);
 
 }  // namespace utx::nodes::bake

@@ -9,6 +9,7 @@
 
 #include "nodes/bake/atlas_packer.h"
 #include "nodes/bake/chart.h"
+#include "nodes/bake/chart_footprint.h"
 #include "nodes/bake/chart_sampler.h"
 #include "nodes/bake/faces_sidecar.h"
 #include "nodes/bake/fill_chart.h"
@@ -140,7 +141,7 @@ bool is_bake_output(const std::string& name, const std::string& id) {
   if (name == id + ".obj" || name == id + ".mtl" || name == id + ".glb") return true;
   const std::string page_prefix = id + "_page";
   return name.size() > page_prefix.size() + 4 && name.compare(0, page_prefix.size(), page_prefix) == 0 &&
-         name.compare(name.size() - 4, 4, ".png") == 0;
+         (name.compare(name.size() - 4, 4, ".png") == 0 || name.compare(name.size() - 4, 4, ".jpg") == 0);
 }
 
 }  // namespace
@@ -154,7 +155,11 @@ const graph::ParamTable<BakeOptions>& bake_option_params() {
           .integer("max_page_size", &BakeOptions::max_page_size, 64, 16384, "largest atlas page side, texels")
           .boolean("write_glb", &BakeOptions::write_glb, "also write a binary glTF 2.0 file with the pages embedded")
           .boolean("fill_unseen", &BakeOptions::fill_unseen,
-                   "colour the faces no photo textures from the textured faces around them (false: grey)");
+                   "colour the faces no photo textures from the textured faces around them (false: grey)")
+          .choice("page_format", &BakeOptions::page_format, {{"png", PageFormat::Png}, {"jpeg", PageFormat::Jpeg}},
+                  "how atlas pages are stored: png (lossless) or jpeg (lossy, several times smaller; .jpg files, "
+                  "image/jpeg in the .glb)")
+          .integer("jpeg_quality", &BakeOptions::jpeg_quality, 1, 100, "JPEG quality of the pages when page_format is jpeg");
   return table;
 }
 
@@ -195,6 +200,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   layout.tile_id = tile.id;
   layout.mesh = &mesh;
   layout.origin = scene.scene->origin;
+  layout.page_format = options.page_format;
   std::size_t unprojectable = 0;
   for (auto& pc : per_patch) {
     unprojectable += pc.unprojectable_faces.size();
@@ -215,10 +221,15 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   interrupter.check_cancelled();
 
   const auto pack_start = Clock::now();
-  std::vector<RectSize> rects;
-  rects.reserve(layout.charts.size());
-  for (const Chart& chart : layout.charts) rects.push_back({chart.width, chart.height});
-  const PackedAtlas atlas = pack_rectangles(rects, options.max_page_size);
+  // Charts are packed by the texels they write (faces and padding), not by their rectangles.
+  std::vector<ColumnProfile> shapes(layout.charts.size());
+  tbb::parallel_for(std::size_t{0}, layout.charts.size(), [&](std::size_t c) {
+    const Chart& chart = layout.charts[c];
+    shapes[c] = chart.view < 0 ? ColumnProfile::rectangle(chart.width, chart.height)
+                               : photo_chart_profile(chart, options.padding);
+  });
+  const PackedAtlas atlas = pack_profiles(shapes, options.max_page_size);
+  shapes.clear();
   for (std::size_t c = 0; c < layout.charts.size(); ++c) {
     layout.charts[c].page = atlas.placements[c].page;
     layout.charts[c].x = atlas.placements[c].x;
@@ -242,6 +253,12 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     page_charts[static_cast<std::size_t>(layout.charts[c].page)].push_back(c);
   std::vector<std::size_t> covered(layout.charts.size(), 0);
   std::vector<std::string> files;
+  // PNG pages: zlib's fastest level with one row filter encode about three times faster than
+  // libpng's adaptive filtering at level 3, for files a few per cent larger (docs/results.md).
+  scene::Srgb8Compression page_compression;
+  page_compression.jpeg_quality = options.jpeg_quality;
+  page_compression.png_level = 1;
+  page_compression.png_up_filter_only = true;
   for (std::size_t p = 0; p < layout.pages.size(); ++p) {
     interrupter.check_cancelled();
     const auto sample_start = Clock::now();
@@ -265,7 +282,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     result.sample_seconds += seconds_since(sample_start);
     const auto write_start = Clock::now();
     files.push_back(layout.page_file(static_cast<int>(p)));
-    scene::write_srgb8_image(staging.dir() / files.back(), page.width, page.height, 3, page.srgb8);
+    scene::write_srgb8_image(staging.dir() / files.back(), page.width, page.height, 3, page.srgb8, page_compression);
     result.write_seconds += seconds_since(write_start);
     interrupter.progress(0.2 + 0.7 * static_cast<double>(p + 1) / layout.pages.size(), "page " + std::to_string(p));
   }

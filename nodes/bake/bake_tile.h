@@ -8,6 +8,7 @@
 #include "graph/interrupter.h"
 #include "graph/param_table.h"
 #include "nodes/bake/baked_tile.h"
+#include "nodes/bake/tile_layout.h"
 #include "nodes/common/labeling.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/texture_patches.h"
@@ -22,6 +23,8 @@ struct BakeOptions {
   // Faces without a usable photo get colours filled in from the textured faces around them
   // (nodes/bake/unseen_fill.h); off, they keep the grey untextured material.
   bool fill_unseen = true;
+  PageFormat page_format = PageFormat::Png;
+  int jpeg_quality = 90;  // for JPEG pages
   // Throws std::invalid_argument explaining the first bad value.
   void check() const;
 };

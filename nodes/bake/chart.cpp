@@ -128,6 +128,86 @@ std::vector<std::vector<std::uint32_t>> connected_pieces(const ProjectedPatch& p
   return pieces;
 }
 
+// A chart whose faces leave most of its rectangle empty (a long spur off a compact body, an L)
+// wastes the page even when packed by its outline: it is cut along the straight line, across x or
+// y, that shrinks the rectangles most (every position between two face centroids is tried), as
+// long as the pieces' padded rectangles come to less than the whole's by a margin (kSplitGain:
+// a cut adds padding around both pieces, and the packer fills part of a rectangle's empty
+// corners anyway); the pieces are cut again. Both sides of a cut sample the same photo through the same mapping, so the cut shows
+// no colour step.
+constexpr double kSplitGain = 0.97;
+constexpr double kMinSplitArea = 32.0 * 32.0;
+constexpr int kMaxSplitDepth = 6;
+
+struct Box {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
+  void add(const Box& b) {
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  double padded_area(int padding) const {
+    const Eigen::Vector2d extent = (hi - lo).array() + 1.0 + 2.0 * padding;
+    return extent.x() * extent.y();
+  }
+};
+
+void split_sparse(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, int padding, int depth,
+                  std::vector<std::vector<std::uint32_t>>& out) {
+  const std::size_t n = faces.size();
+  std::vector<Box> box(n);
+  Box whole;
+  for (std::size_t k = 0; k < n; ++k) {
+    for (auto v : pp.mesh->faces[faces[k]]) {
+      box[k].lo = box[k].lo.cwiseMin(pp.at(v));
+      box[k].hi = box[k].hi.cwiseMax(pp.at(v));
+    }
+    whole.add(box[k]);
+  }
+  if (depth == 0 || n < 2 || whole.padded_area(padding) < kMinSplitArea) {
+    out.push_back(std::move(faces));
+    return;
+  }
+  double best_cost = whole.padded_area(padding) * kSplitGain;
+  std::vector<std::size_t> best_below;
+  std::vector<std::size_t> sorted(n);
+  std::vector<Box> suffix(n + 1);
+  for (int axis = 0; axis < 2; ++axis) {
+    const auto centre = [&](std::size_t k) { return box[k].lo[axis] + box[k].hi[axis]; };
+    std::iota(sorted.begin(), sorted.end(), std::size_t{0});
+    std::sort(sorted.begin(), sorted.end(), [&](std::size_t a, std::size_t b) {
+      return centre(a) != centre(b) ? centre(a) < centre(b) : a < b;
+    });
+    suffix[n] = Box{};
+    for (std::size_t k = n; k-- > 0;) {
+      suffix[k] = suffix[k + 1];
+      suffix[k].add(box[sorted[k]]);
+    }
+    Box prefix;
+    std::size_t best_count = 0;
+    for (std::size_t k = 1; k < n; ++k) {
+      prefix.add(box[sorted[k - 1]]);
+      if (centre(sorted[k - 1]) == centre(sorted[k])) continue;  // a cut lies between distinct centroids
+      const double cost = prefix.padded_area(padding) + suffix[k].padded_area(padding);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_count = k;
+      }
+    }
+    if (best_count > 0) best_below.assign(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(best_count));
+  }
+  if (best_below.empty()) {
+    out.push_back(std::move(faces));
+    return;
+  }
+  std::vector<std::uint8_t> is_below(n, 0);
+  for (auto k : best_below) is_below[k] = 1;
+  std::vector<std::uint32_t> below, above;
+  for (std::size_t k = 0; k < n; ++k) (is_below[k] ? below : above).push_back(faces[k]);
+  // A side may fall apart into pieces that touch nowhere; each is a chart of its own.
+  for (auto* side : {&below, &above})
+    for (auto& piece : connected_pieces(pp, std::move(*side))) split_sparse(pp, std::move(piece), padding, depth - 1, out);
+}
+
 Chart lay_out(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, std::uint32_t patch_index,
               const ChartOptions& options) {
   Chart chart;
@@ -210,8 +290,11 @@ PatchCharts make_patch_charts(const scene::TriangleMesh& mesh, const scene::View
     std::vector<std::uint32_t> accepted, rest;
     select_overlap_free(pp, remaining, accepted, rest);
     if (first_round) result.split_faces = rest.size();
-    for (auto& piece : connected_pieces(pp, std::move(accepted)))
-      result.charts.push_back(lay_out(pp, std::move(piece), patch_index, options));
+    for (auto& piece : connected_pieces(pp, std::move(accepted))) {
+      std::vector<std::vector<std::uint32_t>> parts;
+      split_sparse(pp, std::move(piece), options.padding, kMaxSplitDepth, parts);
+      for (auto& part : parts) result.charts.push_back(lay_out(pp, std::move(part), patch_index, options));
+    }
     remaining = std::move(rest);
   }
   return result;

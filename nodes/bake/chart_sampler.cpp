@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "nodes/bake/raster.h"
+#include "nodes/bake/chart_footprint.h"
 #include "scene/image_write.h"
 
 namespace utx::nodes::bake {
@@ -26,72 +26,62 @@ std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, cons
                        AdjustmentModel model, int padding, PageImage& page) {
   const int w = chart.width, h = chart.height;
   const std::size_t texels = static_cast<std::size_t>(w) * h;
-  std::vector<Eigen::Vector3f> color(texels, Eigen::Vector3f::Zero());
-  std::vector<std::uint8_t> filled(texels, 0);
-
-  const auto sample = [&](int i, int j, double wa, double wb, double wc, const std::array<std::uint32_t, 3>& c) {
-    const Eigen::Vector2d pixel = (Eigen::Vector2d(i + 0.5, j + 0.5) + chart.origin) / chart.scale;
-    const Eigen::Vector3f adjust = static_cast<float>(wa) * adjustment[c[0]] + static_cast<float>(wb) * adjustment[c[1]] +
-                                   static_cast<float>(wc) * adjustment[c[2]];
-    const std::size_t t = static_cast<std::size_t>(j) * w + i;
-    color[t] = apply_adjustment(photo.bilinear(pixel.x(), pixel.y()), adjust, model).cwiseMax(0.0f).cwiseMin(1.0f);
-    filled[t] = 1;
-  };
+  std::vector<float> colour(texels * 3, 0.0f);
 
   std::size_t covered = 0;
-  std::vector<std::uint32_t> faces_without_texels;
-  for (std::size_t k = 0; k < chart.faces.size(); ++k) {
-    const auto& c = chart.corners[k];
-    const long n = rasterize_triangle(chart.texel_uv[c[0]], chart.texel_uv[c[1]], chart.texel_uv[c[2]], w, h,
-                                      [&](int i, int j, double wa, double wb, double wc) { sample(i, j, wa, wb, wc, c); });
-    covered += static_cast<std::size_t>(n);
-    if (n == 0) faces_without_texels.push_back(static_cast<std::uint32_t>(k));
-  }
-  // A face smaller than a texel still gets the texel under its centroid, so a chart made only of
-  // slivers (grazing views) is not left to the chart mean.
-  for (auto k : faces_without_texels) {
-    const auto& c = chart.corners[k];
-    const Eigen::Vector2d centroid = (chart.texel_uv[c[0]] + chart.texel_uv[c[1]] + chart.texel_uv[c[2]]) / 3.0;
-    const int i = std::clamp(static_cast<int>(std::floor(centroid.x())), 0, w - 1);
-    const int j = std::clamp(static_cast<int>(std::floor(centroid.y())), 0, h - 1);
-    if (filled[static_cast<std::size_t>(j) * w + i]) continue;
-    sample(i, j, 1.0 / 3, 1.0 / 3, 1.0 / 3, c);
-    ++covered;
-  }
-
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  std::size_t count = 0;
-  for (std::size_t t = 0; t < texels; ++t)
-    if (filled[t]) {
-      sum += color[t].cast<double>();
-      ++count;
-    }
-  const Eigen::Vector3f mean = count ? Eigen::Vector3f((sum / static_cast<double>(count)).cast<float>())
-                                     : Eigen::Vector3f::Constant(0.5f);
+  const double inverse_scale = 1.0 / chart.scale;
+  std::vector<std::uint8_t> filled =
+      visit_covered_texels(chart, [&](int i, int j, std::size_t k, double wa, double wb, double wc) {
+        const auto& c = chart.corners[k];
+        const double px = (i + 0.5 + chart.origin.x()) * inverse_scale, py = (j + 0.5 + chart.origin.y()) * inverse_scale;
+        const Eigen::Vector3f adjust = static_cast<float>(wa) * adjustment[c[0]] + static_cast<float>(wb) * adjustment[c[1]] +
+                                       static_cast<float>(wc) * adjustment[c[2]];
+        const Eigen::Vector3f value =
+            apply_adjustment(photo.bilinear(px, py), adjust, model).cwiseMax(0.0f).cwiseMin(1.0f);
+        float* out = &colour[(static_cast<std::size_t>(j) * w + i) * 3];
+        out[0] = value.x();
+        out[1] = value.y();
+        out[2] = value.z();
+      });
+  for (const std::uint8_t f : filled) covered += f;
 
   // Dilation: each round, an empty texel next to filled ones takes their mean (decided from the
-  // previous round only, so the result does not depend on the scan order).
+  // previous round only, so the result does not depend on the scan order). Only the rows and
+  // columns next to what is filled can change, so each round scans the filled box grown by one.
+  int box_i0 = w, box_i1 = -1, box_j0 = h, box_j1 = -1;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i)
+      if (filled[static_cast<std::size_t>(j) * w + i]) {
+        box_i0 = std::min(box_i0, i);
+        box_i1 = std::max(box_i1, i);
+        box_j0 = std::min(box_j0, j);
+        box_j1 = std::max(box_j1, j);
+      }
   std::vector<std::uint8_t> next = filled;
-  for (int round = 0; round < padding; ++round) {
+  for (int round = 0; round < padding && box_i1 >= 0; ++round) {
     bool changed = false;
-    for (int j = 0; j < h; ++j) {
-      for (int i = 0; i < w; ++i) {
+    box_i0 = std::max(0, box_i0 - 1);
+    box_j0 = std::max(0, box_j0 - 1);
+    box_i1 = std::min(w - 1, box_i1 + 1);
+    box_j1 = std::min(h - 1, box_j1 + 1);
+    for (int j = box_j0; j <= box_j1; ++j) {
+      for (int i = box_i0; i <= box_i1; ++i) {
         const std::size_t t = static_cast<std::size_t>(j) * w + i;
         if (filled[t]) continue;
-        Eigen::Vector3f acc = Eigen::Vector3f::Zero();
+        float acc[3] = {0, 0, 0};
         int n = 0;
-        for (int dj = -1; dj <= 1; ++dj) {
-          for (int di = -1; di <= 1; ++di) {
-            const int x = i + di, y = j + dj;
-            if (x < 0 || y < 0 || x >= w || y >= h) continue;
+        for (int y = std::max(0, j - 1); y <= std::min(h - 1, j + 1); ++y) {
+          for (int x = std::max(0, i - 1); x <= std::min(w - 1, i + 1); ++x) {
             const std::size_t u = static_cast<std::size_t>(y) * w + x;
             if (!filled[u]) continue;
-            acc += color[u];
+            acc[0] += colour[3 * u];
+            acc[1] += colour[3 * u + 1];
+            acc[2] += colour[3 * u + 2];
             ++n;
           }
         }
         if (n == 0) continue;
-        color[t] = acc / static_cast<float>(n);
+        for (int ch = 0; ch < 3; ++ch) colour[3 * t + ch] = acc[ch] / static_cast<float>(n);
         next[t] = 1;
         changed = true;
       }
@@ -100,14 +90,15 @@ std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, cons
     if (!changed) break;
   }
 
+  // Only the filled texels are written: the rest of the rectangle may belong to other charts.
   for (int j = 0; j < h; ++j) {
     std::uint8_t* row = &page.srgb8[(static_cast<std::size_t>(chart.y + j) * page.width + chart.x) * 3];
     for (int i = 0; i < w; ++i) {
       const std::size_t t = static_cast<std::size_t>(j) * w + i;
-      const Eigen::Vector3f& c = filled[t] ? color[t] : mean;
-      row[3 * i + 0] = scene::srgb8_from_linear(c.x());
-      row[3 * i + 1] = scene::srgb8_from_linear(c.y());
-      row[3 * i + 2] = scene::srgb8_from_linear(c.z());
+      if (!filled[t]) continue;
+      row[3 * i + 0] = scene::srgb8_from_linear(colour[3 * t]);
+      row[3 * i + 1] = scene::srgb8_from_linear(colour[3 * t + 1]);
+      row[3 * i + 2] = scene::srgb8_from_linear(colour[3 * t + 2]);
     }
   }
   return covered;

@@ -2,7 +2,8 @@
 // Fills a chart's rectangle of an atlas page: every texel inside a face gets the photo's colour
 // (bilinear, linear RGB) plus the colour adjustment interpolated barycentrically from the face's
 // vertices; the texels around the faces are then dilated over `padding` texels so that texture
-// filtering never reaches another chart, and the rest of the rectangle gets the chart's mean.
+// filtering never reaches another chart. Nothing else of the chart's rectangle is written: the
+// packer may have put other charts there (chart_footprint.h).
 
 #include <cstddef>
 #include <cstdint>
@@ -26,8 +27,8 @@ struct PageImage {
 // The photo rectangle a chart samples from (clamped to the image; never empty).
 scene::PixelRect chart_photo_rect(const Chart& chart, int image_width, int image_height);
 
-// Writes only inside the chart's rectangle at (chart.x, chart.y), so charts of one page can be
-// baked concurrently. `adjustment` holds one adjustment per chart vertex, in `model`. Returns the
+// Writes only the chart's footprint (chart_footprint.h) at (chart.x, chart.y), which no other
+// chart's footprint overlaps, so charts of one page can be baked concurrently. `adjustment` holds one adjustment per chart vertex, in `model`. Returns the
 // texels covered by faces.
 std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, const std::vector<Eigen::Vector3f>& adjustment,
                        AdjustmentModel model, int padding, PageImage& page);

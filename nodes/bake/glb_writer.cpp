@@ -127,8 +127,9 @@ void write_glb(const TileLayout& layout, const std::filesystem::path& page_dir, 
       attributes["TEXCOORD_0"] = add_gltf_accessor(
           accessors, bin.add_view(a.texcoords.data(), a.texcoords.size() * 8, kArrayBuffer, views), kFloat,
           a.texcoords.size(), "VEC2");
-      const std::vector<std::uint8_t> png = read_bytes(page_dir / layout.page_file(group.page));
-      images.push_back({{"bufferView", bin.add_view(png.data(), png.size(), 0, views)}, {"mimeType", "image/png"}});
+      const std::vector<std::uint8_t> page = read_bytes(page_dir / layout.page_file(group.page));
+      images.push_back(
+          {{"bufferView", bin.add_view(page.data(), page.size(), 0, views)}, {"mimeType", layout.page_mime_type()}});
       textures.push_back({{"sampler", 0}, {"source", images.size() - 1}});
       material["pbrMetallicRoughness"] = {
           {"baseColorTexture", {{"index", textures.size() - 1}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};

@@ -1,9 +1,10 @@
 #pragma once
 // Binary glTF 2.0 (.glb) of a textured tile, written here rather than through tinygltf so the
-// page PNGs stream from disk into the binary chunk without being decoded or copied into a model
+// page images stream from disk into the binary chunk without being decoded or copied into a model
 // object (the tests read the file back with tinygltf). One mesh, one primitive per material:
 // POSITION, NORMAL, TEXCOORD_0 (glTF's v-down: texel centre (i + 0.5, j + 0.5) of a W x H page is
-// ((i + 0.5) / W, (j + 0.5) / H)), _VIEW and uint32 indices; pages embedded as PNG buffer views.
+// ((i + 0.5) / W, (j + 0.5) / H)), _VIEW and uint32 indices; pages embedded as buffer views (image/png or image/jpeg, as
+// written).
 //
 // glTF is +Y up and the scene +Z up: positions and normals are written converted, (x, y, z) of the
 // scene as (x, z, -y), a rotation of -90 degrees about x, so that every glTF viewer shows the

@@ -55,13 +55,14 @@ void register_bake(graph::Registry& registry) {
   graph::NodeImpl d;
   d.type = "Bake";
   d.impl = "atlas";
-  d.version = 2;  // 2: .glb written +Y up, with _VIEW
+  d.version = 3;  // 2: .glb written +Y up, with _VIEW; 3: charts split and packed by outline, page_format
   d.default_impl = true;
   d.doc =
       "Cuts every texture patch into charts laid out by its projection into its own photo (split where the "
       "projection folds or overlaps itself, scaled down where a chart would exceed a page), samples the photo "
       "bilinearly plus the interpolated colour adjustment, dilates around each chart, packs the charts into "
-      "atlas pages (skyline, largest first) and writes <id>.obj/.mtl, <id>_page<N>.png, <id>.glb and the "
+      "atlas pages (by their outlines, tallest first) and writes <id>.obj/.mtl, <id>_page<N>.png (or .jpg), <id>.glb "
+      "and the "
       "per-face sidecar <id>.faces.json into the tile's output folder atomically. Faces without a usable photo "
       "are filled: their vertex colours are the harmonic fill of the colours the textured faces around them "
       "show at their shared vertices, baked into small charts of their own and listed as filled in the "

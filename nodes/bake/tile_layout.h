@@ -17,6 +17,9 @@ namespace utx::nodes::bake {
 
 inline constexpr std::uint32_t kNoChart = UINT32_MAX;
 
+// How atlas pages are stored: PNG (lossless) or JPEG (a sixth of the bytes or less, for viewers).
+enum class PageFormat { Png, Jpeg };
+
 // sRGB mid-grey: the colour of faces no photo textures.
 inline constexpr float kUntexturedSrgb = 0.5f;
 
@@ -37,7 +40,12 @@ struct TileLayout {
   std::vector<std::uint32_t> face_slot;     // per tile face: its position in the chart's face list
   std::vector<MaterialGroup> groups;        // output order
 
-  std::string page_file(int page) const { return tile_id + "_page" + std::to_string(page) + ".png"; }
+  PageFormat page_format = PageFormat::Png;
+
+  std::string page_file(int page) const {
+    return tile_id + "_page" + std::to_string(page) + (page_format == PageFormat::Jpeg ? ".jpg" : ".png");
+  }
+  const char* page_mime_type() const { return page_format == PageFormat::Jpeg ? "image/jpeg" : "image/png"; }
   // Texture coordinate of a chart vertex in page texels (continuous; texel i's centre at i + 0.5).
   Eigen::Vector2d page_texel(const Chart& chart, std::uint32_t chart_vertex) const {
     return chart.texel_uv[chart_vertex] + Eigen::Vector2d(chart.x, chart.y);
