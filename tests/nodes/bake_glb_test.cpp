@@ -3,6 +3,7 @@
 // v flipped, PNG pages embedded, and the photo of every vertex in _VIEW.
 
 #include <cstring>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
@@ -36,8 +37,16 @@ std::vector<T> read_accessor(const tinygltf::Model& model, int index, int compon
   return out;
 }
 
-TEST(BakeGlb, ParsesBackAndMatchesTheObj) {
-  const auto root = bake_test::fresh_dir("glb");
+// Two photos of a plane, a labeling that splits it between them and leaves every 17th face
+// without a photo, baked with `params` into ROOT/tiles/g.
+struct BakedPlane {
+  std::filesystem::path root;
+  nodes::BakedTile result;
+};
+
+BakedPlane bake_plane(const std::string& name, const std::vector<std::pair<std::string, nlohmann::json>>& params,
+                      std::filesystem::path root = {}) {
+  if (root.empty()) root = bake_test::fresh_dir(name);
   auto sc = std::make_shared<scene::Scene>();
   for (int v = 0; v < 2; ++v) {
     scene::View view;
@@ -61,13 +70,65 @@ TEST(BakeGlb, ParsesBackAndMatchesTheObj) {
   graph::Registry registry;
   nodes::register_bake(registry);
   graph::NodeHarness h(registry, "Bake");
-  h.param("fill_unseen", false);  // keep an untextured face, so the grey material is checked too
+  for (const auto& [key, value] : params) h.param(key, value);
   h.input("scene", nodes::SceneContext{sc, std::make_shared<scene::ImageStore>(), root})
       .input("tile", tile)
       .input("labeling", labeling)
       .input("patches", patches);
   h.run();
-  const auto& result = h.output<nodes::BakedTile>("result");
+  return {root, h.output<nodes::BakedTile>("result")};
+}
+
+std::string file_start(const std::filesystem::path& path, std::size_t n) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes(n, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(n));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return bytes;
+}
+
+const std::string kJpegStart = "\xFF\xD8\xFF";
+
+TEST(BakeGlb, JpegPagesAreWrittenEmbeddedAsImageJpegAndNamedByTheMtl) {
+  const BakedPlane baked = bake_plane("glb_jpeg", {{"page_format", "jpeg"}, {"jpeg_quality", 80}});
+  const nodes::BakedTile& result = baked.result;
+  ASSERT_GE(result.pages, 1u);
+  ASSERT_EQ(result.page_paths.size(), result.pages);
+  for (const auto& page : result.page_paths) {
+    EXPECT_EQ(page.extension(), ".jpg");
+    EXPECT_EQ(file_start(page, 3), kJpegStart) << page;
+    EXPECT_FALSE(std::filesystem::exists(std::filesystem::path(page).replace_extension(".png"))) << page;
+    const scene::ImageInfo info = scene::ImageStore().info(page);
+    EXPECT_GT(info.width, 0);
+  }
+  const auto obj = bake_test::read_obj(result.obj_path);
+  ASSERT_FALSE(obj.material_maps.empty());
+  for (const auto& [material, file] : obj.material_maps) {
+    EXPECT_EQ(std::filesystem::path(file).extension(), ".jpg") << material;
+    EXPECT_TRUE(std::filesystem::exists(result.obj_path.parent_path() / file)) << file;
+  }
+
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&keep_encoded, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  ASSERT_TRUE(loader.LoadBinaryFromFile(&model, &err, &warn, result.glb_path.string())) << err;
+  ASSERT_EQ(model.images.size(), result.pages);
+  for (const auto& image : model.images) {
+    EXPECT_EQ(image.mimeType, "image/jpeg");
+    ASSERT_GE(image.image.size(), 3u);
+    EXPECT_EQ(std::string(image.image.begin(), image.image.begin() + 3), kJpegStart);
+  }
+
+  // Baked again as PNG into the same folder: the JPEG pages of the first bake do not stay behind.
+  const BakedPlane again = bake_plane("glb_jpeg", {{"page_format", "png"}}, baked.root);
+  for (const auto& page : result.page_paths) EXPECT_FALSE(std::filesystem::exists(page)) << page;
+  for (const auto& page : again.result.page_paths) EXPECT_EQ(page.extension(), ".png");
+}
+
+TEST(BakeGlb, ParsesBackAndMatchesTheObj) {
+  // Keep an untextured face, so the grey material is checked too.
+  const nodes::BakedTile result = bake_plane("glb", {{"fill_unseen", false}}).result;
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keep_encoded, nullptr);

@@ -1,0 +1,75 @@
+// A chart's bake writes exactly its footprint: the texels its faces cover and those within the
+// padding of them, nothing else of its rectangle (which the packer may have given to other
+// charts), and its column profile holds every texel written.
+
+#include <gtest/gtest.h>
+
+#include "nodes/bake/chart_footprint.h"
+#include "nodes/bake/chart_sampler.h"
+
+namespace utx::nodes::bake {
+namespace {
+
+// Two triangles far apart in one 40 x 30 rectangle (an L-shaped patch's two arms, say).
+Chart two_triangle_chart() {
+  Chart chart;
+  chart.view = 0;
+  chart.faces = {0, 1};
+  chart.vertices = {0, 1, 2, 3, 4, 5};
+  chart.corners = {{0, 1, 2}, {3, 4, 5}};
+  chart.texel_uv = {{2.2, 2.4}, {14.5, 3.1}, {3.0, 12.7}, {36.5, 26.5}, {24.2, 27.3}, {37.1, 17.9}};
+  chart.width = 40;
+  chart.height = 30;
+  chart.origin = Eigen::Vector2d(10, 10);
+  chart.scale = 1;
+  chart.x = 5;
+  chart.y = 3;
+  return chart;
+}
+
+TEST(ChartFootprint, BakeWritesTheCoveredTexelsAndThePaddingAndNothingElse) {
+  constexpr int kPadding = 2;
+  constexpr std::uint8_t kUntouched = 77;
+  const Chart chart = two_triangle_chart();
+  scene::PixelRect rect{0, 0, 64, 64};
+  const scene::ImageRegion photo(rect, 3, std::vector<float>(64 * 64 * 3, 0.8f));
+  PageImage page;
+  page.width = 50;
+  page.height = 40;
+  page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, kUntouched);
+  const std::vector<Eigen::Vector3f> adjustment(chart.vertices.size(), Eigen::Vector3f::Zero());
+  const std::size_t covered_count = bake_chart(chart, photo, adjustment, AdjustmentModel::Offset, kPadding, page);
+
+  const std::vector<std::uint8_t> covered =
+      visit_covered_texels(chart, [](int, int, std::size_t, double, double, double) {});
+  std::size_t expected_covered = 0;
+  for (auto c : covered) expected_covered += c;
+  EXPECT_EQ(covered_count, expected_covered);
+  const ColumnProfile profile = dilated_column_profile(covered, chart.width, chart.height, kPadding);
+  std::size_t written = 0, gap = 0;
+  for (int y = 0; y < page.height; ++y)
+    for (int x = 0; x < page.width; ++x) {
+      const int i = x - chart.x, j = y - chart.y;
+      bool near = false;
+      if (i >= 0 && j >= 0 && i < chart.width && j < chart.height)
+        for (int v = std::max(0, j - kPadding); v <= std::min(chart.height - 1, j + kPadding) && !near; ++v)
+          for (int u = std::max(0, i - kPadding); u <= std::min(chart.width - 1, i + kPadding) && !near; ++u)
+            near = covered[static_cast<std::size_t>(v) * chart.width + u] != 0;
+      const std::uint8_t* texel = &page.srgb8[(static_cast<std::size_t>(y) * page.width + x) * 3];
+      const bool touched = texel[0] != kUntouched || texel[1] != kUntouched || texel[2] != kUntouched;
+      EXPECT_EQ(touched, near) << "texel " << x << "," << y;
+      if (near) {
+        ++written;
+        EXPECT_EQ(texel[0], scene::srgb8_from_linear(0.8f));  // a flat photo: the padding repeats it
+        EXPECT_GE(j, profile.top[static_cast<std::size_t>(i)]);
+        EXPECT_LT(j, profile.bottom[static_cast<std::size_t>(i)]);
+      } else if (i >= 0 && j >= 0 && i < chart.width && j < chart.height) {
+        ++gap;
+      }
+    }
+  EXPECT_GT(written, expected_covered);
+  EXPECT_GT(gap, 0u);  // the rectangle between the two arms is left to other charts
+}
+
+}  // namespace
+}  // namespace utx::nodes::bake
