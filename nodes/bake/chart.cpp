@@ -109,16 +109,27 @@ struct DisjointSets {
 // Connected pieces (through shared vertices) of an overlap-free face set, each in ascending face order.
 std::vector<std::vector<std::uint32_t>> connected_pieces(const ProjectedPatch& pp, std::vector<std::uint32_t> faces) {
   std::sort(faces.begin(), faces.end());
-  DisjointSets sets(pp.patch->vertices.size());
+  // Vertices numbered among these faces only: charts are cut again and again, and the patch's
+  // whole vertex list per cut would cost more than the faces.
+  std::vector<std::uint32_t> used;
+  used.reserve(faces.size() * 3);
+  for (auto f : faces)
+    for (auto v : pp.mesh->faces[f]) used.push_back(v);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  const auto index = [&](std::uint32_t v) {
+    return static_cast<std::uint32_t>(std::lower_bound(used.begin(), used.end(), v) - used.begin());
+  };
+  DisjointSets sets(used.size());
   for (auto f : faces) {
     const auto& face = pp.mesh->faces[f];
-    sets.join(pp.local(face[0]), pp.local(face[1]));
-    sets.join(pp.local(face[0]), pp.local(face[2]));
+    sets.join(index(face[0]), index(face[1]));
+    sets.join(index(face[0]), index(face[2]));
   }
   std::vector<std::vector<std::uint32_t>> pieces;
-  std::vector<std::int64_t> piece_of_root(pp.patch->vertices.size(), -1);
+  std::vector<std::int64_t> piece_of_root(used.size(), -1);
   for (auto f : faces) {
-    const std::uint32_t root = sets.find(pp.local(pp.mesh->faces[f][0]));
+    const std::uint32_t root = sets.find(index(pp.mesh->faces[f][0]));
     if (piece_of_root[root] < 0) {
       piece_of_root[root] = static_cast<std::int64_t>(pieces.size());
       pieces.emplace_back();
