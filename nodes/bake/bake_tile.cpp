@@ -15,6 +15,7 @@
 #include "nodes/bake/fill_chart.h"
 #include "nodes/bake/glb_writer.h"
 #include "nodes/bake/obj_writer.h"
+#include "nodes/bake/raster.h"
 #include "nodes/bake/surface_colour.h"
 #include "nodes/bake/tile_layout.h"
 #include "nodes/bake/tile_staging.h"
@@ -137,6 +138,28 @@ std::vector<Eigen::Vector3f> add_fill_charts(const SceneContext& scene, const Ti
   return std::move(fill.vertex_colour);
 }
 
+double median_texel_ground_size(const scene::TriangleMesh& mesh, const std::vector<Chart>& charts) {
+  std::vector<std::pair<double, double>> size_and_area;  // per chart: texel side (m), surface area (m^2)
+  double total = 0;
+  for (const Chart& chart : charts) {
+    double surface = 0, texels = 0;
+    for (std::size_t k = 0; k < chart.faces.size(); ++k) {
+      const auto& c = chart.corners[k];
+      surface += mesh.face_area(chart.faces[k]);
+      texels += std::fabs(orient(chart.texel_uv[c[0]], chart.texel_uv[c[1]], chart.texel_uv[c[2]])) / 2;
+    }
+    if (!(surface > 0) || !(texels > 0)) continue;
+    size_and_area.emplace_back(std::sqrt(surface / texels), surface);
+    total += surface;
+  }
+  if (size_and_area.empty()) return 0;
+  std::sort(size_and_area.begin(), size_and_area.end());
+  double below = 0;
+  for (const auto& [size, area] : size_and_area)
+    if ((below += area) >= total / 2) return size;
+  return size_and_area.back().first;
+}
+
 bool is_bake_output(const std::string& name, const std::string& id) {
   if (name == id + ".obj" || name == id + ".mtl" || name == id + ".glb") return true;
   const std::string page_prefix = id + "_page";
@@ -214,6 +237,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   if (unprojectable > 0)
     warn("Bake: tile " + tile.id + ": " + std::to_string(unprojectable) + " faces lie behind their photo's camera" +
          (options.fill_unseen ? " and are filled like unseen faces" : " and are left untextured"));
+  result.texel_ground_m = median_texel_ground_size(mesh, layout.charts);
   std::vector<Eigen::Vector3f> fill_colour;
   if (options.fill_unseen) fill_colour = add_fill_charts(scene, tile, patches, options, layout, result, warn);
   result.chart_seconds = seconds_since(start);

@@ -27,6 +27,9 @@ struct BakedTile {
   std::size_t page_texels = 0;   // sum over pages of width * height
   double atlas_fill = 0;         // chart rectangles (padding included) / page texels
   double covered_fill = 0;       // texels that lie inside a face / page texels
+  // Median (over the photo-textured surface area) of a texel's side on the surface, metres: the
+  // ground resolution the photos give, at texel_density 1.
+  double texel_ground_m = 0;
 
   double chart_seconds = 0;
   double pack_seconds = 0;

@@ -24,6 +24,7 @@ class AtlasBake : public graph::Node {
     ctx.stat("bake_page_texels", static_cast<double>(baked.page_texels));
     ctx.stat("bake_atlas_fill", baked.atlas_fill);
     ctx.stat("bake_covered_fill", baked.covered_fill);
+    ctx.stat("bake_texel_ground_m", baked.texel_ground_m);
     ctx.stat("bake_chart_seconds", baked.chart_seconds);
     ctx.stat("bake_pack_seconds", baked.pack_seconds);
     ctx.stat("bake_sample_seconds", baked.sample_seconds);
