@@ -15,6 +15,7 @@
 #include "nodes/bake/fill_chart.h"
 #include "nodes/bake/glb_writer.h"
 #include "nodes/bake/obj_writer.h"
+#include "nodes/bake/page_background.h"
 #include "nodes/bake/raster.h"
 #include "nodes/bake/surface_colour.h"
 #include "nodes/bake/tile_layout.h"
@@ -290,6 +291,8 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     page.width = layout.pages[p].width;
     page.height = layout.pages[p].height;
     page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0);
+    const bool fill_background = options.page_format == PageFormat::Jpeg;
+    if (fill_background) page.written.assign(static_cast<std::size_t>(page.width) * page.height, 0);
     tbb::parallel_for(std::size_t{0}, page_charts[p].size(), [&](std::size_t k) {
       const std::uint32_t c = page_charts[p][k];
       const Chart& chart = layout.charts[c];
@@ -303,6 +306,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
       covered[c] = bake_chart(chart, photo, chart_adjustments(chart, patches.patches[chart.patch], patches.adjustments_complete),
                               patches.model, options.padding, page);
     });
+    if (fill_background) fill_unwritten_texels(page);
     result.sample_seconds += seconds_since(sample_start);
     const auto write_start = Clock::now();
     files.push_back(layout.page_file(static_cast<int>(p)));

@@ -92,10 +92,12 @@ std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, cons
 
   // Only the filled texels are written: the rest of the rectangle may belong to other charts.
   for (int j = 0; j < h; ++j) {
-    std::uint8_t* row = &page.srgb8[(static_cast<std::size_t>(chart.y + j) * page.width + chart.x) * 3];
+    const std::size_t row_start = static_cast<std::size_t>(chart.y + j) * page.width + chart.x;
+    std::uint8_t* row = &page.srgb8[row_start * 3];
     for (int i = 0; i < w; ++i) {
       const std::size_t t = static_cast<std::size_t>(j) * w + i;
       if (!filled[t]) continue;
+      if (!page.written.empty()) page.written[row_start + i] = 1;
       row[3 * i + 0] = scene::srgb8_from_linear(colour[3 * t]);
       row[3 * i + 1] = scene::srgb8_from_linear(colour[3 * t + 1]);
       row[3 * i + 2] = scene::srgb8_from_linear(colour[3 * t + 2]);

@@ -36,7 +36,9 @@ std::size_t bake_fill_chart(const Chart& chart, const std::vector<Eigen::Vector3
   const double p = chart.texel_uv[c[0]].x(), leg = kFillChartLegTexels;
   std::size_t inside = 0;
   for (int j = 0; j < chart.height; ++j) {
-    std::uint8_t* row = &page.srgb8[(static_cast<std::size_t>(chart.y + j) * page.width + chart.x) * 3];
+    const std::size_t row_start = static_cast<std::size_t>(chart.y + j) * page.width + chart.x;
+    std::uint8_t* row = &page.srgb8[row_start * 3];
+    if (!page.written.empty()) std::fill_n(page.written.begin() + static_cast<std::ptrdiff_t>(row_start), chart.width, 1);
     for (int i = 0; i < chart.width; ++i) {
       // Barycentric weights of corners 1 and 2 at the texel centre; outside the face they
       // extrapolate the same linear function.

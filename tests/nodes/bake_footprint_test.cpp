@@ -6,6 +6,7 @@
 
 #include "nodes/bake/chart_footprint.h"
 #include "nodes/bake/chart_sampler.h"
+#include "nodes/bake/page_background.h"
 
 namespace utx::nodes::bake {
 namespace {
@@ -69,6 +70,28 @@ TEST(ChartFootprint, BakeWritesTheCoveredTexelsAndThePaddingAndNothingElse) {
     }
   EXPECT_GT(written, expected_covered);
   EXPECT_GT(gap, 0u);  // the rectangle between the two arms is left to other charts
+}
+
+TEST(PageBackground, UnwrittenTexelsTakeTheNearestWrittenOneOfTheirRowAndEmptyRowsTheNearestRow) {
+  PageImage page;
+  page.width = 7;
+  page.height = 4;
+  page.srgb8.assign(7 * 4 * 3, 0);
+  page.written.assign(7 * 4, 0);
+  const auto set = [&](int x, int y, std::uint8_t v) {
+    page.written[static_cast<std::size_t>(y) * 7 + x] = 1;
+    for (int c = 0; c < 3; ++c) page.srgb8[(static_cast<std::size_t>(y) * 7 + x) * 3 + c] = v;
+  };
+  set(1, 1, 10);
+  set(5, 1, 50);
+  set(3, 3, 30);
+  fill_unwritten_texels(page);
+  const auto at = [&](int x, int y) { return page.srgb8[(static_cast<std::size_t>(y) * 7 + x) * 3 + 1]; };
+  const std::uint8_t row1[7] = {10, 10, 10, 10, 50, 50, 50};  // ties go left
+  for (int x = 0; x < 7; ++x) EXPECT_EQ(at(x, 1), row1[x]) << x;
+  for (int x = 0; x < 7; ++x) EXPECT_EQ(at(x, 3), 30) << x;
+  for (int x = 0; x < 7; ++x) EXPECT_EQ(at(x, 0), row1[x]) << x;  // row 0: only row 1 is near
+  for (int x = 0; x < 7; ++x) EXPECT_EQ(at(x, 2), row1[x]) << x;  // row 2: rows 1 and 3 tie, above wins
 }
 
 }  // namespace
