@@ -21,6 +21,10 @@ struct ProjectedPatch {
   const TexturePatch* patch = nullptr;
   std::vector<Eigen::Vector2d> texel;  // per patch vertex: photo pixel * texel density
   std::vector<std::uint8_t> valid;
+  // Per patch vertex, for connected_pieces: a union-find parent (itself when idle) and a piece
+  // index (-1 when idle).
+  mutable std::vector<std::uint32_t> scratch_parent;
+  mutable std::vector<std::int64_t> scratch_piece;
 
   std::uint32_t local(std::uint32_t tile_vertex) const {
     return static_cast<std::uint32_t>(patch->local_index(tile_vertex));
@@ -92,62 +96,61 @@ void select_overlap_free(const ProjectedPatch& pp, const std::vector<std::uint32
   }
 }
 
-struct DisjointSets {
-  std::vector<std::uint32_t> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void join(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 // Connected pieces (through shared vertices) of an overlap-free face set, each in ascending face order.
 std::vector<std::vector<std::uint32_t>> connected_pieces(const ProjectedPatch& pp, std::vector<std::uint32_t> faces) {
   std::sort(faces.begin(), faces.end());
-  // Vertices numbered among these faces only: charts are cut again and again, and the patch's
-  // whole vertex list per cut would cost more than the faces.
-  std::vector<std::uint32_t> used;
-  used.reserve(faces.size() * 3);
-  for (auto f : faces)
-    for (auto v : pp.mesh->faces[f]) used.push_back(v);
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  const auto index = [&](std::uint32_t v) {
-    return static_cast<std::uint32_t>(std::lower_bound(used.begin(), used.end(), v) - used.begin());
+  // Union-find over the patch's vertex numbering in the patch's scratch arrays, reset afterwards
+  // by the vertices touched: charts are cut many times, and fresh arrays of the whole patch per
+  // cut would cost more than the faces.
+  std::vector<std::uint32_t>& parent = pp.scratch_parent;
+  std::vector<std::int64_t>& piece_of_root = pp.scratch_piece;
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
   };
-  DisjointSets sets(used.size());
+  const auto join = [&](std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  std::vector<std::uint32_t> touched;
+  touched.reserve(faces.size() * 3);
   for (auto f : faces) {
     const auto& face = pp.mesh->faces[f];
-    sets.join(index(face[0]), index(face[1]));
-    sets.join(index(face[0]), index(face[2]));
+    const std::uint32_t a = pp.local(face[0]), b = pp.local(face[1]), c = pp.local(face[2]);
+    touched.insert(touched.end(), {a, b, c});
+    join(a, b);
+    join(a, c);
   }
   std::vector<std::vector<std::uint32_t>> pieces;
-  std::vector<std::int64_t> piece_of_root(used.size(), -1);
-  for (auto f : faces) {
-    const std::uint32_t root = sets.find(index(pp.mesh->faces[f][0]));
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const std::uint32_t root = find(touched[3 * k]);
     if (piece_of_root[root] < 0) {
       piece_of_root[root] = static_cast<std::int64_t>(pieces.size());
       pieces.emplace_back();
     }
-    pieces[static_cast<std::size_t>(piece_of_root[root])].push_back(f);
+    pieces[static_cast<std::size_t>(piece_of_root[root])].push_back(faces[k]);
+  }
+  for (const std::uint32_t v : touched) {
+    parent[v] = v;
+    piece_of_root[v] = -1;
   }
   return pieces;
 }
 
 // A chart whose faces leave most of its rectangle empty (a long spur off a compact body, an L)
 // wastes the page even when packed by its outline: it is cut along the straight line, across x or
-// y, that shrinks the rectangles most (every position between two face centroids is tried), as
+// y, that shrinks the rectangles most (31 positions evenly across the chart), as
 // long as the pieces' padded rectangles come to less than the whole's by a margin (kSplitGain:
 // a cut adds padding around both pieces, and the packer fills part of a rectangle's empty
 // corners anyway); the pieces are cut again. Both sides of a cut sample the same photo through the same mapping, so the cut shows
 // no colour step.
 constexpr double kSplitGain = 0.97;
 constexpr double kMinSplitArea = 32.0 * 32.0;
+constexpr int kSplitBins = 32;
+// Charts whose faces cover this much of their padded rectangle are left whole without a search.
+constexpr double kCompactFill = 0.8;
 constexpr int kMaxSplitDepth = 6;
 
 struct Box {
@@ -167,53 +170,67 @@ void split_sparse(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, in
   const std::size_t n = faces.size();
   std::vector<Box> box(n);
   Box whole;
+  double face_area = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    for (auto v : pp.mesh->faces[faces[k]]) {
-      box[k].lo = box[k].lo.cwiseMin(pp.at(v));
-      box[k].hi = box[k].hi.cwiseMax(pp.at(v));
-    }
+    const auto& f = pp.mesh->faces[faces[k]];
+    const Eigen::Vector2d& a = pp.at(f[0]);
+    const Eigen::Vector2d& b = pp.at(f[1]);
+    const Eigen::Vector2d& c = pp.at(f[2]);
+    box[k].lo = a.cwiseMin(b).cwiseMin(c);
+    box[k].hi = a.cwiseMax(b).cwiseMax(c);
+    face_area += std::fabs(orient(a, b, c)) / 2;
     whole.add(box[k]);
   }
-  if (depth == 0 || n < 2 || whole.padded_area(padding) < kMinSplitArea) {
+  if (depth == 0 || n < 2 || whole.padded_area(padding) < kMinSplitArea ||
+      face_area >= kCompactFill * whole.padded_area(padding)) {
     out.push_back(std::move(faces));
     return;
   }
+  // Cuts at the boundaries of kSplitBins equal bins of the face centres along each axis (as
+  // binned bounding-volume builders do): linear in the faces, where sorting them was not.
   double best_cost = whole.padded_area(padding) * kSplitGain;
-  std::vector<std::size_t> best_below;
-  std::vector<std::size_t> sorted(n);
-  std::vector<Box> suffix(n + 1);
+  int best_axis = -1;
+  double best_cut = 0;
   for (int axis = 0; axis < 2; ++axis) {
-    const auto centre = [&](std::size_t k) { return box[k].lo[axis] + box[k].hi[axis]; };
-    std::iota(sorted.begin(), sorted.end(), std::size_t{0});
-    std::sort(sorted.begin(), sorted.end(), [&](std::size_t a, std::size_t b) {
-      return centre(a) != centre(b) ? centre(a) < centre(b) : a < b;
-    });
-    suffix[n] = Box{};
-    for (std::size_t k = n; k-- > 0;) {
-      suffix[k] = suffix[k + 1];
-      suffix[k].add(box[sorted[k]]);
+    const double lo = whole.lo[axis], extent = whole.hi[axis] - whole.lo[axis];
+    if (!(extent > 0)) continue;
+    std::array<Box, kSplitBins> bins;
+    const auto bin_of = [&](std::size_t k) {
+      const double centre = (box[k].lo[axis] + box[k].hi[axis]) / 2;
+      return std::clamp(static_cast<int>((centre - lo) / extent * kSplitBins), 0, kSplitBins - 1);
+    };
+    for (std::size_t k = 0; k < n; ++k) bins[static_cast<std::size_t>(bin_of(k))].add(box[k]);
+    std::array<Box, kSplitBins + 1> suffix;
+    for (int k = kSplitBins; k-- > 0;) {
+      suffix[static_cast<std::size_t>(k)] = suffix[static_cast<std::size_t>(k) + 1];
+      suffix[static_cast<std::size_t>(k)].add(bins[static_cast<std::size_t>(k)]);
     }
     Box prefix;
-    std::size_t best_count = 0;
-    for (std::size_t k = 1; k < n; ++k) {
-      prefix.add(box[sorted[k - 1]]);
-      if (centre(sorted[k - 1]) == centre(sorted[k])) continue;  // a cut lies between distinct centroids
-      const double cost = prefix.padded_area(padding) + suffix[k].padded_area(padding);
+    for (int k = 1; k < kSplitBins; ++k) {
+      prefix.add(bins[static_cast<std::size_t>(k) - 1]);
+      const Box& rest = suffix[static_cast<std::size_t>(k)];
+      if (!(prefix.hi[axis] >= prefix.lo[axis]) || !(rest.hi[axis] >= rest.lo[axis])) continue;  // a side is empty
+      const double cost = prefix.padded_area(padding) + rest.padded_area(padding);
       if (cost < best_cost) {
         best_cost = cost;
-        best_count = k;
+        best_axis = axis;
+        best_cut = k;
       }
     }
-    if (best_count > 0) best_below.assign(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(best_count));
   }
-  if (best_below.empty()) {
+  if (best_axis < 0) {
     out.push_back(std::move(faces));
     return;
   }
-  std::vector<std::uint8_t> is_below(n, 0);
-  for (auto k : best_below) is_below[k] = 1;
   std::vector<std::uint32_t> below, above;
-  for (std::size_t k = 0; k < n; ++k) (is_below[k] ? below : above).push_back(faces[k]);
+  {
+    const double lo = whole.lo[best_axis], extent = whole.hi[best_axis] - whole.lo[best_axis];
+    for (std::size_t k = 0; k < n; ++k) {
+      const double centre = (box[k].lo[best_axis] + box[k].hi[best_axis]) / 2;
+      const int bin = std::clamp(static_cast<int>((centre - lo) / extent * kSplitBins), 0, kSplitBins - 1);
+      (bin < best_cut ? below : above).push_back(faces[k]);
+    }
+  }
   // A side may fall apart into pieces that touch nowhere; each is a chart of its own.
   for (auto* side : {&below, &above})
     for (auto& piece : connected_pieces(pp, std::move(*side))) split_sparse(pp, std::move(piece), padding, depth - 1, out);
@@ -274,6 +291,9 @@ PatchCharts make_patch_charts(const scene::TriangleMesh& mesh, const scene::View
   pp.patch = &patch;
   pp.texel.resize(patch.vertices.size());
   pp.valid.resize(patch.vertices.size(), 0);
+  pp.scratch_parent.resize(patch.vertices.size());
+  std::iota(pp.scratch_parent.begin(), pp.scratch_parent.end(), 0u);
+  pp.scratch_piece.assign(patch.vertices.size(), -1);
   for (std::size_t k = 0; k < patch.vertices.size(); ++k) {
     Eigen::Vector2d pixel;
     if (view.camera.project(mesh.vertices[patch.vertices[k]].cast<double>(), pixel) && pixel.allFinite()) {
