@@ -98,8 +98,16 @@ void select_overlap_free(const ProjectedPatch& pp, const std::vector<std::uint32
 
 
 // Connected pieces (through shared vertices) of an overlap-free face set, each in ascending face order.
-std::vector<std::vector<std::uint32_t>> connected_pieces(const ProjectedPatch& pp, std::vector<std::uint32_t> faces) {
-  std::sort(faces.begin(), faces.end());
+// A tile face with its corners as patch vertex indices, so cutting charts again and again does
+// not look the corners up each time.
+struct LocalFace {
+  std::uint32_t face;
+  std::array<std::uint32_t, 3> corner;
+};
+
+// Connected pieces (through shared vertices) of a face set in ascending face order; each piece
+// keeps that order.
+std::vector<std::vector<LocalFace>> connected_pieces(const ProjectedPatch& pp, const std::vector<LocalFace>& faces) {
   // Union-find over the patch's vertex numbering in the patch's scratch arrays, reset afterwards
   // by the vertices touched: charts are cut many times, and fresh arrays of the whole patch per
   // cut would cost more than the faces.
@@ -114,29 +122,36 @@ std::vector<std::vector<std::uint32_t>> connected_pieces(const ProjectedPatch& p
     b = find(b);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   };
-  std::vector<std::uint32_t> touched;
-  touched.reserve(faces.size() * 3);
-  for (auto f : faces) {
-    const auto& face = pp.mesh->faces[f];
-    const std::uint32_t a = pp.local(face[0]), b = pp.local(face[1]), c = pp.local(face[2]);
-    touched.insert(touched.end(), {a, b, c});
-    join(a, b);
-    join(a, c);
+  for (const LocalFace& f : faces) {
+    join(f.corner[0], f.corner[1]);
+    join(f.corner[0], f.corner[2]);
   }
-  std::vector<std::vector<std::uint32_t>> pieces;
-  for (std::size_t k = 0; k < faces.size(); ++k) {
-    const std::uint32_t root = find(touched[3 * k]);
+  std::vector<std::vector<LocalFace>> pieces;
+  for (const LocalFace& f : faces) {
+    const std::uint32_t root = find(f.corner[0]);
     if (piece_of_root[root] < 0) {
       piece_of_root[root] = static_cast<std::int64_t>(pieces.size());
       pieces.emplace_back();
     }
-    pieces[static_cast<std::size_t>(piece_of_root[root])].push_back(faces[k]);
+    pieces[static_cast<std::size_t>(piece_of_root[root])].push_back(f);
   }
-  for (const std::uint32_t v : touched) {
-    parent[v] = v;
-    piece_of_root[v] = -1;
-  }
+  for (const LocalFace& f : faces)
+    for (const std::uint32_t v : f.corner) {
+      parent[v] = v;
+      piece_of_root[v] = -1;
+    }
   return pieces;
+}
+
+std::vector<LocalFace> with_corners(const ProjectedPatch& pp, std::vector<std::uint32_t> faces) {
+  std::sort(faces.begin(), faces.end());
+  std::vector<LocalFace> out;
+  out.reserve(faces.size());
+  for (const std::uint32_t f : faces) {
+    const auto& face = pp.mesh->faces[f];
+    out.push_back({f, {pp.local(face[0]), pp.local(face[1]), pp.local(face[2])}});
+  }
+  return out;
 }
 
 // A chart whose faces leave most of its rectangle empty (a long spur off a compact body, an L)
@@ -165,17 +180,23 @@ struct Box {
   }
 };
 
-void split_sparse(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, int padding, int depth,
+void split_sparse(const ProjectedPatch& pp, const std::vector<LocalFace>& faces, int padding, int depth,
                   std::vector<std::vector<std::uint32_t>>& out) {
+  const auto keep_whole = [&] {
+    std::vector<std::uint32_t> ids;
+    ids.reserve(faces.size());
+    for (const LocalFace& f : faces) ids.push_back(f.face);
+    out.push_back(std::move(ids));
+  };
   const std::size_t n = faces.size();
   std::vector<Box> box(n);
   Box whole;
   double face_area = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const auto& f = pp.mesh->faces[faces[k]];
-    const Eigen::Vector2d& a = pp.at(f[0]);
-    const Eigen::Vector2d& b = pp.at(f[1]);
-    const Eigen::Vector2d& c = pp.at(f[2]);
+    const auto& corner = faces[k].corner;
+    const Eigen::Vector2d& a = pp.texel[corner[0]];
+    const Eigen::Vector2d& b = pp.texel[corner[1]];
+    const Eigen::Vector2d& c = pp.texel[corner[2]];
     box[k].lo = a.cwiseMin(b).cwiseMin(c);
     box[k].hi = a.cwiseMax(b).cwiseMax(c);
     face_area += std::fabs(orient(a, b, c)) / 2;
@@ -183,7 +204,7 @@ void split_sparse(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, in
   }
   if (depth == 0 || n < 2 || whole.padded_area(padding) < kMinSplitArea ||
       face_area >= kCompactFill * whole.padded_area(padding)) {
-    out.push_back(std::move(faces));
+    keep_whole();
     return;
   }
   // Cuts at the boundaries of kSplitBins equal bins of the face centres along each axis (as
@@ -219,10 +240,10 @@ void split_sparse(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, in
     }
   }
   if (best_axis < 0) {
-    out.push_back(std::move(faces));
+    keep_whole();
     return;
   }
-  std::vector<std::uint32_t> below, above;
+  std::vector<LocalFace> below, above;
   {
     const double lo = whole.lo[best_axis], extent = whole.hi[best_axis] - whole.lo[best_axis];
     for (std::size_t k = 0; k < n; ++k) {
@@ -233,7 +254,7 @@ void split_sparse(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, in
   }
   // A side may fall apart into pieces that touch nowhere; each is a chart of its own.
   for (auto* side : {&below, &above})
-    for (auto& piece : connected_pieces(pp, std::move(*side))) split_sparse(pp, std::move(piece), padding, depth - 1, out);
+    for (const auto& piece : connected_pieces(pp, *side)) split_sparse(pp, piece, padding, depth - 1, out);
 }
 
 Chart lay_out(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, std::uint32_t patch_index,
@@ -321,9 +342,9 @@ PatchCharts make_patch_charts(const scene::TriangleMesh& mesh, const scene::View
     std::vector<std::uint32_t> accepted, rest;
     select_overlap_free(pp, remaining, accepted, rest);
     if (first_round) result.split_faces = rest.size();
-    for (auto& piece : connected_pieces(pp, std::move(accepted))) {
+    for (const auto& piece : connected_pieces(pp, with_corners(pp, std::move(accepted)))) {
       std::vector<std::vector<std::uint32_t>> parts;
-      split_sparse(pp, std::move(piece), options.padding, kMaxSplitDepth, parts);
+      split_sparse(pp, piece, options.padding, kMaxSplitDepth, parts);
       for (auto& part : parts) result.charts.push_back(lay_out(pp, std::move(part), patch_index, options));
     }
     remaining = std::move(rest);
