@@ -1,10 +1,9 @@
 #pragma once
-// Packs chart shapes into atlas pages with a profile skyline: each chart is described, column by
-// column, by the rows its texels span, and is dropped onto the skyline of what the page already
-// holds at the lowest position where no column collides (ties: least area left under it, then
-// leftmost), tallest first. Charts interlock with the outline of the charts below them instead
-// of stacking bounding rectangles, so the empty corners of irregular charts are used. Pages are
-// at most max_size on each side; each is shrunk to what it holds.
+// Packs chart shapes into atlas pages. Each chart is described, column by column, by the rows its
+// texels span, and goes, tallest first, to the lowest position (ties: leftmost) where none of its
+// column spans meets a span already on the page, under overhangs too; so charts interlock and the
+// empty corners of irregular charts hold others. Pages are at most max_size on each side; each is
+// shrunk to what it holds.
 
 #include <cstdint>
 #include <vector>
