@@ -3,11 +3,13 @@ utexgen_node_library(utexgen_node_bake
   atlas_packer.cpp
   bake_tile.cpp
   chart.cpp
+  chart_footprint.cpp
   chart_sampler.cpp
   faces_sidecar.cpp
   fill_chart.cpp
   glb_writer.cpp
   obj_writer.cpp
+  page_background.cpp
   register.cpp
   surface_colour.cpp
   tile_layout.cpp

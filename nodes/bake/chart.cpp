@@ -21,6 +21,10 @@ struct ProjectedPatch {
   const TexturePatch* patch = nullptr;
   std::vector<Eigen::Vector2d> texel;  // per patch vertex: photo pixel * texel density
   std::vector<std::uint8_t> valid;
+  // Per patch vertex, for connected_pieces: a union-find parent (itself when idle) and a piece
+  // index (-1 when idle).
+  mutable std::vector<std::uint32_t> scratch_parent;
+  mutable std::vector<std::int64_t> scratch_piece;
 
   std::uint32_t local(std::uint32_t tile_vertex) const {
     return static_cast<std::uint32_t>(patch->local_index(tile_vertex));
@@ -92,40 +96,165 @@ void select_overlap_free(const ProjectedPatch& pp, const std::vector<std::uint32
   }
 }
 
-struct DisjointSets {
-  std::vector<std::uint32_t> parent;
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
+
+// Connected pieces (through shared vertices) of an overlap-free face set, each in ascending face order.
+// A tile face with its corners as patch vertex indices, so cutting charts again and again does
+// not look the corners up each time.
+struct LocalFace {
+  std::uint32_t face;
+  std::array<std::uint32_t, 3> corner;
+};
+
+// Connected pieces (through shared vertices) of a face set in ascending face order; each piece
+// keeps that order.
+std::vector<std::vector<LocalFace>> connected_pieces(const ProjectedPatch& pp, const std::vector<LocalFace>& faces) {
+  // Union-find over the patch's vertex numbering in the patch's scratch arrays, reset afterwards
+  // by the vertices touched: charts are cut many times, and fresh arrays of the whole patch per
+  // cut would cost more than the faces.
+  std::vector<std::uint32_t>& parent = pp.scratch_parent;
+  std::vector<std::int64_t>& piece_of_root = pp.scratch_piece;
+  const auto find = [&](std::uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
-  }
-  void join(std::uint32_t a, std::uint32_t b) {
+  };
+  const auto join = [&](std::uint32_t a, std::uint32_t b) {
     a = find(a);
     b = find(b);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  for (const LocalFace& f : faces) {
+    join(f.corner[0], f.corner[1]);
+    join(f.corner[0], f.corner[2]);
   }
-};
-
-// Connected pieces (through shared vertices) of an overlap-free face set, each in ascending face order.
-std::vector<std::vector<std::uint32_t>> connected_pieces(const ProjectedPatch& pp, std::vector<std::uint32_t> faces) {
-  std::sort(faces.begin(), faces.end());
-  DisjointSets sets(pp.patch->vertices.size());
-  for (auto f : faces) {
-    const auto& face = pp.mesh->faces[f];
-    sets.join(pp.local(face[0]), pp.local(face[1]));
-    sets.join(pp.local(face[0]), pp.local(face[2]));
-  }
-  std::vector<std::vector<std::uint32_t>> pieces;
-  std::vector<std::int64_t> piece_of_root(pp.patch->vertices.size(), -1);
-  for (auto f : faces) {
-    const std::uint32_t root = sets.find(pp.local(pp.mesh->faces[f][0]));
+  std::vector<std::vector<LocalFace>> pieces;
+  for (const LocalFace& f : faces) {
+    const std::uint32_t root = find(f.corner[0]);
     if (piece_of_root[root] < 0) {
       piece_of_root[root] = static_cast<std::int64_t>(pieces.size());
       pieces.emplace_back();
     }
     pieces[static_cast<std::size_t>(piece_of_root[root])].push_back(f);
   }
+  for (const LocalFace& f : faces)
+    for (const std::uint32_t v : f.corner) {
+      parent[v] = v;
+      piece_of_root[v] = -1;
+    }
   return pieces;
+}
+
+std::vector<LocalFace> with_corners(const ProjectedPatch& pp, std::vector<std::uint32_t> faces) {
+  std::sort(faces.begin(), faces.end());
+  std::vector<LocalFace> out;
+  out.reserve(faces.size());
+  for (const std::uint32_t f : faces) {
+    const auto& face = pp.mesh->faces[f];
+    out.push_back({f, {pp.local(face[0]), pp.local(face[1]), pp.local(face[2])}});
+  }
+  return out;
+}
+
+// A chart whose faces leave most of its rectangle empty (a long spur off a compact body, an L)
+// wastes the page even when packed by its outline: it is cut along the straight line, across x or
+// y, that shrinks the rectangles most (31 positions evenly across the chart), as
+// long as the pieces' padded rectangles come to less than the whole's by a margin (kSplitGain:
+// a cut adds padding around both pieces, and the packer fills part of a rectangle's empty
+// corners anyway); the pieces are cut again. Both sides of a cut sample the same photo through the same mapping, so the cut shows
+// no colour step.
+constexpr double kSplitGain = 0.97;
+constexpr double kMinSplitArea = 32.0 * 32.0;
+constexpr int kSplitBins = 32;
+// Charts whose faces cover this much of their padded rectangle are left whole without a search.
+constexpr double kCompactFill = 0.8;
+constexpr int kMaxSplitDepth = 6;
+
+struct Box {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
+  void add(const Box& b) {
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  double padded_area(int padding) const {
+    const Eigen::Vector2d extent = (hi - lo).array() + 1.0 + 2.0 * padding;
+    return extent.x() * extent.y();
+  }
+};
+
+void split_sparse(const ProjectedPatch& pp, const std::vector<LocalFace>& faces, int padding, int depth,
+                  std::vector<std::vector<std::uint32_t>>& out) {
+  const auto keep_whole = [&] {
+    std::vector<std::uint32_t> ids;
+    ids.reserve(faces.size());
+    for (const LocalFace& f : faces) ids.push_back(f.face);
+    out.push_back(std::move(ids));
+  };
+  const std::size_t n = faces.size();
+  std::vector<Box> box(n);
+  Box whole;
+  double face_area = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& corner = faces[k].corner;
+    const Eigen::Vector2d& a = pp.texel[corner[0]];
+    const Eigen::Vector2d& b = pp.texel[corner[1]];
+    const Eigen::Vector2d& c = pp.texel[corner[2]];
+    box[k].lo = a.cwiseMin(b).cwiseMin(c);
+    box[k].hi = a.cwiseMax(b).cwiseMax(c);
+    face_area += std::fabs(orient(a, b, c)) / 2;
+    whole.add(box[k]);
+  }
+  if (depth == 0 || n < 2 || whole.padded_area(padding) < kMinSplitArea ||
+      face_area >= kCompactFill * whole.padded_area(padding)) {
+    keep_whole();
+    return;
+  }
+  // Cuts at the boundaries of kSplitBins equal bins of the face centres along each axis (as
+  // binned bounding-volume builders do): linear in the faces, where sorting them was not.
+  double best_cost = whole.padded_area(padding) * kSplitGain;
+  int best_axis = -1;
+  double best_cut = 0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double lo = whole.lo[axis], extent = whole.hi[axis] - whole.lo[axis];
+    if (!(extent > 0)) continue;
+    std::array<Box, kSplitBins> bins;
+    const auto bin_of = [&](std::size_t k) {
+      const double centre = (box[k].lo[axis] + box[k].hi[axis]) / 2;
+      return std::clamp(static_cast<int>((centre - lo) / extent * kSplitBins), 0, kSplitBins - 1);
+    };
+    for (std::size_t k = 0; k < n; ++k) bins[static_cast<std::size_t>(bin_of(k))].add(box[k]);
+    std::array<Box, kSplitBins + 1> suffix;
+    for (int k = kSplitBins; k-- > 0;) {
+      suffix[static_cast<std::size_t>(k)] = suffix[static_cast<std::size_t>(k) + 1];
+      suffix[static_cast<std::size_t>(k)].add(bins[static_cast<std::size_t>(k)]);
+    }
+    Box prefix;
+    for (int k = 1; k < kSplitBins; ++k) {
+      prefix.add(bins[static_cast<std::size_t>(k) - 1]);
+      const Box& rest = suffix[static_cast<std::size_t>(k)];
+      if (!(prefix.hi[axis] >= prefix.lo[axis]) || !(rest.hi[axis] >= rest.lo[axis])) continue;  // a side is empty
+      const double cost = prefix.padded_area(padding) + rest.padded_area(padding);
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_axis = axis;
+        best_cut = k;
+      }
+    }
+  }
+  if (best_axis < 0) {
+    keep_whole();
+    return;
+  }
+  std::vector<LocalFace> below, above;
+  {
+    const double lo = whole.lo[best_axis], extent = whole.hi[best_axis] - whole.lo[best_axis];
+    for (std::size_t k = 0; k < n; ++k) {
+      const double centre = (box[k].lo[best_axis] + box[k].hi[best_axis]) / 2;
+      const int bin = std::clamp(static_cast<int>((centre - lo) / extent * kSplitBins), 0, kSplitBins - 1);
+      (bin < best_cut ? below : above).push_back(faces[k]);
+    }
+  }
+  // A side may fall apart into pieces that touch nowhere; each is a chart of its own.
+  for (auto* side : {&below, &above})
+    for (const auto& piece : connected_pieces(pp, *side)) split_sparse(pp, piece, padding, depth - 1, out);
 }
 
 Chart lay_out(const ProjectedPatch& pp, std::vector<std::uint32_t> faces, std::uint32_t patch_index,
@@ -183,6 +312,9 @@ PatchCharts make_patch_charts(const scene::TriangleMesh& mesh, const scene::View
   pp.patch = &patch;
   pp.texel.resize(patch.vertices.size());
   pp.valid.resize(patch.vertices.size(), 0);
+  pp.scratch_parent.resize(patch.vertices.size());
+  std::iota(pp.scratch_parent.begin(), pp.scratch_parent.end(), 0u);
+  pp.scratch_piece.assign(patch.vertices.size(), -1);
   for (std::size_t k = 0; k < patch.vertices.size(); ++k) {
     Eigen::Vector2d pixel;
     if (view.camera.project(mesh.vertices[patch.vertices[k]].cast<double>(), pixel) && pixel.allFinite()) {
@@ -210,8 +342,11 @@ PatchCharts make_patch_charts(const scene::TriangleMesh& mesh, const scene::View
     std::vector<std::uint32_t> accepted, rest;
     select_overlap_free(pp, remaining, accepted, rest);
     if (first_round) result.split_faces = rest.size();
-    for (auto& piece : connected_pieces(pp, std::move(accepted)))
-      result.charts.push_back(lay_out(pp, std::move(piece), patch_index, options));
+    for (const auto& piece : connected_pieces(pp, with_corners(pp, std::move(accepted)))) {
+      std::vector<std::vector<std::uint32_t>> parts;
+      split_sparse(pp, piece, options.padding, kMaxSplitDepth, parts);
+      for (auto& part : parts) result.charts.push_back(lay_out(pp, std::move(part), patch_index, options));
+    }
     remaining = std::move(rest);
   }
   return result;
