@@ -33,6 +33,33 @@ struct VertexView {
   auto operator<=>(const VertexView&) const = default;
 };
 
+// Window requests are 80 bytes each and a tile with every vertex pinned has one per (vertex,
+// candidate view): built all at once they were the largest per-tile table of the run. A batch
+// holds whole views only, so every photo band is still read with the same bounds as in one call
+// and each sample is the same; batches go in descending view order like the photos inside one
+// call (window_sampler.cpp says why).
+std::vector<WindowSample> sample_in_view_batches(const scene::Scene& scene, const scene::ImageStore& images,
+                                                 const scene::TriangleMesh& mesh, const std::vector<VertexView>& keys,
+                                                 const std::vector<SurfaceSquare>& squares, int window,
+                                                 std::size_t requests_per_batch) {
+  std::vector<WindowSample> samples(keys.size());
+  std::vector<WindowRequest> requests;
+  std::size_t end = keys.size();
+  while (end > 0) {
+    std::size_t begin = end;
+    while (begin > 0 && (end - begin < requests_per_batch || keys[begin - 1].view == keys[begin].view)) --begin;
+    requests.resize(end - begin);
+    for (std::size_t i = begin; i < end; ++i) {
+      requests[i - begin] = {keys[i].view, mesh.vertices[keys[i].vertex].cast<double>()};
+      if (!squares.empty()) requests[i - begin].square = squares[keys[i].vertex];
+    }
+    const std::vector<WindowSample> batch = sample_windows(scene, images, requests, window);
+    std::copy(batch.begin(), batch.end(), samples.begin() + static_cast<std::ptrdiff_t>(begin));
+    end = begin;
+  }
+  return samples;
+}
+
 Eigen::Vector3f mean(const std::vector<Eigen::Vector3f>& colours) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& c : colours) sum += c.cast<double>();
@@ -101,12 +128,8 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
       if (on_boundary[v])
         squares[v] = surface_square(scene, mesh.vertices[v].cast<double>(), normals[v], candidates.of_vertex(v), window);
   }
-  std::vector<WindowRequest> requests(keys.size());
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    requests[i] = {keys[i].view, mesh.vertices[keys[i].vertex].cast<double>()};
-    if (!squares.empty()) requests[i].square = squares[keys[i].vertex];
-  }
-  const std::vector<WindowSample> samples = sample_windows(scene, images, requests, window);
+  const std::vector<WindowSample> samples = sample_in_view_batches(scene, images, mesh, keys, squares, window,
+                                                                     std::max<std::size_t>(1, options.requests_per_batch));
   stats.samples = samples.size();
   auto sample_of = [&](std::uint32_t view, std::uint32_t vertex) -> const WindowSample& {
     auto it = std::lower_bound(keys.begin(), keys.end(), VertexView{view, vertex});

@@ -42,6 +42,9 @@ struct GlobalReferenceOptions {
   // Added to both colours of a gain: in near-black windows the ratio of two small, noisy values says
   // nothing about the exposure (the synthetic photos' pixel noise is 0.01).
   double gain_dark_floor = 0.02;
+  // Window requests sampled at once, rounded up to whole views: bounds the node's memory per tile.
+  // Not a pipeline parameter (it changes no result); tests make it small to cut many batches.
+  std::size_t requests_per_batch = std::size_t{1} << 15;
 };
 
 // Fills the adjustments of the boundary vertices of every patch, in options.model (an offset

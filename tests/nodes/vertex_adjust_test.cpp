@@ -10,7 +10,9 @@
 #include "nodes/common/labeling.h"
 #include "nodes/common/seam_measure.h"
 #include "nodes/common/texture_patches.h"
+#include "nodes/vertex_adjust/global_reference.h"
 #include "nodes/vertex_adjust/patch_builder.h"
+#include "nodes/vertex_adjust/pinned_vertices.h"
 #include "nodes/vertex_adjust/register.h"
 #include "nodes/vertex_adjust/testing/colour_test_scene.h"
 
@@ -456,6 +458,50 @@ TEST(GlobalReference, SameResultWhateverTheThreadCount) {
     for (std::size_t i = 0; i < one.patches[p].adjustment.size(); ++i) {
       EXPECT_EQ(one.patches[p].adjustment[i], many.patches[p].adjustment[i]);
       nonzero += one.patches[p].adjustment[i] != Eigen::Vector3f::Zero();
+    }
+  }
+  EXPECT_GT(nonzero, 100u);
+}
+
+TEST(GlobalReference, SameResultWhateverTheBatchOfWindowRequests) {
+  testing::TempDir dir("utx_colour");
+  std::vector<scene::Camera> cameras;
+  std::vector<testing::PixelColour> photos;
+  for (int k = 0; k < 5; ++k) {
+    cameras.push_back(down_camera(300, 300, 40.0, {3.0 + 0.29 * k, 2.5 - 0.17 * k, 9.0 + 0.5 * k}));
+    photos.push_back(photo_of_plane(cameras.back(), [k](double x, double y) {
+      return Eigen::Vector3f(0.5f + 0.4f * std::sin(x * 2.7 + k), 0.5f + 0.4f * std::cos(y * 1.9 - k), 0.2f);
+    }));
+  }
+  auto scene = testing::make_scene(dir.path(), cameras, photos);
+  const SceneContext context = testing::scene_context(scene);
+  const scene::TriangleMesh mesh = grid_mesh(20, 16, 0.25);
+  Labeling labeling;
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) labeling.face_view.push_back(static_cast<int>((f * 5 / 11) % 5));
+  const Candidates candidates = all_see(mesh, {0, 1, 2, 3, 4});
+
+  auto adjust_with_batch = [&](std::size_t requests_per_batch) {
+    TexturePatches patches = build_texture_patches(mesh, labeling, scene->views.size());
+    GlobalReferenceOptions options;
+    options.requests_per_batch = requests_per_batch;
+    const std::vector<std::uint8_t> every_vertex(mesh.num_vertices(), 1);
+    pin_vertices(every_vertex, patches);
+    adjust_boundaries_to_global_reference(*scene, *context.images, mesh, candidates, options, patches);
+    return patches;
+  };
+  // One view per batch, a few views per batch (cut inside no view), and everything at once.
+  const TexturePatches whole = adjust_with_batch(std::size_t{1} << 30);
+  std::size_t nonzero = 0;
+  for (const std::size_t batch : {std::size_t{1}, std::size_t{700}}) {
+    const TexturePatches batched = adjust_with_batch(batch);
+    ASSERT_EQ(whole.patches.size(), batched.patches.size());
+    for (std::size_t p = 0; p < whole.patches.size(); ++p) {
+      EXPECT_EQ(whole.patches[p].boundary, batched.patches[p].boundary) << "batch " << batch << ", patch " << p;
+      ASSERT_EQ(whole.patches[p].adjustment.size(), batched.patches[p].adjustment.size());
+      for (std::size_t i = 0; i < whole.patches[p].adjustment.size(); ++i) {
+        EXPECT_EQ(whole.patches[p].adjustment[i], batched.patches[p].adjustment[i]) << "batch " << batch;
+        nonzero += whole.patches[p].adjustment[i] != Eigen::Vector3f::Zero();
+      }
     }
   }
   EXPECT_GT(nonzero, 100u);
