@@ -12,6 +12,17 @@ void tune_allocator_for_large_buffers() {
   // the order in which threads happened to free their first big blocks.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  // One heap for every thread. With one per thread (glibc's default up to 8 per core), each TBB
+  // worker's heap keeps what its own tiles freed, so a block one worker frees is not reused for
+  // the other's next tile and every heap grows to its own worst case; small blocks still come
+  // from each thread's cache without the lock (docs/memory.md has the measurements).
+  mallopt(M_ARENA_MAX, 1);
+#endif
+}
+
+void return_free_heap_to_system() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
 #endif
 }
 

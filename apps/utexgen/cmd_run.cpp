@@ -26,6 +26,7 @@
 #include "apps/utexgen/pipeline_file.h"
 #include "apps/utexgen/run_report_writer.h"
 #include "apps/utexgen/tile_inputs_key.h"
+#include "core/allocator_tuning.h"
 #include "core/atomic_file.h"
 #include "eval/holdout.h"
 #include "graph/cache_key.h"
@@ -260,6 +261,9 @@ int run_pipeline(const RunOptions& options) {
       if (outcome.report.status == graph::TileStatus::Done) store_key(out / "tiles" / id, tile_keys.at(id));
       else remove_outdated_results(out / "tiles" / id, tile_keys.at(id));
       writer.tile_finished(outcome);
+      // The tile's intermediate tables are freed by now: give their pages back before the next
+      // tile grows the heap again.
+      core::return_free_heap_to_system();
     };
 
     graph::TileSource source;
