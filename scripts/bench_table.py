@@ -59,23 +59,16 @@ def node_table(record):
     return nodes
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--utexgen", required=True)
-    parser.add_argument("--preset", default="medium")
-    parser.add_argument("--out", default="out/bench")
-    args = parser.parse_args()
-    os.makedirs(args.out, exist_ok=True)
-    binary = args.utexgen
-
-    scene_dir = scene(binary, args.preset, args.out)
+def compare(binary, preset, out):
+    """The default pipeline against the per-tile baseline on one scene: node times and quality."""
+    scene_dir = scene(binary, preset, out)
     rows = {}
     for name in ("utexgen", "tile_local"):
-        out_dir = os.path.join(args.out, f"{args.preset}_{name}")
+        out_dir = os.path.join(out, f"{preset}_{name}")
         record = run(binary, os.path.join("pipelines", name + ".json"), scene_dir, out_dir)
         rows[name] = (record, evaluate(binary, scene_dir, out_dir))
 
-    print(f"\n## {args.preset}: per node (seconds summed over tiles; throughput in face-view pairs/s)\n")
+    print(f"\n## {preset}: per node (seconds summed over tiles; throughput in face-view pairs/s)\n")
     print("| node | utexgen s | utexgen Mpairs/s | tile_local s | tile_local Mpairs/s |")
     print("|---|---|---|---|---|")
     tables = {k: node_table(v[0]) for k, v in rows.items()}
@@ -86,7 +79,7 @@ def main():
             cells += ["—", "—"] if seconds is None else [f"{seconds:.2f}", f"{pairs / seconds / 1e6:.2f}" if pairs and seconds > 0 else "—"]
         print(f"| {node} | " + " | ".join(cells) + " |")
 
-    print(f"\n## {args.preset}: whole run and quality\n")
+    print(f"\n## {preset}: whole run and quality\n")
     print("| pipeline | wall s | peak RSS MiB | PSNR dB | gross error % | tile-seam jump excess | jump control | seam error ratio | visibility error % | occluder % | coverage % |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, (record, ev) in rows.items():
@@ -97,22 +90,63 @@ def main():
               f"{seams.get('seam_error_ratio', 0):.3f} | "
               f"{100 * faces.get('visibility_error_rate', 0):.3f} | {100 * faces.get('occluder_rate', 0):.3f} | {100 * ev['coverage']:.1f} |")
 
-    # The image cache holds up to its cap of whatever the scene's photos are, so a scene with more
-    # photos fills more of it; the second cap is small enough to be full in every grid, so what
-    # grows there grows outside the cache.
-    print("\n## scaling: same tile size, more tiles (default pipeline)\n")
-    print("| grid | tiles | photos | faces | image cache cap MiB | wall s | s per tile | peak RSS MiB |")
-    print("|---|---|---|---|---|---|---|---|")
-    for cache_mib in (256, 64):
-        for grid in ("2x2", "4x4"):
-            sdir = scene(binary, "small", args.out, tiles=grid)
-            record = run(binary, os.path.join("pipelines", "utexgen.json"), sdir,
-                         os.path.join(args.out, f"scale_{grid}_{cache_mib}"), "--cache-mib", str(cache_mib))
-            faces = sum(n.get("stats", {}).get("faces", 0) for t in record["tiles"] for n in t.get("nodes", [])
-                        if n["node"] == "coarse_visibility")
-            tiles = len(record["tiles"])
-            print(f"| {grid} | {tiles} | {record.get('views', 0)} | {int(faces)} | {cache_mib} | {record['measured_wall_seconds']:.1f} | "
-                  f"{record['measured_wall_seconds'] / tiles:.2f} | {record.get('peak_rss_mib', 0):.0f} |")
+
+
+def tile_faces(record):
+    return sum(n.get("stats", {}).get("faces", 0) for t in record["tiles"] for n in t.get("nodes", [])
+               if n["node"] == "coarse_visibility")
+
+
+def scale(binary, preset, grids, out):
+    """The default pipeline on one tile size at several grids: what grows with the number of tiles."""
+    rows = []
+    for grid in grids:
+        sdir = scene(binary, preset, out, tiles=grid)
+        record = run(binary, os.path.join("pipelines", "utexgen.json"), sdir, os.path.join(out, f"scale_{preset}_{grid}"))
+        rows.append((grid, record))
+
+    print(f"\n## scaling: synth --preset {preset} --tiles GRID, default pipeline and settings\n")
+    print("| grid | tiles | photos | faces | wall s | wall s per tile | peak RSS MiB |")
+    print("|---|---|---|---|---|---|---|")
+    for grid, record in rows:
+        tiles = len(record["tiles"])
+        wall = record["measured_wall_seconds"]
+        print(f"| {grid} | {tiles} | {record.get('views', 0)} | {int(tile_faces(record))} | {wall:.1f} | "
+              f"{wall / tiles:.2f} | {record.get('peak_rss_mib', 0):.0f} |")
+
+    # Global nodes run once per scene; divided by the tiles too, so every row adds up to the
+    # node seconds of the run per tile.
+    print(f"\n## scaling: node seconds per tile (summed over the run, divided by its tiles)\n")
+    print("| node | " + " | ".join(grid for grid, _ in rows) + " |")
+    print("|---|" + "---|" * len(rows))
+    tables = [(node_table(record), len(record["tiles"])) for _, record in rows]
+    global_nodes = {n["node"] for _, record in rows for n in record.get("global_nodes", [])}
+    for node in sorted(set().union(*(t for t, _ in tables))):
+        label = node + (" (once per scene)" if node in global_nodes else "")
+        cells = [f"{t[node][0] / tiles:.3f}" if node in t else "—" for t, tiles in tables]
+        print(f"| {label} | " + " | ".join(cells) + " |")
+
+    if len(rows) >= 2:
+        (g0, r0), (g1, r1) = rows[-2], rows[-1]
+        rss = 100 * (r1.get("peak_rss_mib", 0) / max(r0.get("peak_rss_mib", 1), 1) - 1)
+        per_tile = [r["measured_wall_seconds"] / len(r["tiles"]) for r in (r0, r1)]
+        print(f"\n{g0} -> {g1}: peak RSS {rss:+.1f} %, wall per tile {100 * (per_tile[1] / per_tile[0] - 1):+.1f} %")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--utexgen", required=True)
+    parser.add_argument("--preset", default="medium")
+    parser.add_argument("--out", default="out/bench")
+    parser.add_argument("--scale", action="store_true", help="only the scaling tables (the default pipeline at several grids)")
+    parser.add_argument("--scale-preset", default="large", help="the preset whose tile size --scale keeps")
+    parser.add_argument("--grids", default="2x2,4x4,8x6", help="--scale: the tile grids, smallest first")
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    if args.scale:
+        scale(args.utexgen, args.scale_preset, [g for g in args.grids.split(",") if g], args.out)
+        return
+    compare(args.utexgen, args.preset, args.out)
 
 
 if __name__ == "__main__":
