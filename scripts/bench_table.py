@@ -97,22 +97,34 @@ def tile_faces(record):
                if n["node"] == "coarse_visibility")
 
 
-def scale(binary, preset, grids, out):
+def scale(binary, preset, grids, out, reuse):
     """The default pipeline on one tile size at several grids: what grows with the number of tiles."""
     rows = []
     for grid in grids:
         sdir = scene(binary, preset, out, tiles=grid)
-        record = run(binary, os.path.join("pipelines", "utexgen.json"), sdir, os.path.join(out, f"scale_{preset}_{grid}"))
+        run_dir = os.path.join(out, f"scale_{preset}_{grid}")
+        record_file = os.path.join(run_dir, "run.json")
+        if reuse and os.path.exists(record_file):  # a finished run of an earlier bench: tabulated again
+            with open(record_file) as f:
+                record = json.load(f)
+            record["measured_wall_seconds"] = record["wall_seconds"]
+            print(f"scale {grid}: reusing {record_file}", file=sys.stderr)
+        else:
+            record = run(binary, os.path.join("pipelines", "utexgen.json"), sdir, run_dir)
         rows.append((grid, record))
 
     print(f"\n## scaling: synth --preset {preset} --tiles GRID, default pipeline and settings\n")
-    print("| grid | tiles | photos | faces | wall s | wall s per tile | peak RSS MiB |")
-    print("|---|---|---|---|---|---|---|")
+    # Border tiles are seen by fewer photos than inner ones, so the work per tile rises with the
+    # share of inner tiles: the face-view pairs per tile say how much.
+    print("| grid | tiles | photos | faces | face-view pairs per tile | wall s | wall s per tile | wall s per M pairs | peak RSS MiB |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for grid, record in rows:
         tiles = len(record["tiles"])
         wall = record["measured_wall_seconds"]
-        print(f"| {grid} | {tiles} | {record.get('views', 0)} | {int(tile_faces(record))} | {wall:.1f} | "
-              f"{wall / tiles:.2f} | {record.get('peak_rss_mib', 0):.0f} |")
+        pairs = sum(n.get("stats", {}).get("pairs", 0) for t in record["tiles"] for n in t.get("nodes", [])
+                    if n["node"] == "photo_consistency")
+        print(f"| {grid} | {tiles} | {record.get('views', 0)} | {int(tile_faces(record))} | {pairs / tiles / 1e6:.2f} M | "
+              f"{wall:.1f} | {wall / tiles:.2f} | {wall / max(pairs / 1e6, 1e-9):.2f} | {record.get('peak_rss_mib', 0):.0f} |")
 
     # Global nodes run once per scene; divided by the tiles too, so every row adds up to the
     # node seconds of the run per tile.
@@ -141,10 +153,12 @@ def main():
     parser.add_argument("--scale", action="store_true", help="only the scaling tables (the default pipeline at several grids)")
     parser.add_argument("--scale-preset", default="large", help="the preset whose tile size --scale keeps")
     parser.add_argument("--grids", default="2x2,4x4,8x6", help="--scale: the tile grids, smallest first")
+    parser.add_argument("--reuse", action="store_true",
+                        help="--scale: tabulate a grid's finished run from an earlier bench instead of running it again")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     if args.scale:
-        scale(args.utexgen, args.scale_preset, [g for g in args.grids.split(",") if g], args.out)
+        scale(args.utexgen, args.scale_preset, [g for g in args.grids.split(",") if g], args.out, args.reuse)
         return
     compare(args.utexgen, args.preset, args.out)
 
