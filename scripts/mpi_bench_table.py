@@ -74,8 +74,8 @@ READS_PHOTO_PIXELS = {"coarse_visibility", "photo_consistency", "vertex_adjust",
 
 
 def projection(record_dir, scene):
-    """Node seconds of the one-rank run scaled to Goheung. DepthRender by photo pixels; SceneIndex and
-    the per-tile nodes by faces; and, as the upper column, the nodes that read photos also by the
+    """Node seconds of the one-rank run scaled to Goheung. DepthRender by photo pixels; the other
+    global and after-tiles nodes and the per-tile nodes by faces; and, as the upper column, the nodes that read photos also by the
     photo pixels per face (Goheung has more of them per face than the synthetic scene)."""
     size = scene_size(scene)
     with open(os.path.join(record_dir, "run.json")) as f:
@@ -92,7 +92,7 @@ def projection(record_dir, scene):
         if n["node"] == "depth_render":
             p = n["seconds"] / pixels * goheung_pixels
             rows.append((n["node"], n["seconds"], n["seconds"] / pixels, "photo megapixel", p, p))
-        elif n["node"] == "scene_index":
+        else:  # SceneIndex, Tileset: by faces
             p = n["seconds"] / size["faces"] * GOHEUNG["faces"]
             rows.append((n["node"], n["seconds"], n["seconds"] / size["faces"] * 1e6, "million faces", p, p))
     for node, seconds in sorted(per_node.items()):
