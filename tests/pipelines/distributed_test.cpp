@@ -68,16 +68,7 @@ class Distributed : public ::testing::Test {
   }
 
   // The tiles' files, byte for byte, except the timings in faces.json's "stats".
-  static std::map<std::string, std::string> tiles_of(const fs::path& out) {
-    std::map<std::string, std::string> files = read_tree(out / "tiles");
-    for (auto& [name, content] : files)
-      if (name.size() > 11 && name.compare(name.size() - 11, 11, ".faces.json") == 0) {
-        json j = json::parse(content);
-        j.erase("stats");
-        content = j.dump();
-      }
-    return files;
-  }
+  static std::map<std::string, std::string> tiles_of(const fs::path& out) { return without_timings(read_tree(out / "tiles")); }
 
   // The process of rank `rank` of the job writing into `out`, found by its command line and its
   // launcher's environment; 0 when there is none.

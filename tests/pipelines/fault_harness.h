@@ -44,6 +44,9 @@ bool running_as_root();
 
 // Every regular file under `dir`, relative path -> content (for byte-identical comparisons).
 std::map<std::string, std::string> read_tree(const std::filesystem::path& dir);
+// `files` (read_tree) with the timings in each faces.json's "stats" taken out: what must be equal,
+// byte for byte, between two runs of the same inputs.
+std::map<std::string, std::string> without_timings(std::map<std::string, std::string> files);
 // Paths under `dir` that are temporary files, staging folders or a lock of a finished run.
 std::vector<std::string> leftovers(const std::filesystem::path& dir);
 

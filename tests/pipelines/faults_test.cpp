@@ -68,13 +68,7 @@ class Faults : public ::testing::Test {
   // The tiles' files, byte for byte, except the timings in faces.json's "stats".
   static std::map<std::string, std::string> tiles_of(const fs::path& out) { return comparable(read_tree(out / "tiles")); }
   static std::map<std::string, std::string> comparable(std::map<std::string, std::string> files) {
-    for (auto& [name, content] : files)
-      if (name.size() > 11 && name.compare(name.size() - 11, 11, ".faces.json") == 0) {
-        json j = json::parse(content);
-        j.erase("stats");
-        content = j.dump();
-      }
-    return files;
+    return without_timings(std::move(files));
   }
   static std::vector<std::string> tile_ids() {
     std::vector<std::string> ids;
