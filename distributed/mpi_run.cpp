@@ -119,33 +119,14 @@ class MpiRun::Impl : public graph::WorkShare {
   int ranks() const override { return ranks_; }
 
   void split(const std::string& stage, std::size_t count, const std::function<void(std::size_t)>& item) override {
-    std::exception_ptr own;
-    std::string error;
-    try {
-      while (const auto i = claim(stage, count)) item(*i);
-    } catch (const graph::Cancelled&) {
-      own = std::current_exception();
-    } catch (const std::exception& e) {
-      own = std::current_exception();
-      error = e.what();
-    }
-    settle(stage, error, own, Coordinator::Wait::UnlessStopped);
+    settle(stage, attempt([&] {
+             while (const auto i = claim(stage, count)) item(*i);
+           }),
+           Coordinator::Wait::UnlessStopped);
   }
 
   void on_first_rank(const std::string& stage, const std::function<void()>& produce) override {
-    std::exception_ptr own;
-    std::string error;
-    if (rank_ == 0) {
-      try {
-        produce();
-      } catch (const graph::Cancelled&) {
-        own = std::current_exception();
-      } catch (const std::exception& e) {
-        own = std::current_exception();
-        error = e.what();
-      }
-    }
-    settle(stage, error, own, Coordinator::Wait::ForFirstRank);
+    settle(stage, rank_ == 0 ? attempt(produce) : Attempt{}, Coordinator::Wait::ForFirstRank);
   }
 
   std::optional<std::size_t> claim(const std::string& stage, std::size_t count) {
@@ -204,11 +185,30 @@ class MpiRun::Impl : public graph::WorkShare {
   }
 
  private:
+  // This rank's part of a stage: its exception, kept to be rethrown once the others know (a
+  // cancel is no failure to report).
+  struct Attempt {
+    std::exception_ptr own;
+    std::string error;
+  };
+  static Attempt attempt(const std::function<void()>& work) {
+    Attempt a;
+    try {
+      work();
+    } catch (const graph::Cancelled&) {
+      a.own = std::current_exception();
+    } catch (const std::exception& e) {
+      a.own = std::current_exception();
+      a.error = e.what();
+    }
+    return a;
+  }
+
   // Rethrows this rank's own exception first (its cause is the one to act on), then what the
   // other ranks reported.
-  void settle(const std::string& stage, const std::string& error, std::exception_ptr own, Coordinator::Wait wait) {
-    const Outcome outcome = finish(stage, error, wait);
-    if (own) std::rethrow_exception(own);
+  void settle(const std::string& stage, const Attempt& mine, Coordinator::Wait wait) {
+    const Outcome outcome = finish(stage, mine.error, wait);
+    if (mine.own) std::rethrow_exception(mine.own);
     if (outcome.cancelled) throw graph::Cancelled();
     if (!outcome.failure.empty()) throw graph::WorkShareError(stage + " failed on another rank: " + outcome.failure);
   }

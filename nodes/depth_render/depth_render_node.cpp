@@ -76,9 +76,10 @@ class DepthRenderNode : public graph::Node {
       std::error_code ignored;
       std::filesystem::remove(manifest, ignored);
     }
-    const BatchPlan plan = plan_batches(scene, ctx.share().ranks());
+    // Sizing the batches probes every view's buffer: only worth it when there is something to render.
+    const BatchPlan plan = maps ? BatchPlan{} : plan_batches(scene, ctx.share().ranks());
     std::map<std::size_t, RenderedBatch> rendered;
-    ctx.share().split(ctx.node_name(), maps ? 0 : plan.count(), [&](std::size_t b) {
+    ctx.share().split(ctx.node_name(), plan.count(), [&](std::size_t b) {
       rendered[b] = render_batch(ctx, scene, dir, plan, b, plan.count() > 1);
       if (ctx.share().ranks() > 1) write_batch_record(batch_record_path(dir, plan.first(b)), fp.hex(), rendered[b]);
     });
