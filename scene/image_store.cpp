@@ -92,9 +92,15 @@ struct ImageStore::Impl {
     }
   }
 
+  // With its own Perthread too: a lookup by name through the implicit one can meet a file entry of
+  // a destroyed ImageStore's cache, and waited for ever on that entry's freed mutex.
   OIIO::ImageSpec spec(const std::filesystem::path& path) const {
     OIIO::ImageSpec s;
-    if (!cache->get_imagespec(OIIO::ustring(path.string()), s, 0, 0, /*native=*/true)) {
+    OIIO::ImageCache::Perthread* thread_info = cache->create_thread_info();
+    OIIO::ImageCache::ImageHandle* handle = cache->get_image_handle(OIIO::ustring(path.string()), thread_info);
+    const bool ok = handle != nullptr && cache->get_imagespec(handle, thread_info, s, 0, 0, /*native=*/true);
+    cache->destroy_thread_info(thread_info);
+    if (!ok) {
       std::string why = cache->geterror();
       if (!std::filesystem::exists(path)) why = "file does not exist";
       throw ImageError("image '" + path.string() + "': cannot read (" + why + ")");
