@@ -12,6 +12,7 @@ function(utexgen_node_library target)
 endfunction()
 # --- node folders (one line each) ---
 add_subdirectory(depth_render)
+add_subdirectory(decode_photos)
 add_subdirectory(scene_index)
 add_subdirectory(coarse_visibility)
 add_subdirectory(ray_refine)
@@ -29,6 +30,7 @@ utexgen_include_view(utexgen_nodes PRIVATE nodes)
 target_link_libraries(utexgen_nodes PUBLIC utexgen_graph
   # --- node libraries (one line each) ---
   utexgen_node_depth_render
+  utexgen_node_decode_photos
   utexgen_node_scene_index
   utexgen_node_coarse_visibility
   utexgen_node_ray_refine

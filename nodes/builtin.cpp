@@ -2,6 +2,7 @@
 
 // --- node registration headers (one line each) ---
 #include "nodes/depth_render/register.h"
+#include "nodes/decode_photos/register.h"
 #include "nodes/scene_index/register.h"
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/ray_refine/register.h"
@@ -18,6 +19,7 @@ namespace utx::nodes {
 void register_builtin_nodes(graph::Registry& registry) {
   // --- node registration calls (one line each) ---
   register_depth_render(registry);
+  register_decode_photos(registry);
   register_scene_index(registry);
   register_coarse_visibility(registry);
   register_ray_refine(registry);

@@ -26,6 +26,7 @@ endif()
 add_library(utexgen_scene STATIC
   image_store.cpp
   strip_cache.cpp
+  decoded_photo.cpp
   image_write.cpp
   raycaster.cpp
   georeference.cpp

@@ -68,6 +68,7 @@ struct ImageStore::Impl {
   OIIO::ImageCache* cache = nullptr;  // depth maps, float and tiled images
   std::unique_ptr<StripCache> strips;  // untiled 8/16-bit photos
   std::size_t cache_mib = 0;
+  int strip_rows = 0;
   mutable std::atomic<std::size_t> peak_bytes{0};
 
   // Every read gets a Perthread of its own. OIIO's implicit per-thread info outlives the cache it
@@ -134,6 +135,7 @@ ImageStore::ImageStore(Options options) : impl_(std::make_unique<Impl>()) {
   OIIO::attribute("exr_threads", -1);
   impl_->cache = OIIO::ImageCache::create(/*shared=*/false);
   impl_->cache_mib = options.cache_mib;
+  impl_->strip_rows = std::max(0, options.strip_rows);
   // A quarter of the cap for OIIO's cache (a tile's depth-map windows), the rest for photo strips.
   const std::size_t oiio_mib = std::max<std::size_t>(1, options.cache_mib / 4);
   const std::size_t strip_mib = std::max<std::size_t>(1, options.cache_mib - options.cache_mib / 4);
@@ -235,6 +237,12 @@ void ImageStore::invalidate(const std::filesystem::path& path) const {
   impl_->cache->invalidate(OIIO::ustring(path.string()), /*force=*/true);
   impl_->strips->invalidate(path);
 }
+
+void ImageStore::use_decoded_copy(const std::filesystem::path& path, std::shared_ptr<const DecodedPhoto> copy) const {
+  impl_->strips->use_copy(path, std::move(copy));
+}
+
+int ImageStore::strip_rows() const { return impl_->strip_rows; }
 
 std::size_t ImageStore::cache_mib() const { return impl_->cache_mib; }
 

@@ -16,6 +16,8 @@
 
 namespace utx::scene {
 
+class DecodedPhoto;
+
 struct PixelRect {  // half-open: [x0, x1) x [y0, y1)
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   int width() const { return x1 - x0; }
@@ -84,8 +86,12 @@ class ImageStore {
   ImageRegion read_rgb(const std::filesystem::path& path) const;  // whole image
   // First channel only, no colour conversion (depth maps).
   ImageRegion read_channel(const std::filesystem::path& path, PixelRect rect) const;
-  // Drops a file from the cache (after it was rewritten).
+  // Drops a file from the cache (after it was rewritten), with its decoded copy.
   void invalidate(const std::filesystem::path& path) const;
+  // From now on the strips of photo `path` are read from `copy` instead of being decoded
+  // (scene/decoded_photo.h): the same samples, so the store's answers do not change. Thread-safe.
+  void use_decoded_copy(const std::filesystem::path& path, std::shared_ptr<const DecodedPhoto> copy) const;
+  int strip_rows() const;  // of the photo strips, as in Options (0: a photo is one strip)
 
   std::size_t cache_mib() const;
   std::size_t peak_cache_bytes() const;

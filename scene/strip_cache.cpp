@@ -11,6 +11,8 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "scene/decoded_photo.h"
+
 namespace utx::scene {
 
 struct StripCache::Impl {
@@ -29,6 +31,7 @@ struct StripCache::Impl {
     std::unique_ptr<OIIO::ImageInput> input;     // guarded by decode_mutex
     std::string broken;                          // why decoding failed; guarded by decode_mutex
     std::vector<std::shared_ptr<Strip>> strips;  // guarded by Impl::mutex
+    std::shared_ptr<const DecodedPhoto> copy;    // read instead of decoding; guarded by Impl::mutex
     bool open = false;                           // in open_files; guarded by Impl::mutex
     std::list<File*>::iterator open_position;
   };
@@ -58,14 +61,19 @@ struct StripCache::Impl {
       }
   }
 
-  File& file_for(const std::filesystem::path& path, const Geometry& g) {
-    std::lock_guard lock(mutex);
+  // Under `mutex`.
+  File& entry(const std::filesystem::path& path) {
     auto& slot = files[path.string()];
     if (!slot) {
       slot = std::make_unique<File>();
       slot->path = path;
     }
-    File& f = *slot;
+    return *slot;
+  }
+
+  File& file_for(const std::filesystem::path& path, const Geometry& g) {
+    std::lock_guard lock(mutex);
+    File& f = entry(path);
     const bool same = f.geometry.width == g.width && f.geometry.height == g.height &&
                       f.geometry.channels == g.channels && f.geometry.sample_bytes == g.sample_bytes;
     if (!same) {  // first use, or the file was rewritten with another shape
@@ -143,6 +151,48 @@ struct StripCache::Impl {
     f.open = false;
   }
 
+  // Reads the strips missing from `held` from the file's decoded copy, if it has one of its shape;
+  // true when some are still missing. A copy that fails a read is dropped and removed (a later run
+  // writes it again), and this read goes on from the photo itself.
+  bool fill_from_copy(File& f, int s0, int s1, std::vector<std::shared_ptr<const Strip>>& held) {
+    std::shared_ptr<const DecodedPhoto> copy;
+    Geometry g;
+    {
+      std::lock_guard lock(mutex);
+      copy = f.copy;
+      g = f.geometry;
+    }
+    if (!copy) return true;
+    const DecodedPhoto::Geometry& c = copy->geometry();
+    if (c.width != g.width || c.height != g.height || c.channels != g.channels || c.sample_bytes != g.sample_bytes)
+      return true;
+    const int rows = rows_per_strip(g);
+    try {
+      for (int s = s0; s <= s1; ++s) {
+        auto& slot = held[static_cast<std::size_t>(s - s0)];
+        if (slot) continue;
+        const int y0 = s * rows, y1 = std::min(g.height, y0 + rows);
+        auto strip = std::make_shared<Strip>();
+        strip->bytes = row_bytes(g) * static_cast<std::size_t>(y1 - y0);
+        strip->samples = std::make_unique_for_overwrite<std::uint8_t[]>(strip->bytes);
+        strip->file = &f;
+        strip->index = s;
+        copy->read_rows(y0, y1, strip->samples.get());
+        insert(f, strip);
+        slot = std::move(strip);
+      }
+      return false;
+    } catch (const DecodedPhotoError&) {
+      {
+        std::lock_guard lock(mutex);
+        if (f.copy == copy) f.copy.reset();
+      }
+      std::error_code ignored;
+      std::filesystem::remove(copy->path(), ignored);
+      return true;
+    }
+  }
+
   // With f.decode_mutex held.
   std::shared_ptr<Strip> decode(File& f, int s) {
     const Geometry& g = f.geometry;
@@ -214,7 +264,7 @@ void StripCache::read(const std::filesystem::path& path, const Geometry& geometr
   const int rows = impl_->rows_per_strip(geometry);
   const int s0 = rect.y0 / rows, s1 = (rect.y1 - 1) / rows;
   std::vector<std::shared_ptr<const Impl::Strip>> held(static_cast<std::size_t>(s1 - s0 + 1));
-  if (impl_->take_cached(f, s0, s1, held)) {
+  if (impl_->take_cached(f, s0, s1, held) && impl_->fill_from_copy(f, s0, s1, held)) {
     std::lock_guard decoding(f.decode_mutex);
     if (!f.broken.empty()) throw ImageError(f.broken);
     impl_->take_cached(f, s0, s1, held);  // another reader may have decoded some meanwhile
@@ -258,11 +308,17 @@ void StripCache::invalidate(const std::filesystem::path& path) const {
     if (it == impl_->files.end()) return;
     f = it->second.get();
     impl_->drop_strips(*f);
+    f->copy.reset();  // made from the file as it was
   }
   std::lock_guard decoding(f->decode_mutex);
   f->broken.clear();
   f->input.reset();
   impl_->note_closed(*f);
+}
+
+void StripCache::use_copy(const std::filesystem::path& path, std::shared_ptr<const DecodedPhoto> copy) const {
+  std::lock_guard lock(impl_->mutex);
+  impl_->entry(path).copy = std::move(copy);
 }
 
 std::size_t StripCache::bytes_in_use() const {

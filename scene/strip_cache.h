@@ -17,6 +17,8 @@
 
 namespace utx::scene {
 
+class DecodedPhoto;
+
 class StripCache {
  public:
   struct Geometry {  // of one file, as found in its header
@@ -36,7 +38,11 @@ class StripCache {
   // (ImageStore already has its header). Thread-safe; throws ImageError naming the file.
   void read(const std::filesystem::path& path, const Geometry& geometry, const PixelRect& rect, int channels,
             void* out) const;
+  // Drops the file's strips and its decoded copy (after the file was rewritten).
   void invalidate(const std::filesystem::path& path) const;
+  // Strips of `path` missing from the cache are read from `copy` (scene/decoded_photo.h) instead of
+  // being decoded, while its shape matches the file's header.
+  void use_copy(const std::filesystem::path& path, std::shared_ptr<const DecodedPhoto> copy) const;
   std::size_t bytes_in_use() const;
 
  private:

@@ -4,6 +4,7 @@ utexgen_add_test(utexgen_scene_tests
     atomic_file_test.cpp
     camera_test.cpp
     colmap_test.cpp
+    decoded_photo_test.cpp
     fingerprint_test.cpp
     image_test.cpp
     strip_cache_test.cpp

@@ -1,0 +1,2 @@
+utexgen_node_library(utexgen_node_decode_photos decode_photos_node.cpp)
+target_link_libraries(utexgen_node_decode_photos PRIVATE TBB::tbb)

@@ -1,0 +1,191 @@
+// DecodePhotos/raw_rows: decodes every photo once per run into OUT/global/photos (raw rows with a
+// checksum per strip, scene/decoded_photo.h) and hands the tiles a scene whose image store reads
+// those instead of decoding the JPEG or PNG again. Without it, each tile that needs a window near
+// the bottom of a photo decodes the photo from its top, once per tile, and again whenever the
+// strips were evicted. Copies stay valid across runs while their photos are unchanged.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <tbb/parallel_for.h>
+
+#include "core/atomic_file.h"
+#include "core/hash.h"
+#include "graph/param_table.h"
+#include "graph/registry.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/decode_photos/register.h"
+#include "scene/decoded_photo.h"
+#include "scene/image_store.h"
+
+namespace utx::nodes {
+namespace {
+
+constexpr int kVersion = 1;
+constexpr const char* kCopyExtension = ".rows";
+// Photos per hand-out: small enough that the ranks of a distributed run share the work evenly,
+// large enough that every core of a rank has photos to decode.
+constexpr std::size_t kPhotosPerBatch = 16;
+
+struct DecodePhotosOptions {
+  double keep_free_gib = 2.0;
+};
+
+const graph::ParamTable<DecodePhotosOptions>& decode_photos_params() {
+  static const auto table = graph::ParamTable<DecodePhotosOptions>()
+                                .real("keep_free_gib", &DecodePhotosOptions::keep_free_gib, 0.0, 1e6,
+                                      "disk space left free in OUT: a photo whose copy would leave less is read "
+                                      "from the photo file itself")
+                                .not_affecting_result();
+  return table;
+}
+
+// <file name>.<8 hex digits of the full path>.rows: readable, and two photos of one name in
+// different folders do not meet.
+std::string copy_name(const std::filesystem::path& photo) {
+  core::Fnv1a64 h;
+  h.field(photo.lexically_normal().string());
+  return photo.filename().string() + "." + core::to_hex(h.value()).substr(0, 8) + kCopyExtension;
+}
+
+std::uint64_t raw_bytes(const scene::ImageInfo& info) {
+  return static_cast<std::uint64_t>(info.width) * info.height * info.channels * static_cast<std::uint64_t>(info.bits / 8);
+}
+
+class DecodePhotosNode : public graph::Node {
+ public:
+  explicit DecodePhotosNode(const DecodePhotosOptions& options)
+      : keep_free_bytes_(static_cast<std::uint64_t>(options.keep_free_gib * 1073741824.0)) {}
+
+  void process(graph::NodeContext& ctx) const override {
+    const auto start = std::chrono::steady_clock::now();
+    const SceneContext& sc = ctx.in<SceneContext>("scene");
+    if (!sc.images) {  // nothing reads photos through a store here
+      ctx.out<SceneContext>("scene", sc);
+      return;
+    }
+    std::vector<std::filesystem::path> photos;
+    std::set<std::string> seen;
+    for (const scene::View& view : sc.scene->views)
+      if (seen.insert(view.image_path.string()).second) photos.push_back(view.image_path);
+    const std::filesystem::path dir = sc.global_dir / "photos";
+    std::filesystem::create_directories(dir);
+    const int strip_rows = sc.images->strip_rows();
+
+    std::atomic<std::size_t> written{0}, not_strip{0}, left_for_space{0};
+    std::mutex warnings_mutex;
+    std::vector<std::string> warnings;
+    const auto note = [&](std::string message) {
+      std::lock_guard lock(warnings_mutex);
+      warnings.push_back(std::move(message));
+    };
+    const std::size_t batches = (photos.size() + kPhotosPerBatch - 1) / kPhotosPerBatch;
+    ctx.share().split(ctx.node_name(), batches, [&](std::size_t b) {
+      const std::size_t first = b * kPhotosPerBatch, last = std::min(photos.size(), first + kPhotosPerBatch);
+      tbb::parallel_for(first, last, [&](std::size_t p) {
+        ctx.check_cancelled();
+        const std::filesystem::path copy = dir / copy_name(photos[p]);
+        std::string why;
+        if (scene::DecodedPhoto::open(copy, photos[p], &why)) return;
+        if (!why.empty()) note(why + "; decoding the photo again");
+        // A photo that cannot be decoded is left to the tiles, which report it as they always did.
+        try {
+          std::error_code ec;
+          const std::filesystem::space_info space = std::filesystem::space(dir, ec);
+          if (!ec && space.available < raw_bytes(sc.images->info(photos[p])) + keep_free_bytes_) {
+            ++left_for_space;
+            return;
+          }
+          if (scene::DecodedPhoto::write(photos[p], copy, strip_rows)) ++written;
+          else ++not_strip;
+        } catch (const scene::ImageError& e) {
+          note(std::string(e.what()) + "; no decoded copy");
+        } catch (const scene::DecodedPhotoError& e) {
+          note(std::string(e.what()) + "; no decoded copy");
+        } catch (const core::FileWriteError& e) {
+          note(std::string(e.what()) + "; the photo is read from its file");
+        }
+      });
+    });
+    for (auto& w : warnings) ctx.warn(std::move(w));
+    if (left_for_space > 0)
+      ctx.warn(std::to_string(left_for_space.load()) + " photos got no decoded copy: " + dir.string() +
+               " would have had less than keep_free_gib free; they are decoded where tiles read them");
+
+    // Every rank takes every copy that is in order, whichever rank wrote it.
+    std::size_t used = 0;
+    std::uint64_t bytes = 0;
+    for (const auto& photo : photos) {
+      std::string why;
+      auto copy = scene::DecodedPhoto::open(dir / copy_name(photo), photo, &why);
+      if (!copy) continue;
+      bytes += copy->file_bytes();
+      ++used;
+      sc.images->use_decoded_copy(photo, std::make_shared<const scene::DecodedPhoto>(std::move(*copy)));
+    }
+    // Copies of photos the scene no longer has, and temporaries of a killed run, go. Rank 0 holds
+    // the output folder's lock, so no other process is writing here.
+    ctx.share().on_first_rank(ctx.node_name() + " (clean-up)", [&] {
+      std::set<std::string> expected;
+      for (const auto& photo : photos) expected.insert(copy_name(photo));
+      std::error_code ec;
+      for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        const bool stale_copy = name.ends_with(kCopyExtension) && !expected.contains(name);
+        if (stale_copy || core::is_temporary_name(name)) std::filesystem::remove(entry.path(), ec);
+      }
+    });
+
+    ctx.stat("recomputed", written > 0 ? 1.0 : 0.0);
+    ctx.stat("photos", static_cast<double>(photos.size()));
+    ctx.stat("decoded", static_cast<double>(written.load()));
+    ctx.stat("copies_used", static_cast<double>(used));
+    ctx.stat("not_strip_photos", static_cast<double>(not_strip.load()));
+    ctx.stat("left_for_space", static_cast<double>(left_for_space.load()));
+    ctx.stat("copy_bytes", static_cast<double>(bytes));
+    ctx.stat("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    ctx.out<SceneContext>("scene", sc);
+  }
+
+ private:
+  std::uint64_t keep_free_bytes_;
+};
+
+}  // namespace
+
+void register_decode_photos(graph::Registry& registry) {
+  graph::NodeType t;
+  t.type = "DecodePhotos";
+  t.doc = "Once per run: decodes every photo once, so that the tiles read windows of them without decoding "
+          "them again; its scene output is the input scene with that store of decoded photos.";
+  t.scope = graph::Scope::Global;
+  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: its views' photos")};
+  t.outputs = {graph::PortSpec::of<SceneContext>(
+      "scene", "the same scene, whose image store reads the decoded copies (same pixels, read faster)")};
+  registry.add_type(std::move(t));
+
+  graph::NodeImpl d;
+  d.type = "DecodePhotos";
+  d.impl = "raw_rows";
+  d.version = kVersion;
+  d.default_impl = true;
+  d.doc =
+      "Writes global_dir/photos/<photo>.<path hash>.rows for every JPEG, PNG or scanline TIFF photo: its "
+      "native samples row by row (width x height x channels bytes, twice that for 16-bit), with a checksum "
+      "per strip that is checked on every read (a copy that fails is removed and the photo decoded instead). "
+      "Copies are reused while the photo's size and modification time are unchanged; those of photos no "
+      "longer in the scene are removed. Split over the ranks of a distributed run.";
+  d.params = decode_photos_params().specs();
+  d.concurrency = 1;
+  d.create = [](const graph::Params& p) {
+    return std::make_unique<DecodePhotosNode>(decode_photos_params().read(p));
+  };
+  registry.add_impl(std::move(d));
+}
+
+}  // namespace utx::nodes

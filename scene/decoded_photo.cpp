@@ -1,0 +1,241 @@
+#include "scene/decoded_photo.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
+
+#include "core/atomic_file.h"
+
+namespace utx::scene {
+namespace {
+
+constexpr char kMagic[8] = {'U', 'T', 'X', 'R', 'O', 'W', 'S', '1'};
+constexpr std::size_t kHeaderBytes = 64;
+// Beyond these a header is taken for damage, not for a photo.
+constexpr int kMaxSide = 1 << 20;
+constexpr int kMaxChannels = 64;
+
+std::uint64_t load64(const std::uint8_t* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  return v;
+}
+std::uint32_t load32(const std::uint8_t* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+void store64(std::uint8_t* p, std::uint64_t v) { std::memcpy(p, &v, 8); }
+void store32(std::uint8_t* p, std::uint32_t v) { std::memcpy(p, &v, 4); }
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser: every input bit reaches every output bit
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::array<std::uint8_t, kHeaderBytes> encode_header(const DecodedPhoto::Geometry& g, const PhotoStamp& source) {
+  std::array<std::uint8_t, kHeaderBytes> h{};
+  std::memcpy(h.data(), kMagic, sizeof kMagic);
+  store32(h.data() + 8, static_cast<std::uint32_t>(g.width));
+  store32(h.data() + 12, static_cast<std::uint32_t>(g.height));
+  store32(h.data() + 16, static_cast<std::uint32_t>(g.channels));
+  store32(h.data() + 20, static_cast<std::uint32_t>(g.sample_bytes));
+  store32(h.data() + 24, static_cast<std::uint32_t>(g.strip_rows));
+  store64(h.data() + 32, source.size);
+  store64(h.data() + 40, static_cast<std::uint64_t>(source.mtime_ns));
+  store64(h.data() + 48, g.row_bytes() * static_cast<std::uint64_t>(g.height));
+  return h;
+}
+
+std::uint64_t trailer_checksum(const std::array<std::uint8_t, kHeaderBytes>& header,
+                               const std::vector<std::uint64_t>& strips) {
+  std::vector<std::uint8_t> bytes(header.begin(), header.end());
+  bytes.resize(kHeaderBytes + strips.size() * 8);
+  std::memcpy(bytes.data() + kHeaderBytes, strips.data(), strips.size() * 8);
+  return strip_checksum(bytes.data(), bytes.size());
+}
+
+std::uint64_t expected_file_bytes(const DecodedPhoto::Geometry& g) {
+  return kHeaderBytes + g.row_bytes() * static_cast<std::uint64_t>(g.height) + static_cast<std::uint64_t>(g.strips()) * 8 + 8;
+}
+
+[[noreturn]] void fail_copy(const std::filesystem::path& copy, const std::string& why) {
+  throw DecodedPhotoError("decoded photo '" + copy.string() + "': " + why);
+}
+
+class Descriptor {  // closes on every path out
+ public:
+  explicit Descriptor(int fd) : fd_(fd) {}
+  ~Descriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+  int get() const { return fd_; }
+
+ private:
+  int fd_;
+};
+
+void read_exactly(int fd, std::uint8_t* out, std::size_t bytes, std::uint64_t offset, const std::filesystem::path& copy) {
+  while (bytes > 0) {
+    const ssize_t got = ::pread(fd, out, bytes, static_cast<off_t>(offset));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) fail_copy(copy, std::strerror(errno));
+    if (got == 0) fail_copy(copy, "shorter than its header says");
+    out += got;
+    bytes -= static_cast<std::size_t>(got);
+    offset += static_cast<std::uint64_t>(got);
+  }
+}
+
+}  // namespace
+
+std::uint64_t strip_checksum(const std::uint8_t* data, std::size_t bytes) {
+  constexpr std::uint64_t kPrime = 0x100000001b3ull;
+  std::uint64_t lane[4] = {0x9e3779b97f4a7c15ull, 0xc2b2ae3d27d4eb4full, 0x165667b19e3779f9ull, 0xd6e8feb86659fd93ull};
+  std::size_t i = 0;
+  for (; i + 32 <= bytes; i += 32)
+    for (int k = 0; k < 4; ++k) lane[k] = (lane[k] ^ load64(data + i + 8 * k)) * kPrime;
+  std::uint64_t tail = 0xcbf29ce484222325ull;
+  for (; i < bytes; ++i) tail = (tail ^ data[i]) * kPrime;
+  std::uint64_t h = mix(bytes);
+  for (int k = 0; k < 4; ++k) h = mix(h ^ lane[k]);
+  return mix(h ^ tail);
+}
+
+PhotoStamp stamp_of_photo(const std::filesystem::path& photo) {
+  struct stat st {};
+  if (::stat(photo.c_str(), &st) != 0) throw DecodedPhotoError("photo '" + photo.string() + "': " + std::strerror(errno));
+  return {static_cast<std::uint64_t>(st.st_size),
+          static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + static_cast<std::int64_t>(st.st_mtim.tv_nsec)};
+}
+
+bool DecodedPhoto::write(const std::filesystem::path& photo, const std::filesystem::path& copy, int strip_rows) {
+  const PhotoStamp source = stamp_of_photo(photo);
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // as the strip cache decodes: alpha never multiplied in
+  auto input = OIIO::ImageInput::open(photo.string(), &config);
+  if (!input) throw DecodedPhotoError("photo '" + photo.string() + "': cannot read (" + OIIO::geterror() + ")");
+  const OIIO::ImageSpec spec = input->spec();
+  const bool strip_photo = spec.tile_width == 0 && spec.channelformats.empty() && spec.depth <= 1 &&
+                           (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
+  if (!strip_photo) return false;
+  Geometry g;
+  g.width = spec.width;
+  g.height = spec.height;
+  g.channels = spec.nchannels;
+  g.sample_bytes = static_cast<int>(spec.format.size());
+  g.strip_rows = strip_rows > 0 ? strip_rows : std::max(1, spec.height);
+  if (g.width <= 0 || g.height <= 0 || g.width > kMaxSide || g.height > kMaxSide || g.channels <= 0 ||
+      g.channels > kMaxChannels)
+    throw DecodedPhotoError("photo '" + photo.string() + "': unsupported size " + std::to_string(g.width) + "x" +
+                            std::to_string(g.height) + "x" + std::to_string(g.channels));
+  const auto header = encode_header(g, source);
+  std::vector<std::uint64_t> checksums;
+  std::vector<std::uint8_t> strip(g.row_bytes() * static_cast<std::size_t>(std::min(g.strip_rows, g.height)));
+  core::write_file_atomically(copy, [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(header.data()), header.size());
+    for (int y0 = 0; y0 < g.height; y0 += g.strip_rows) {
+      const int y1 = std::min(g.height, y0 + g.strip_rows);
+      // libjpeg reports a truncated file as a warning with grey rows: taken as the failure it is.
+      if (!input->read_native_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, strip.data()) || input->has_error())
+        throw DecodedPhotoError("photo '" + photo.string() + "': cannot read pixels (" + input->geterror() + ")");
+      const std::size_t bytes = g.row_bytes() * static_cast<std::size_t>(y1 - y0);
+      checksums.push_back(strip_checksum(strip.data(), bytes));
+      out.write(reinterpret_cast<const char*>(strip.data()), static_cast<std::streamsize>(bytes));
+    }
+    out.write(reinterpret_cast<const char*>(checksums.data()), static_cast<std::streamsize>(checksums.size() * 8));
+    const std::uint64_t trailer = trailer_checksum(header, checksums);
+    out.write(reinterpret_cast<const char*>(&trailer), 8);
+  });
+  return true;
+}
+
+std::optional<DecodedPhoto> DecodedPhoto::open(const std::filesystem::path& copy, const std::filesystem::path& photo,
+                                               std::string* why) {
+  why->clear();
+  std::error_code ec;
+  if (!std::filesystem::exists(copy, ec)) return std::nullopt;
+  const auto refuse = [&](const std::string& reason) -> std::optional<DecodedPhoto> {
+    *why = "decoded photo '" + copy.string() + "' " + reason;
+    return std::nullopt;
+  };
+  std::ifstream in(copy, std::ios::binary);
+  std::array<std::uint8_t, kHeaderBytes> header{};
+  if (!in.read(reinterpret_cast<char*>(header.data()), header.size())) return refuse("is shorter than its header");
+  if (std::memcmp(header.data(), kMagic, sizeof kMagic) != 0) return refuse("is not a decoded photo (wrong magic)");
+  Geometry g;
+  g.width = static_cast<int>(load32(header.data() + 8));
+  g.height = static_cast<int>(load32(header.data() + 12));
+  g.channels = static_cast<int>(load32(header.data() + 16));
+  g.sample_bytes = static_cast<int>(load32(header.data() + 20));
+  g.strip_rows = static_cast<int>(load32(header.data() + 24));
+  if (g.width <= 0 || g.height <= 0 || g.width > kMaxSide || g.height > kMaxSide || g.channels <= 0 ||
+      g.channels > kMaxChannels || (g.sample_bytes != 1 && g.sample_bytes != 2) || g.strip_rows <= 0)
+    return refuse("has a damaged header");
+  const PhotoStamp recorded{load64(header.data() + 32), static_cast<std::int64_t>(load64(header.data() + 40))};
+  PhotoStamp now;
+  try {
+    now = stamp_of_photo(photo);
+  } catch (const DecodedPhotoError& e) {
+    return refuse(std::string("cannot be checked: ") + e.what());
+  }
+  if (!(recorded == now)) return std::nullopt;  // the photo changed: an outdated copy, not a damaged one
+  const std::uint64_t size = std::filesystem::file_size(copy, ec);
+  if (ec || size != expected_file_bytes(g))
+    return refuse("has " + std::to_string(ec ? 0 : size) + " bytes, its header says " + std::to_string(expected_file_bytes(g)));
+  std::vector<std::uint64_t> checksums(static_cast<std::size_t>(g.strips()));
+  std::uint64_t trailer = 0;
+  in.seekg(static_cast<std::streamoff>(kHeaderBytes + g.row_bytes() * static_cast<std::uint64_t>(g.height)));
+  if (!in.read(reinterpret_cast<char*>(checksums.data()), static_cast<std::streamsize>(checksums.size() * 8)) ||
+      !in.read(reinterpret_cast<char*>(&trailer), 8))
+    return refuse("has an unreadable checksum table");
+  if (trailer != trailer_checksum(header, checksums)) return refuse("has a damaged header or checksum table");
+  DecodedPhoto result;
+  result.path_ = copy;
+  result.geometry_ = g;
+  result.strip_checksums_ = std::move(checksums);
+  return result;
+}
+
+std::uint64_t DecodedPhoto::file_bytes() const { return expected_file_bytes(geometry_); }
+
+void DecodedPhoto::read_rows(int y0, int y1, std::uint8_t* out) const {
+  const Geometry& g = geometry_;
+  if (y0 < 0 || y1 > g.height || y0 >= y1) fail_copy(path_, "rows " + std::to_string(y0) + ".." + std::to_string(y1) + " asked");
+  const Descriptor fd(::open(path_.c_str(), O_RDONLY | O_CLOEXEC));
+  if (fd.get() < 0) fail_copy(path_, std::strerror(errno));
+  const std::size_t row = g.row_bytes();
+  std::vector<std::uint8_t> partial;  // a strip that [y0, y1) covers only in part
+  for (int s = y0 / g.strip_rows; s <= (y1 - 1) / g.strip_rows; ++s) {
+    const int sy0 = s * g.strip_rows, sy1 = std::min(g.height, sy0 + g.strip_rows);
+    const std::size_t bytes = row * static_cast<std::size_t>(sy1 - sy0);
+    const bool whole = sy0 >= y0 && sy1 <= y1;
+    std::uint8_t* target = out + (static_cast<std::size_t>(std::max(sy0, y0) - y0)) * row;
+    if (!whole) {
+      partial.resize(bytes);
+      target = partial.data();
+    }
+    read_exactly(fd.get(), target, bytes, kHeaderBytes + row * static_cast<std::uint64_t>(sy0), path_);
+    if (strip_checksum(target, bytes) != strip_checksums_[static_cast<std::size_t>(s)])
+      fail_copy(path_, "strip " + std::to_string(s) + " does not match its checksum");
+    if (!whole) {
+      const int from = std::max(sy0, y0), to = std::min(sy1, y1);
+      std::memcpy(out + static_cast<std::size_t>(from - y0) * row, partial.data() + static_cast<std::size_t>(from - sy0) * row,
+                  static_cast<std::size_t>(to - from) * row);
+    }
+  }
+}
+
+}  // namespace utx::scene

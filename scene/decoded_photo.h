@@ -1,0 +1,78 @@
+#pragma once
+// A photo decoded once into a file of raw rows, so that a window of it costs a read of the rows it
+// covers instead of decoding the JPEG or PNG from its top (baseline JPEG and PNG cannot start in
+// the middle). DecodePhotos writes one per photo into OUT/global/photos; the strip cache reads
+// them in place of the photo (scene/strip_cache.h).
+//
+// Layout (little-endian): a 64-byte header (magic "UTXROWS1", the photo's size, channels, sample
+// bytes, rows per strip, and the stamp of the photo it was decoded from: file size and
+// modification time), the native samples row by row, then one checksum per strip and a checksum
+// of the header and that table. A copy is taken only when its header names the photo as it is now
+// and its size is exact; every strip is checked against its checksum when it is read.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace utx::scene {
+
+class DecodedPhotoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;  // names the copy and what is wrong with it
+};
+
+// What identifies the photo a copy was made from.
+struct PhotoStamp {
+  std::uint64_t size = 0;
+  std::int64_t mtime_ns = 0;
+  bool operator==(const PhotoStamp&) const = default;
+};
+// Throws DecodedPhotoError naming the photo when it cannot be read.
+PhotoStamp stamp_of_photo(const std::filesystem::path& photo);
+
+class DecodedPhoto {
+ public:
+  struct Geometry {
+    int width = 0, height = 0, channels = 0;
+    int sample_bytes = 1;  // 1 (8-bit) or 2 (16-bit)
+    int strip_rows = 64;
+    std::size_t row_bytes() const { return static_cast<std::size_t>(width) * channels * sample_bytes; }
+    int strips() const { return (height + strip_rows - 1) / strip_rows; }
+  };
+
+  // Decodes `photo` strip by strip into `copy` (written atomically: a failure leaves nothing).
+  // False, writing nothing, when the photo is not one the strip cache reads (tiled, float, or
+  // with per-channel formats). Throws DecodedPhotoError naming the photo when it cannot be
+  // decoded, and core::FileWriteError when the copy cannot be written.
+  static bool write(const std::filesystem::path& photo, const std::filesystem::path& copy, int strip_rows);
+
+  // The copy, if it is complete and made from `photo` as it is now; nullopt otherwise, with the
+  // reason in *why (empty when the copy does not exist).
+  static std::optional<DecodedPhoto> open(const std::filesystem::path& copy, const std::filesystem::path& photo,
+                                          std::string* why);
+
+  const Geometry& geometry() const { return geometry_; }
+  const std::filesystem::path& path() const { return path_; }
+  std::uint64_t file_bytes() const;
+
+  // Native samples of rows [y0, y1) into `out` (row_bytes() per row), each strip read checked
+  // against its checksum. Thread-safe (each call opens the file on its own). Throws
+  // DecodedPhotoError naming the copy when it is unreadable or a strip does not match.
+  void read_rows(int y0, int y1, std::uint8_t* out) const;
+
+ private:
+  std::filesystem::path path_;
+  Geometry geometry_;
+  std::vector<std::uint64_t> strip_checksums_;
+};
+
+// The checksum of a strip of samples: 64-bit, word by word in four lanes (several times faster
+// than a byte-wise hash; strips are checked on every read).
+std::uint64_t strip_checksum(const std::uint8_t* data, std::size_t bytes);
+
+}  // namespace utx::scene

@@ -1,0 +1,161 @@
+// DecodePhotos: one copy per photo, reused by the next run while the photo is unchanged, made
+// again for a photo that changed, cleaned of what the scene no longer has; the scene it passes on
+// reads the photos' own pixels, and a photo it cannot decode is left to the tiles with a warning.
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "graph/harness.h"
+#include "nodes/common/run_inputs.h"
+#include "nodes/decode_photos/register.h"
+#include "scene/image_store.h"
+#include "scene/image_write.h"
+#include "scene/scene.h"
+
+namespace utx::nodes {
+namespace {
+
+struct Folder {
+  Folder() {
+    std::random_device rd;
+    path = std::filesystem::temp_directory_path() / ("utexgen_decode_photos_" + std::to_string(rd()));
+    std::filesystem::create_directories(path);
+  }
+  ~Folder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::filesystem::path path;
+};
+
+float value_at(int x, int y, int c, int seed) {
+  return scene::srgb_to_linear(static_cast<float>((x * 5 + y * 11 + c * 71 + seed * 29) % 256) / 255.0f);
+}
+
+void write_photo(const std::filesystem::path& path, int seed) {
+  std::vector<float> linear;
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 120; ++x)
+      for (int c = 0; c < 3; ++c) linear.push_back(value_at(x, y, c, seed));
+  scene::write_image(path, 120, 90, 3, linear, scene::Encoding::Srgb8);
+}
+
+graph::Registry& registry() {
+  static graph::Registry r = [] {
+    graph::Registry reg;
+    register_decode_photos(reg);
+    return reg;
+  }();
+  return r;
+}
+
+// A scene of `names` (photos in ROOT/photos), a fresh image store each time, as each run has.
+SceneContext scene_of(const std::filesystem::path& root, const std::vector<std::string>& names) {
+  auto sc = std::make_shared<scene::Scene>();
+  for (const auto& name : names) {
+    scene::View v;
+    v.name = name;
+    v.image_path = root / "photos" / name;
+    sc->views.push_back(v);
+  }
+  scene::ImageStore::Options options;
+  options.strip_rows = 16;
+  return SceneContext{sc, std::make_shared<scene::ImageStore>(options), root / "out" / "global", root / "out"};
+}
+
+struct Outcome {
+  SceneContext scene;
+  std::map<std::string, double> stats;
+  std::vector<std::string> warnings;
+};
+
+Outcome run(const SceneContext& in, nlohmann::json keep_free_gib = 0.0) {
+  graph::NodeHarness h(registry(), "DecodePhotos");
+  h.param("keep_free_gib", keep_free_gib).input("scene", in).run();
+  return {h.output<SceneContext>("scene"), h.stats(), h.warnings()};
+}
+
+std::filesystem::path copies(const std::filesystem::path& root) { return root / "out" / "global" / "photos"; }
+
+std::size_t files_in(const std::filesystem::path& dir) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++n;
+  return n;
+}
+
+TEST(DecodePhotos, CopiesEveryPhotoOnceAndThePassedSceneReadsItsPixels) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  const std::vector<std::string> names = {"a.png", "b.png", "c.jpg"};
+  for (int i = 0; i < 3; ++i) write_photo(f.path / "photos" / names[i], i);
+
+  const Outcome first = run(scene_of(f.path, names));
+  EXPECT_EQ(first.stats.at("photos"), 3);
+  EXPECT_EQ(first.stats.at("decoded"), 3);
+  EXPECT_EQ(first.stats.at("copies_used"), 3);
+  EXPECT_EQ(first.stats.at("copy_bytes"), 3 * (64 + 120 * 90 * 3 + 6 * 8 + 8));
+  EXPECT_TRUE(first.warnings.empty());
+  EXPECT_EQ(files_in(copies(f.path)), 3u);
+  const scene::ImageRegion b = first.scene.images->read_rgb(f.path / "photos" / "b.png", {10, 70, 100, 90});
+  for (int y = 70; y < 90; ++y)
+    for (int x = 10; x < 100; ++x) ASSERT_FLOAT_EQ(b.pixel(x, y)[1], value_at(x, y, 1, 1)) << x << "," << y;
+  // The JPEG through the copy is what the decoder gives.
+  const scene::ImageStore direct;
+  EXPECT_EQ(first.scene.images->read_rgb(f.path / "photos" / "c.jpg").data(),
+            direct.read_rgb(f.path / "photos" / "c.jpg").data());
+
+  // The next run reuses every copy.
+  const Outcome second = run(scene_of(f.path, names));
+  EXPECT_EQ(second.stats.at("decoded"), 0);
+  EXPECT_EQ(second.stats.at("copies_used"), 3);
+  EXPECT_EQ(second.stats.at("recomputed"), 0);
+}
+
+TEST(DecodePhotos, AChangedPhotoIsDecodedAgainAndCopiesOfRemovedPhotosGo) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  for (const char* name : {"a.png", "b.png", "c.png"}) write_photo(f.path / "photos" / name, 0);
+  run(scene_of(f.path, {"a.png", "b.png", "c.png"}));
+  write_photo(f.path / "photos" / "b.png", 7);
+  std::ofstream(copies(f.path) / "x.tmp123_4.rows") << "left by a killed run";
+
+  const Outcome again = run(scene_of(f.path, {"a.png", "b.png"}));
+  EXPECT_EQ(again.stats.at("decoded"), 1);
+  EXPECT_EQ(again.stats.at("copies_used"), 2);
+  EXPECT_EQ(files_in(copies(f.path)), 2u);  // c's copy and the temporary are gone
+  const scene::ImageRegion b = again.scene.images->read_rgb(f.path / "photos" / "b.png", {0, 80, 120, 90});
+  EXPECT_FLOAT_EQ(b.pixel(33, 85)[0], value_at(33, 85, 0, 7));
+}
+
+TEST(DecodePhotos, APhotoThatCannotBeDecodedIsLeftToTheTilesWithAWarning) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  write_photo(f.path / "photos" / "good.png", 0);
+  std::ofstream(f.path / "photos" / "broken.png") << "not a png";
+  const Outcome r = run(scene_of(f.path, {"good.png", "broken.png", "missing.png"}));
+  EXPECT_EQ(r.stats.at("decoded"), 1);
+  EXPECT_EQ(r.stats.at("copies_used"), 1);
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_NE((r.warnings[0] + r.warnings[1]).find("broken.png"), std::string::npos);
+  EXPECT_NE((r.warnings[0] + r.warnings[1]).find("missing.png"), std::string::npos);
+  EXPECT_THROW(r.scene.images->read_rgb(f.path / "photos" / "broken.png"), scene::ImageError);
+}
+
+TEST(DecodePhotos, NoCopyWouldLeaveLessThanTheFreeSpaceAsked) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  write_photo(f.path / "photos" / "a.png", 0);
+  const Outcome r = run(scene_of(f.path, {"a.png"}), 1e6);  // a million GiB free: never
+  EXPECT_EQ(r.stats.at("decoded"), 0);
+  EXPECT_EQ(r.stats.at("left_for_space"), 1);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("keep_free_gib"), std::string::npos) << r.warnings[0];
+  EXPECT_EQ(files_in(copies(f.path)), 0u);
+  EXPECT_FLOAT_EQ(r.scene.images->read_rgb(f.path / "photos" / "a.png", {5, 5, 6, 6}).pixel(5, 5)[2], value_at(5, 5, 2, 0));
+}
+
+}  // namespace
+}  // namespace utx::nodes
