@@ -60,8 +60,8 @@ std::array<std::uint8_t, kHeaderBytes> encode_header(const DecodedPhoto::Geometr
 std::uint64_t trailer_checksum(const std::array<std::uint8_t, kHeaderBytes>& header,
                                const std::vector<std::uint64_t>& strips) {
   std::vector<std::uint8_t> bytes(header.begin(), header.end());
-  bytes.resize(kHeaderBytes + strips.size() * 8);
-  std::memcpy(bytes.data() + kHeaderBytes, strips.data(), strips.size() * 8);
+  const auto* table = reinterpret_cast<const std::uint8_t*>(strips.data());
+  bytes.insert(bytes.end(), table, table + strips.size() * sizeof(std::uint64_t));
   return strip_checksum(bytes.data(), bytes.size());
 }
 

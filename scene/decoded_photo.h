@@ -71,8 +71,9 @@ class DecodedPhoto {
   std::vector<std::uint64_t> strip_checksums_;
 };
 
-// The checksum of a strip of samples: 64-bit, word by word in four lanes (several times faster
-// than a byte-wise hash; strips are checked on every read).
+// The checksum of a strip of samples: 64-bit, word by word in four lanes. Not core::Fnv1a64, the
+// tree's hash for keys and manifests: strips are checked on every read, and FNV-1a goes a byte at
+// a time, 30 times slower (docs/results.md).
 std::uint64_t strip_checksum(const std::uint8_t* data, std::size_t bytes);
 
 }  // namespace utx::scene
