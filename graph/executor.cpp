@@ -1,11 +1,15 @@
 #include "graph/executor.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <mutex>
 #include <set>
 
 #include <tbb/flow_graph.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include "graph/node_checks.h"
 
@@ -18,6 +22,13 @@ namespace flow = tbb::flow;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// All threads of the process together.
+double process_cpu_seconds() {
+  timespec t{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) != 0) return 0.0;
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
 }
 
 std::string output_key(const std::string& node, const std::string& port) { return node + "." + port; }
@@ -481,8 +492,16 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
     if (state.plan[i].consumers == 0) flow::make_edge(*nodes[i], done);
   if (state.plan.empty()) flow::make_edge(admit, done);
 
+  const auto phase_start = Clock::now();
+  const double cpu_at_start = process_cpu_seconds();
   source.activate();
   g.wait_for_all();
+  report.tile_phase.wall_seconds = seconds_since(phase_start);
+  report.tile_phase.cpu_seconds = process_cpu_seconds() - cpu_at_start;
+  // The arena's workers, fewer where the run limits them (--threads sets a global_control).
+  report.tile_phase.threads = static_cast<int>(std::min<std::size_t>(
+      static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
   if (!state.claim_error.empty()) {
     report.failure = "the tile hand-out failed: " + state.claim_error;
     return finish();

@@ -105,6 +105,11 @@ nlohmann::json RunReport::to_json() const {
   j["cancelled"] = cancelled;
   j["stopped_on_error"] = stopped_on_error;
   if (!failure.empty()) j["failure"] = failure;
+  if (tile_phase.wall_seconds > 0)
+    j["tile_phase"] = {{"wall_seconds", tile_phase.wall_seconds},
+                       {"cpu_seconds", tile_phase.cpu_seconds},
+                       {"threads", tile_phase.threads},
+                       {"busy_fraction", tile_phase.busy_fraction()}};
   j["global_nodes"] = nlohmann::json::array();
   for (const auto& n : global_nodes) j["global_nodes"].push_back(node_json(n));
   j["tiles"] = nlohmann::json::array();

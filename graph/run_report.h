@@ -40,6 +40,16 @@ struct TileReport {
 nlohmann::json tile_report_to_json(const TileReport& tile);
 TileReport tile_report_from_json(const nlohmann::json& j);
 
+// How busy the process kept the cores while its tiles ran: CPU time of all its threads over the
+// phase's wall time and worker threads. What idles a core there (a last long tile, a node that
+// runs one tile at a time, waits on I/O) shows as a busy fraction below 1.
+struct TilePhaseLoad {
+  double wall_seconds = 0;
+  double cpu_seconds = 0;
+  int threads = 0;
+  double busy_fraction() const { return wall_seconds > 0 && threads > 0 ? cpu_seconds / (wall_seconds * threads) : 0.0; }
+};
+
 struct RunReport {
   std::string pipeline;
   std::vector<NodeRun> global_nodes;  // global nodes, then after-tiles nodes, in the order they ran
@@ -48,6 +58,7 @@ struct RunReport {
   bool cancelled = false;        // the cancel flag was raised
   bool stopped_on_error = false; // "on_error": "stop" ended the run early
   double seconds = 0;
+  TilePhaseLoad tile_phase;      // zero when no tile ran in this process
 
   std::size_t count(TileStatus status) const;
   // True when every tile is Done and nothing failed or was cancelled.

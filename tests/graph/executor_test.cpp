@@ -285,6 +285,7 @@ TEST(Executor, SameResultsWithOneAndTwoThreads) {
     const RunReport report = run_in_arena(threads, p, 40, out.options());
     nlohmann::json j = report.to_json();
     j.erase("seconds");
+    j.erase("tile_phase");  // wall and CPU time, and the thread count itself
     for (auto& t : j["tiles"]) {
       t.erase("seconds");
       for (auto& n : t["nodes"]) n.erase("seconds");
@@ -297,6 +298,25 @@ TEST(Executor, SameResultsWithOneAndTwoThreads) {
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
   EXPECT_EQ(one.first.size(), 39u);
+}
+
+TEST(Executor, TilePhaseLoadCountsTheWorkersTheRunMayUse) {
+  Registry registry;
+  register_test_nodes(registry);
+  const Pipeline p = load_test_pipeline(registry, kSumPipeline);
+  for (const int threads : {1, 2}) {
+    Collected out;
+    const RunReport report = run_in_arena(threads, p, 20, out.options());
+    ASSERT_TRUE(report.ok()) << report.summary();
+    EXPECT_EQ(report.tile_phase.threads, threads);
+    EXPECT_GT(report.tile_phase.wall_seconds, 0.0);
+    EXPECT_LE(report.tile_phase.wall_seconds, report.seconds);
+    EXPECT_GE(report.tile_phase.cpu_seconds, 0.0);
+    const nlohmann::json j = report.to_json();
+    ASSERT_TRUE(j.contains("tile_phase")) << j.dump();
+    EXPECT_EQ(j["tile_phase"]["threads"], threads);
+    EXPECT_DOUBLE_EQ(j["tile_phase"]["busy_fraction"].get<double>(), report.tile_phase.busy_fraction());
+  }
 }
 
 TEST(Executor, LoadFailureFailsOnlyThatTile) {
