@@ -1,8 +1,10 @@
 """The numbers behind scripts/bench: runs synth, run and eval, and prints the table."""
 import argparse
+import filecmp
 import json
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -16,13 +18,15 @@ def utexgen(binary, *args, quiet=True):
     return time.monotonic() - started
 
 
-def scene(binary, preset, out, tiles=None):
-    name = preset + (f"_{tiles}" if tiles else "")
+def scene(binary, preset, out, tiles=None, photo_format=None):
+    name = preset + (f"_{tiles}" if tiles else "") + (f"_{photo_format}" if photo_format else "")
     path = os.path.join(out, "scene_" + name)
     if not os.path.exists(os.path.join(path, "scene.json")):
         args = ["synth", "--preset", preset, "--seed", "1", "--out", path]
         if tiles:
             args += ["--tiles", tiles]
+        if photo_format:
+            args += ["--photo-format", photo_format]
         seconds = utexgen(binary, *args)
         print(f"synth {name}: {seconds:.1f} s", file=sys.stderr)
     return path
@@ -145,6 +149,65 @@ def scale(binary, preset, grids, out, reuse):
         print(f"\n{g0} -> {g1}: peak RSS {rss:+.1f} %, wall per tile {100 * (per_tile[1] / per_tile[0] - 1):+.1f} %")
 
 
+def without_decode_photos(pipeline_file, out):
+    """The pipeline with its DecodePhotos node taken out: its readers read the run's scene."""
+    with open(pipeline_file) as f:
+        pipeline = json.load(f)
+    removed = [name for name, node in pipeline["nodes"].items() if node["type"] == "DecodePhotos"]
+    for name in removed:
+        del pipeline["nodes"][name]
+    for node in pipeline["nodes"].values():
+        for port, source in node.get("inputs", {}).items():
+            if source.split(".")[0] in removed:
+                node["inputs"][port] = "scene"
+    path = os.path.join(out, "pipeline_without_decode_photos.json")
+    with open(path, "w") as f:
+        json.dump(pipeline, f, indent=2)
+    return path
+
+
+def same_tiles(a, b):
+    """Whether two runs wrote the same tile files, byte for byte (faces.json carry timings; keys differ)."""
+    def files(root):
+        found = set()
+        for folder, _, names in os.walk(os.path.join(root, "tiles")):
+            for n in names:
+                if not n.endswith(".json") and n != ".utexgen-key":
+                    found.add(os.path.relpath(os.path.join(folder, n), root))
+        return found
+    fa, fb = files(a), files(b)
+    return fa == fb and all(filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False) for f in fa)
+
+
+def photos(binary, preset, out, rounds):
+    """The default pipeline with and without DecodePhotos, one after the other, on JPEG and PNG photos."""
+    default = os.path.join("pipelines", "utexgen.json")
+    variants = {"decode once": default, "decode per tile": without_decode_photos(default, out)}
+    print(f"\n## {preset}: photos decoded once (DecodePhotos) against decoded where tiles read them\n")
+    print(f"Medians of {rounds} runs each, alternating; node seconds summed over tiles.\n")
+    print("| photos | pipeline | wall s | peak RSS MiB | tile phase busy | DecodePhotos s | PhotoConsistency s | VertexAdjust s | Bake s | tiles identical |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for photo_format in ("jpg", "png"):
+        scene_dir = scene(binary, preset, out, photo_format=photo_format)
+        records = {name: [] for name in variants}
+        for r in range(rounds):
+            for name, pipeline in variants.items():
+                out_dir = os.path.join(out, f"photos_{preset}_{photo_format}_{name.replace(' ', '_')}")
+                records[name].append(run(binary, pipeline, scene_dir, out_dir))
+        identical = same_tiles(*(os.path.join(out, f"photos_{preset}_{photo_format}_{n.replace(' ', '_')}") for n in variants))
+        walls = {}
+        for name, rs in records.items():
+            def median(f):
+                return statistics.median(f(r) for r in rs)
+            walls[name] = median(lambda r: r["measured_wall_seconds"])
+            node = lambda key: median(lambda r: node_table(r).get(key, (0.0, 0))[0])
+            print(f"| {photo_format} | {name} | {walls[name]:.1f} | {median(lambda r: r.get('peak_rss_mib', 0)):.0f} | "
+                  f"{100 * median(lambda r: r.get('tile_phase', {}).get('busy_fraction', 0)):.0f} % | {node('decode_photos'):.2f} | "
+                  f"{node('photo_consistency'):.2f} | {node('vertex_adjust'):.2f} | {node('bake'):.2f} | "
+                  f"{'yes' if identical else 'NO'} |")
+        print(f"| {photo_format} | ratio | {walls['decode once'] / walls['decode per tile']:.3f} | | | | | | | |")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--utexgen", required=True)
@@ -153,10 +216,16 @@ def main():
     parser.add_argument("--scale", action="store_true", help="only the scaling tables (the default pipeline at several grids)")
     parser.add_argument("--scale-preset", default="large", help="the preset whose tile size --scale keeps")
     parser.add_argument("--grids", default="2x2,4x4,8x6", help="--scale: the tile grids, smallest first")
+    parser.add_argument("--photos", action="store_true",
+                        help="only the photo decoding table: the default pipeline with and without DecodePhotos, JPEG and PNG")
+    parser.add_argument("--rounds", type=int, default=3, help="--photos: runs of each pipeline per photo format")
     parser.add_argument("--reuse", action="store_true",
                         help="--scale: tabulate a grid's finished run from an earlier bench instead of running it again")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
+    if args.photos:
+        photos(args.utexgen, args.preset, args.out, args.rounds)
+        return
     if args.scale:
         scale(args.utexgen, args.scale_preset, [g for g in args.grids.split(",") if g], args.out, args.reuse)
         return
