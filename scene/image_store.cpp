@@ -94,7 +94,7 @@ struct ImageStore::Impl {
   }
 
   // With its own Perthread too: a lookup by name through the implicit one can meet a file entry of
-  // a destroyed ImageStore's cache, and waited for ever on that entry's freed mutex.
+  // a destroyed ImageStore's cache and wait for ever on that entry's freed mutex.
   OIIO::ImageSpec spec(const std::filesystem::path& path) const {
     OIIO::ImageSpec s;
     OIIO::ImageCache::Perthread* thread_info = cache->create_thread_info();

@@ -160,8 +160,11 @@ TEST_F(Distributed, InterruptOfOneRankStopsEveryRankAndRankZeroRecordsTheRun) {
   const json run = json::parse(read_text(out / "run.json"));
   EXPECT_TRUE(run["cancelled"].get<bool>()) << run.dump(1);
   EXPECT_EQ(leftovers(out), std::vector<std::string>{});
-  for (const auto& tile : run["tiles"])
-    if (tile["status"] != "done") EXPECT_FALSE(fs::exists(out / "tiles" / tile["tile"].get<std::string>() / ".utexgen-key"));
+  for (const auto& tile : run["tiles"]) {
+    if (tile["status"] != "done") {
+      EXPECT_FALSE(fs::exists(out / "tiles" / tile["tile"].get<std::string>() / ".utexgen-key"));
+    }
+  }
 
   const Outcome again = run_utexgen(mpi_run(out));
   ASSERT_EQ(again.exit_code, 0) << again.log;
