@@ -23,10 +23,13 @@ std::string errno_text(int error) { return std::generic_category().message(error
   throw FileWriteError("cannot write '" + target.string() + "': " + why);
 }
 
-// Writes through to a file descriptor, keeping the first error; counts and checksums what it wrote.
+// Writes through to a file descriptor, keeping the first error; counts what it wrote and, when
+// asked, checksums it.
 class FdStreambuf : public std::streambuf {
  public:
-  explicit FdStreambuf(int fd) : fd_(fd) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  FdStreambuf(int fd, bool checksum) : fd_(fd), checksum_bytes_(checksum) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
   int error() const { return error_; }
   FileStamp stamp() const { return {size_, checksum_.value()}; }
 
@@ -56,7 +59,7 @@ class FdStreambuf : public std::streambuf {
   }
   bool write_all(const char* data, std::size_t n) {
     if (error_ != 0) return false;
-    checksum_.add_bytes(data, n);
+    if (checksum_bytes_) checksum_.add_bytes(data, n);
     while (n > 0) {
       const ssize_t written = ::write(fd_, data, n);
       if (written < 0) {
@@ -76,6 +79,7 @@ class FdStreambuf : public std::streambuf {
   }
 
   int fd_;
+  bool checksum_bytes_;
   int error_ = 0;
   std::uint64_t size_ = 0;
   Fnv1a64 checksum_{Fnv1a64::kManifestBasis};
@@ -134,19 +138,22 @@ void commit_temporary(const std::filesystem::path& temporary, const std::filesys
   sync_folder(target);
 }
 
-FileStamp write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write) {
+namespace {
+
+FileStamp write_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write,
+                           Durability durability, bool checksum) {
   const std::filesystem::path temp = temporary_sibling(target);
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) fail_write(target, errno_text(errno));
   FileStamp stamp;
   try {
-    FdStreambuf buffer(fd);
+    FdStreambuf buffer(fd, checksum);
     std::ostream out(&buffer);
     write(out);
     out.flush();
     if (buffer.error() != 0) fail_write(target, errno_text(buffer.error()));
     if (!out) fail_write(target, "the writer failed");
-    if (::fsync(fd) != 0) fail_write(target, errno_text(errno));
+    if (durability == Durability::Synced && ::fsync(fd) != 0) fail_write(target, errno_text(errno));
     stamp = buffer.stamp();
   } catch (...) {
     ::close(fd);
@@ -167,8 +174,20 @@ FileStamp write_file_atomically(const std::filesystem::path& target, const std::
     std::filesystem::remove(temp, ignored);
     fail_write(target, "renaming the finished temporary file into place failed: " + ec.message());
   }
-  sync_folder(target);
+  if (durability == Durability::Synced) sync_folder(target);
   return stamp;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write,
+                           Durability durability) {
+  write_atomically(target, write, durability, /*checksum=*/false);
+}
+
+FileStamp write_file_atomically_stamped(const std::filesystem::path& target,
+                                        const std::function<void(std::ostream&)>& write) {
+  return write_atomically(target, write, Durability::Synced, /*checksum=*/true);
 }
 
 std::optional<FileStamp> stamp_of_file(const std::filesystem::path& file) {

@@ -38,11 +38,22 @@ std::filesystem::path temporary_sibling(const std::filesystem::path& target);
 // (it holds the output lock) may take such a file for the leftover of a killed process.
 bool is_temporary_name(const std::string& filename);
 
+// Whether a finished file is forced to the disk before it is renamed into place. Unsynced is for
+// caches whose every read is checked against checksums of their own (decoded photos): a file a
+// power cut tore is then found and rebuilt, and the sync would cost more than the data is worth.
+enum class Durability { Synced, Unsynced };
+
 // Calls `write` with a binary stream on a temporary file, then syncs and renames it to `target`.
 // If `write` throws or any write fails, the temporary file is removed and the exception
 // propagates (failed writes become FileWriteError: "cannot write 'TARGET': No space left on
-// device"). Returns the stamp of the bytes written.
-FileStamp write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write);
+// device").
+void write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write,
+                           Durability durability = Durability::Synced);
+
+// The same, also checksumming the bytes on their way (FNV-1a goes at about 0.4 GB/s, so only where
+// the stamp is kept as a completion record), and returning their stamp.
+FileStamp write_file_atomically_stamped(const std::filesystem::path& target,
+                                        const std::function<void(std::ostream&)>& write);
 
 // Syncs a finished temporary file (written by another library, e.g. OIIO) to the disk and renames
 // it over `target`; removes it and throws FileWriteError naming the cause on failure.

@@ -158,7 +158,7 @@ bool DecodedPhoto::write(const std::filesystem::path& photo, const std::filesyst
     out.write(reinterpret_cast<const char*>(checksums.data()), static_cast<std::streamsize>(checksums.size() * 8));
     const std::uint64_t trailer = trailer_checksum(header, checksums);
     out.write(reinterpret_cast<const char*>(&trailer), 8);
-  });
+  }, core::Durability::Unsynced);
   return true;
 }
 

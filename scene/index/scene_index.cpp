@@ -195,7 +195,7 @@ core::FileStamp SceneIndex::save(const std::filesystem::path& path) const {
   try {
     // Through a checked stream (openvdb::io::File writes with an unchecked std::ofstream, so a
     // short write went unnoticed and a truncated index was renamed into place).
-    return core::write_file_atomically(path, [&](std::ostream& out) {
+    return core::write_file_atomically_stamped(path, [&](std::ostream& out) {
       openvdb::io::Stream(out).write(openvdb::GridCPtrVec{impl_->grid});
     });
   } catch (const openvdb::Exception& e) {

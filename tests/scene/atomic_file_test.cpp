@@ -62,7 +62,7 @@ TEST(AtomicFile, ShortWriteFailsNamingTheCauseAndKeepsTheOldFile) {
 TEST(AtomicFile, StampIsTheSizeAndChecksumOfWhatIsOnDisk) {
   TempDir dir;
   const auto target = dir / "data.bin";
-  const core::FileStamp written = core::write_file_atomically(target, [](std::ostream& out) { out << std::string(300000, 'y') << "end"; });
+  const core::FileStamp written = core::write_file_atomically_stamped(target, [](std::ostream& out) { out << std::string(300000, 'y') << "end"; });
   EXPECT_EQ(written.size, 300003u);
   const auto on_disk = core::stamp_of_file(target);
   ASSERT_TRUE(on_disk);
