@@ -45,11 +45,14 @@ const graph::ParamTable<DecodePhotosOptions>& decode_photos_params() {
   return table;
 }
 
-// <file name>.<8 hex digits of the full path>.rows: readable, and two photos of one name in
-// different folders do not meet.
+// <file name>.<8 hex digits of the absolute path>.rows: readable, two photos of one name in
+// different folders do not meet, and a scene given by a relative path finds the copies a run
+// given the absolute one made.
 std::string copy_name(const std::filesystem::path& photo) {
   core::Fnv1a64 h;
-  h.field(photo.lexically_normal().string());
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(photo, ec);
+  h.field((ec ? photo : absolute).lexically_normal().string());
   return photo.filename().string() + "." + core::to_hex(h.value()).substr(0, 8) + kCopyExtension;
 }
 

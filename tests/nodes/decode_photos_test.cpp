@@ -114,6 +114,23 @@ TEST(DecodePhotos, CopiesEveryPhotoOnceAndThePassedSceneReadsItsPixels) {
   EXPECT_EQ(second.stats.at("recomputed"), 0);
 }
 
+TEST(DecodePhotos, CopiesAreFoundWhetherThePhotosAreNamedByAbsoluteOrRelativePaths) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  write_photo(f.path / "photos" / "a.png", 0);
+  run(scene_of(f.path, {"a.png"}));
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(f.path);
+  SceneContext relative = scene_of(f.path, {"a.png"});
+  auto views = std::make_shared<scene::Scene>(*relative.scene);
+  views->views[0].image_path = std::filesystem::path("photos") / "a.png";
+  relative.scene = views;
+  const Outcome again = run(relative);
+  std::filesystem::current_path(before);
+  EXPECT_EQ(again.stats.at("decoded"), 0);
+  EXPECT_EQ(again.stats.at("copies_used"), 1);
+}
+
 TEST(DecodePhotos, AChangedPhotoIsDecodedAgainAndCopiesOfRemovedPhotosGo) {
   Folder f;
   std::filesystem::create_directories(f.path / "photos");
