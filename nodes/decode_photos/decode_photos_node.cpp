@@ -115,6 +115,7 @@ class DecodePhotosNode : public graph::Node {
         }
       });
     });
+    std::sort(warnings.begin(), warnings.end());  // the same run.json whatever the threads' order
     for (auto& w : warnings) ctx.warn(std::move(w));
     if (left_for_space > 0)
       ctx.warn(std::to_string(left_for_space.load()) + " photos got no decoded copy: " + dir.string() +
