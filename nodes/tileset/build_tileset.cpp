@@ -28,7 +28,7 @@ namespace utx::nodes::tileset {
 namespace {
 
 // Bump when the contents written for the same inputs change.
-constexpr int kBuildVersion = 1;
+constexpr int kBuildVersion = 2;
 constexpr const char* kBuildRecord = "build.json";
 // A coarser level that keeps more than this share of the finer one's faces gains too little to
 // be worth a level (its locked borders dominate).

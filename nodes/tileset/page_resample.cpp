@@ -1,6 +1,7 @@
 #include "nodes/tileset/page_resample.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <stdexcept>
 
@@ -8,6 +9,9 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+
+#include "scene/image_write.h"
+#include "scene/srgb.h"
 
 namespace utx::nodes::tileset {
 namespace {
@@ -17,6 +21,31 @@ bool is_jpeg(const std::vector<std::uint8_t>& b) { return b.size() >= 3 && b[0] 
 
 // OIIO picks the reader by the name's extension.
 const char* name_for(const std::vector<std::uint8_t>& page) { return page_mime_type(page) == "image/png" ? "page.png" : "page.jpg"; }
+
+// Each texel of the halved page is the mean, in linear light, of the 2 x 2 texels it covers (two or
+// one at an odd edge, or along a side that keeps its size): a mip level's box filter, which is
+// what halving needs, at a fraction of the cost of OIIO's general resampling filter.
+std::vector<std::uint8_t> box_halved(const std::uint8_t* source, int width, int height, int source_channels,
+                                     int channels, int out_width, int out_height) {
+  static const std::array<float, 256> linear = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) t[i] = scene::srgb_to_linear(static_cast<float>(i) / 255.0f);
+    return t;
+  }();
+  const int step_x = out_width == width ? 1 : 2, step_y = out_height == height ? 1 : 2;
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(out_width) * out_height * channels);
+  for (int y = 0; y < out_height; ++y)
+    for (int x = 0; x < out_width; ++x)
+      for (int c = 0; c < channels; ++c) {
+        float sum = 0;
+        int count = 0;
+        for (int sy = y * step_y; sy < std::min(height, (y + 1) * step_y); ++sy)
+          for (int sx = x * step_x; sx < std::min(width, (x + 1) * step_x); ++sx, ++count)
+            sum += linear[source[(static_cast<std::size_t>(sy) * width + sx) * source_channels + c]];
+        out[(static_cast<std::size_t>(y) * out_width + x) * channels + c] = scene::srgb8_from_linear(sum / static_cast<float>(count));
+      }
+  return out;
+}
 
 }  // namespace
 
@@ -71,7 +100,15 @@ std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int 
   const int channels = std::min(source.nchannels(), 3);  // pages are opaque: no alpha in glTF's opaque mode
   std::vector<unsigned char> encoded;
   OIIO::Filesystem::IOVecOutput writer(encoded);  // outlives the buffer that writes through it
-  OIIO::ImageBuf halved = OIIO::ImageBufAlgo::resize(source, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, channels));
+  // Halving (or keeping a side) is a box filter; only a page held at min_side takes another ratio.
+  const bool halves = (width == size.width || width == (size.width + 1) / 2) &&
+                      (height == size.height || height == (size.height + 1) / 2);
+  std::vector<std::uint8_t> box;
+  if (halves)
+    box = box_halved(static_cast<const std::uint8_t*>(source.localpixels()), size.width, size.height, source.nchannels(),
+                     channels, width, height);
+  OIIO::ImageBuf halved = halves ? OIIO::ImageBuf(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8), box.data())
+                                 : OIIO::ImageBufAlgo::resize(source, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, channels));
   if (halved.has_error()) throw std::runtime_error("cannot resize an atlas page: " + halved.geterror());
   halved.set_write_format(OIIO::TypeDesc::UINT8);
   halved.set_write_ioproxy(&writer);

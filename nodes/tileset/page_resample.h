@@ -1,6 +1,7 @@
 #pragma once
-// Atlas pages of a coarser level: the finer level's page halved in each direction (OpenImageIO's
-// resize, its default filter for shrinking), in memory, written as JPEG (glTF 2.0 core takes
+// Atlas pages of a coarser level: the finer level's page halved in each direction (a 2 x 2 box
+// filter in linear light; OpenImageIO's resize where min_side holds a page at another ratio), in
+// memory, written as JPEG (glTF 2.0 core takes
 // image/png and image/jpeg) or PNG. Texture coordinates stay valid, since they are relative to
 // the page.
 

@@ -93,7 +93,7 @@ void register_tileset(graph::Registry& registry) {
   graph::NodeImpl d;
   d.type = "Tileset";
   d.impl = "quadtree_lod";
-  d.version = 1;
+  d.version = 2;
   d.default_impl = true;
   d.doc =
       "After the tiles: writes OUT/3dtiles/tileset.json, a 3D Tiles 1.1 tileset of the tiles' .glb files. Each tile "

@@ -22,6 +22,7 @@
 #include "nodes/tileset/simplify.h"
 #include "nodes/tileset/stale_contents.h"
 #include "scene/georeference.h"
+#include "scene/image_store.h"
 #include "scene/image_write.h"
 
 namespace utx::nodes::tileset {
@@ -267,6 +268,25 @@ TEST(Tileset, ContentsAreYUpAndPagesHalvePerLevel) {
       EXPECT_LE(v.z(), -1.0f);
       EXPECT_NEAR(v.y(), height(v.x(), -v.z()), 1e-5);
     }
+}
+
+TEST(PageResample, HalvingAveragesEachBlockInLinearLight) {
+  // A 3 x 2 grey page: a black-and-white 2 x 2 block, then an odd column of two equal texels.
+  const fs::path dir = fresh_dir("halve");
+  const std::vector<std::uint8_t> codes = {0, 255, 100, 255, 0, 100};
+  std::vector<std::uint8_t> texels;
+  for (const std::uint8_t c : codes) texels.insert(texels.end(), {c, c, c});
+  scene::write_srgb8_image(dir / "page.png", 3, 2, 3, texels);
+  const std::vector<std::uint8_t> halved = halve_page(file_bytes(dir / "page.png"), 1, 0);
+  ASSERT_EQ(page_mime_type(halved), "image/png");
+  ASSERT_EQ(page_size(halved).width, 2);
+  ASSERT_EQ(page_size(halved).height, 1);
+  std::ofstream(dir / "halved.png", std::ios::binary).write(reinterpret_cast<const char*>(halved.data()),
+                                                            static_cast<std::streamsize>(halved.size()));
+  const scene::ImageRegion out = scene::ImageStore().read_rgb(dir / "halved.png");
+  // Half of the light (an average of the sRGB codes would give code 128, 0.216 in linear light).
+  EXPECT_NEAR(out.pixel(0, 0)[0], 0.5f, 0.005f);
+  EXPECT_NEAR(out.pixel(1, 0)[1], scene::srgb_to_linear(100.0f / 255.0f), 0.002f);
 }
 
 TEST(Tileset, RerunRebuildsOnlyWhatChanged) {
