@@ -121,7 +121,9 @@ PhotoStamp stamp_of_photo(const std::filesystem::path& photo) {
           static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + static_cast<std::int64_t>(st.st_mtim.tv_nsec)};
 }
 
-bool DecodedPhoto::write(const std::filesystem::path& photo, const std::filesystem::path& copy, int strip_rows) {
+std::variant<DecodedPhoto, DecodedPhoto::NoCopy> DecodedPhoto::write(const std::filesystem::path& photo,
+                                                                    const std::filesystem::path& copy, int strip_rows,
+                                                                    std::uint64_t keep_free_bytes) {
   const PhotoStamp source = stamp_of_photo(photo);
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // as the strip cache decodes: alpha never multiplied in
@@ -130,7 +132,7 @@ bool DecodedPhoto::write(const std::filesystem::path& photo, const std::filesyst
   const OIIO::ImageSpec spec = input->spec();
   const bool strip_photo = spec.tile_width == 0 && spec.channelformats.empty() && spec.depth <= 1 &&
                            (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
-  if (!strip_photo) return false;
+  if (!strip_photo) return NoCopy::NotAStripPhoto;
   Geometry g;
   g.width = spec.width;
   g.height = spec.height;
@@ -141,6 +143,9 @@ bool DecodedPhoto::write(const std::filesystem::path& photo, const std::filesyst
       g.channels > kMaxChannels)
     throw DecodedPhotoError("photo '" + photo.string() + "': unsupported size " + std::to_string(g.width) + "x" +
                             std::to_string(g.height) + "x" + std::to_string(g.channels));
+  std::error_code ec;
+  const std::filesystem::space_info space = std::filesystem::space(copy.parent_path(), ec);
+  if (!ec && space.available < expected_file_bytes(g) + keep_free_bytes) return NoCopy::NoRoom;
   const auto header = encode_header(g, source);
   std::vector<std::uint64_t> checksums;
   std::vector<std::uint8_t> strip(g.row_bytes() * static_cast<std::size_t>(std::min(g.strip_rows, g.height)));
@@ -159,7 +164,11 @@ bool DecodedPhoto::write(const std::filesystem::path& photo, const std::filesyst
     const std::uint64_t trailer = trailer_checksum(header, checksums);
     out.write(reinterpret_cast<const char*>(&trailer), 8);
   }, core::Durability::Unsynced);
-  return true;
+  DecodedPhoto written;
+  written.path_ = copy;
+  written.geometry_ = g;
+  written.strip_checksums_ = std::move(checksums);
+  return written;
 }
 
 std::optional<DecodedPhoto> DecodedPhoto::open(const std::filesystem::path& copy, const std::filesystem::path& photo,

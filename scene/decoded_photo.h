@@ -17,6 +17,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace utx::scene {
@@ -45,11 +46,17 @@ class DecodedPhoto {
     int strips() const { return (height + strip_rows - 1) / strip_rows; }
   };
 
-  // Decodes `photo` strip by strip into `copy` (written atomically: a failure leaves nothing).
-  // False, writing nothing, when the photo is not one the strip cache reads (tiled, float, or
-  // with per-channel formats). Throws DecodedPhotoError naming the photo when it cannot be
-  // decoded, and core::FileWriteError when the copy cannot be written.
-  static bool write(const std::filesystem::path& photo, const std::filesystem::path& copy, int strip_rows);
+  // Why write() made no copy, having written nothing.
+  enum class NoCopy {
+    NotAStripPhoto,  // tiled, float, or with per-channel formats: the strip cache never reads it
+    NoRoom,          // the copy would leave less than keep_free_bytes free on its file system
+  };
+
+  // Decodes `photo` strip by strip into `copy` (written atomically: a failure leaves nothing) and
+  // returns it, opened. Throws DecodedPhotoError naming the photo when it cannot be decoded, and
+  // core::FileWriteError when the copy cannot be written.
+  static std::variant<DecodedPhoto, NoCopy> write(const std::filesystem::path& photo, const std::filesystem::path& copy,
+                                                  int strip_rows, std::uint64_t keep_free_bytes);
 
   // The copy, if it is complete and made from `photo` as it is now; nullopt otherwise, with the
   // reason in *why (empty when the copy does not exist).

@@ -8,8 +8,10 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <tbb/parallel_for.h>
@@ -56,10 +58,6 @@ std::string copy_name(const std::filesystem::path& photo) {
   return photo.filename().string() + "." + core::to_hex(h.value()).substr(0, 8) + kCopyExtension;
 }
 
-std::uint64_t raw_bytes(const scene::ImageInfo& info) {
-  return static_cast<std::uint64_t>(info.width) * info.height * info.channels * static_cast<std::uint64_t>(info.bits / 8);
-}
-
 class DecodePhotosNode : public graph::Node {
  public:
   explicit DecodePhotosNode(const DecodePhotosOptions& options)
@@ -78,7 +76,11 @@ class DecodePhotosNode : public graph::Node {
       if (seen.insert(view.image_path.string()).second) photos.push_back(view.image_path);
     const std::filesystem::path dir = sc.global_dir / "photos";
     std::filesystem::create_directories(dir);
+    std::vector<std::filesystem::path> copies;
+    for (const auto& photo : photos) copies.push_back(dir / copy_name(photo));
     const int strip_rows = sc.images->strip_rows();
+    // The copies found in order or written here, each photo's in its own slot.
+    std::vector<std::optional<scene::DecodedPhoto>> held(photos.size());
 
     std::atomic<std::size_t> written{0}, not_strip{0}, left_for_space{0};
     std::mutex warnings_mutex;
@@ -92,22 +94,21 @@ class DecodePhotosNode : public graph::Node {
       const std::size_t first = b * kPhotosPerBatch, last = std::min(photos.size(), first + kPhotosPerBatch);
       tbb::parallel_for(first, last, [&](std::size_t p) {
         ctx.check_cancelled();
-        const std::filesystem::path copy = dir / copy_name(photos[p]);
         std::string why;
-        if (scene::DecodedPhoto::open(copy, photos[p], &why)) return;
+        held[p] = scene::DecodedPhoto::open(copies[p], photos[p], &why);
+        if (held[p]) return;
         if (!why.empty()) note(why + "; decoding the photo again");
         // A photo that cannot be decoded is left to the tiles, which report it as they always did.
         try {
-          std::error_code ec;
-          const std::filesystem::space_info space = std::filesystem::space(dir, ec);
-          if (!ec && space.available < raw_bytes(sc.images->info(photos[p])) + keep_free_bytes_) {
+          auto made = scene::DecodedPhoto::write(photos[p], copies[p], strip_rows, keep_free_bytes_);
+          if (auto* copy = std::get_if<scene::DecodedPhoto>(&made)) {
+            held[p] = std::move(*copy);
+            ++written;
+          } else if (std::get<scene::DecodedPhoto::NoCopy>(made) == scene::DecodedPhoto::NoCopy::NoRoom) {
             ++left_for_space;
-            return;
+          } else {
+            ++not_strip;
           }
-          if (scene::DecodedPhoto::write(photos[p], copy, strip_rows)) ++written;
-          else ++not_strip;
-        } catch (const scene::ImageError& e) {
-          note(std::string(e.what()) + "; no decoded copy");
         } catch (const scene::DecodedPhotoError& e) {
           note(std::string(e.what()) + "; no decoded copy");
         } catch (const core::FileWriteError& e) {
@@ -121,22 +122,23 @@ class DecodePhotosNode : public graph::Node {
       ctx.warn(std::to_string(left_for_space.load()) + " photos got no decoded copy: " + dir.string() +
                " would have had less than keep_free_gib free; they are decoded where tiles read them");
 
-    // Every rank takes every copy that is in order, whichever rank wrote it.
+    // Every rank takes every copy that is in order, whichever rank wrote it: those of the batches
+    // other ranks took are opened here.
     std::size_t used = 0;
     std::uint64_t bytes = 0;
-    for (const auto& photo : photos) {
+    for (std::size_t p = 0; p < photos.size(); ++p) {
       std::string why;
-      auto copy = scene::DecodedPhoto::open(dir / copy_name(photo), photo, &why);
-      if (!copy) continue;
-      bytes += copy->file_bytes();
+      if (!held[p]) held[p] = scene::DecodedPhoto::open(copies[p], photos[p], &why);
+      if (!held[p]) continue;
+      bytes += held[p]->file_bytes();
       ++used;
-      sc.images->use_decoded_copy(photo, std::make_shared<const scene::DecodedPhoto>(std::move(*copy)));
+      sc.images->use_decoded_copy(photos[p], std::make_shared<const scene::DecodedPhoto>(std::move(*held[p])));
     }
     // Copies of photos the scene no longer has, and temporaries of a killed run, go. Rank 0 holds
     // the output folder's lock, so no other process is writing here.
     ctx.share().on_first_rank(ctx.node_name() + " (clean-up)", [&] {
       std::set<std::string> expected;
-      for (const auto& photo : photos) expected.insert(copy_name(photo));
+      for (const auto& copy : copies) expected.insert(copy.filename().string());
       std::error_code ec;
       for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();

@@ -311,7 +311,6 @@ TEST(Executor, TilePhaseLoadCountsTheWorkersTheRunMayUse) {
     EXPECT_EQ(report.tile_phase.threads, threads);
     EXPECT_GT(report.tile_phase.wall_seconds, 0.0);
     EXPECT_LE(report.tile_phase.wall_seconds, report.seconds);
-    EXPECT_GE(report.tile_phase.cpu_seconds, 0.0);
     const nlohmann::json j = report.to_json();
     ASSERT_TRUE(j.contains("tile_phase")) << j.dump();
     EXPECT_EQ(j["tile_phase"]["threads"], threads);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <variant>
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,8 @@ ImageStore::Options small_store() {
   options.strip_rows = 24;  // not the copy's 16: cache strips cover copy strips in part
   return options;
 }
+
+bool wrote(const std::variant<DecodedPhoto, DecodedPhoto::NoCopy>& made) { return std::holds_alternative<DecodedPhoto>(made); }
 
 std::shared_ptr<const DecodedPhoto> open_copy(const std::filesystem::path& copy, const std::filesystem::path& photo) {
   std::string why;
@@ -51,7 +54,7 @@ const std::vector<PixelRect> kWindows = {{10, 950, 90, 1000}, {0, 0, 400, 20},  
 TEST(DecodedPhoto, WindowsReadFromTheCopyAreThePhotosPixels) {
   TempDir dir;
   write_coded_png(dir / "p.png", 400, 1000, 1);
-  ASSERT_TRUE(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0)));
   auto copy = open_copy(dir / "p.rows", dir / "p.png");
   ASSERT_TRUE(copy);
   EXPECT_EQ(copy->geometry().width, 400);
@@ -69,7 +72,7 @@ TEST(DecodedPhoto, TheStoreReadsTheCopyInsteadOfDecoding) {
   // A copy of another photo of the same size, registered for p.png: what comes back is the copy's.
   write_coded_png(dir / "p.png", 400, 1000, 1);
   write_coded_png(dir / "q.png", 400, 1000, 2);
-  ASSERT_TRUE(DecodedPhoto::write(dir / "q.png", dir / "q.rows", 16));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "q.png", dir / "q.rows", 16, 0)));
   ImageStore store(small_store());
   store.use_decoded_copy(dir / "p.png", open_copy(dir / "q.rows", dir / "q.png"));
   EXPECT_EQ(wrong_pixels(store.read_rgb(dir / "p.png", {0, 500, 400, 600}), 2), 0);
@@ -85,7 +88,7 @@ TEST(DecodedPhoto, JpegCopyHoldsTheSamplesTheDecoderGives) {
     for (int x = 0; x < 500; ++x)
       for (int c = 0; c < 3; ++c) linear.push_back(0.5f + 0.4f * std::sin(0.05f * x + 0.03f * y + c));
   write_image(dir / "w.jpg", 500, 300, 3, linear, Encoding::Srgb8);
-  ASSERT_TRUE(DecodedPhoto::write(dir / "w.jpg", dir / "w.rows", 64));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "w.jpg", dir / "w.rows", 64, 0)));
   ImageStore decoding(small_store()), copying(small_store());
   copying.use_decoded_copy(dir / "w.jpg", open_copy(dir / "w.rows", dir / "w.jpg"));
   for (const PixelRect& w : std::vector<PixelRect>{{0, 250, 500, 300}, {17, 3, 480, 299}})
@@ -95,7 +98,7 @@ TEST(DecodedPhoto, JpegCopyHoldsTheSamplesTheDecoderGives) {
 TEST(DecodedPhoto, DamagedStripIsNeverReadAndTheCopyIsRemoved) {
   TempDir dir;
   write_coded_png(dir / "p.png", 400, 1000, 1);
-  ASSERT_TRUE(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0)));
   auto copy = open_copy(dir / "p.rows", dir / "p.png");  // checked before the damage
   ASSERT_TRUE(copy);
   flip_byte(dir / "p.rows", 64 + 400 * 3 * 700 + 5);  // row 700, in strip 43
@@ -114,7 +117,7 @@ TEST(DecodedPhoto, OnlyACompleteCopyOfThePhotoAsItIsNowIsTaken) {
   EXPECT_FALSE(DecodedPhoto::open(dir / "p.rows", dir / "p.png", &why));
   EXPECT_TRUE(why.empty()) << "no copy yet is not damage: " << why;
 
-  ASSERT_TRUE(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0)));
   ASSERT_TRUE(DecodedPhoto::open(dir / "p.rows", dir / "p.png", &why)) << why;
 
   // A damaged checksum table is refused, naming the copy.
@@ -125,7 +128,7 @@ TEST(DecodedPhoto, OnlyACompleteCopyOfThePhotoAsItIsNowIsTaken) {
   EXPECT_NE(why.find("checksum"), std::string::npos) << why;
 
   // A truncated copy: refused with its size.
-  ASSERT_TRUE(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0)));
   std::filesystem::resize_file(dir / "p.rows", size - 100);
   EXPECT_FALSE(DecodedPhoto::open(dir / "p.rows", dir / "p.png", &why));
   EXPECT_NE(why.find(std::to_string(size - 100) + " bytes"), std::string::npos) << why;
@@ -136,7 +139,7 @@ TEST(DecodedPhoto, OnlyACompleteCopyOfThePhotoAsItIsNowIsTaken) {
   EXPECT_NE(why.find("magic"), std::string::npos) << why;
 
   // The photo rewritten after the copy was made (another size in bytes): an outdated copy.
-  ASSERT_TRUE(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0)));
   write_coded_png(dir / "p.png", 64, 41, 1);
   EXPECT_FALSE(DecodedPhoto::open(dir / "p.rows", dir / "p.png", &why));
   EXPECT_TRUE(why.empty()) << why;
@@ -145,7 +148,9 @@ TEST(DecodedPhoto, OnlyACompleteCopyOfThePhotoAsItIsNowIsTaken) {
 TEST(DecodedPhoto, FloatImagesGetNoCopy) {
   TempDir dir;
   write_image(dir / "d.exr", 32, 16, 1, std::vector<float>(32 * 16, 2.5f), Encoding::LinearFloat);
-  EXPECT_FALSE(DecodedPhoto::write(dir / "d.exr", dir / "d.rows", 16));
+  const auto made = DecodedPhoto::write(dir / "d.exr", dir / "d.rows", 16, 0);
+  ASSERT_TRUE(std::holds_alternative<DecodedPhoto::NoCopy>(made));
+  EXPECT_EQ(std::get<DecodedPhoto::NoCopy>(made), DecodedPhoto::NoCopy::NotAStripPhoto);
   EXPECT_FALSE(std::filesystem::exists(dir / "d.rows"));
 }
 
@@ -153,7 +158,7 @@ TEST(DecodedPhoto, UnreadablePhotoIsAnErrorNamingIt) {
   TempDir dir;
   std::ofstream(dir / "bad.png", std::ios::binary) << "not a png";
   try {
-    DecodedPhoto::write(dir / "bad.png", dir / "bad.rows", 16);
+    DecodedPhoto::write(dir / "bad.png", dir / "bad.rows", 16, 0);
     FAIL() << "no error";
   } catch (const DecodedPhotoError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.png"), std::string::npos) << e.what();
