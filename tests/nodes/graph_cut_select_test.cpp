@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -285,6 +286,15 @@ TEST(MaxFlowTest, MinimumCutMatchesBruteForceAndHasTheMinimalSourceSide) {
         ASSERT_EQ(x & ~got, 0u) << "trial " << trial << ": a smaller source side is optimal";
       }
   }
+}
+
+// Residuals are kept in 32 bits: a capacity that could overflow them is refused, not wrapped.
+TEST(MaxFlowTest, RefusesACapacityItsResidualsCannotHold) {
+  MaxFlow flow;
+  flow.reset(2);
+  flow.add_edge(0, 1, MaxFlow::kMaxCapacity);
+  EXPECT_THROW(flow.add_edge(0, 1, MaxFlow::kMaxCapacity + 1), std::invalid_argument);
+  EXPECT_THROW(flow.add_edge(1, 0, -1), std::invalid_argument);
 }
 
 }  // namespace
