@@ -7,8 +7,8 @@
 
 namespace utx::nodes {
 
-ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std::int32_t> initial, int max_cycles,
-                                const graph::Interrupter& interrupter) {
+ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std::int32_t> initial,
+                                const ExpansionOptions& options, const graph::Interrupter& interrupter) {
   const std::size_t num_faces = problem.num_faces();
   // Faces that may take each view, with the slot of that view in the face's label list.
   std::vector<std::int32_t> views(problem.labels.begin(), problem.labels.end());
@@ -22,14 +22,17 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
     ++view_offsets[label_rank[k] + 1];
   }
   for (std::size_t r = 0; r < views.size(); ++r) view_offsets[r + 1] += view_offsets[r];
-  std::vector<std::uint32_t> member_face(problem.labels.size()), member_slot(problem.labels.size());
+  // Members of each view with their data cost for it, in the order the expansions read them: the
+  // costs looked up through the label lists missed the cache on most reads.
+  std::vector<std::uint32_t> member_face(problem.labels.size());
+  std::vector<Cost> member_cost(problem.labels.size());
   {
     std::vector<std::size_t> cursor(view_offsets.begin(), view_offsets.end() - 1);
     for (std::size_t f = 0; f < num_faces; ++f)
       for (std::size_t k = problem.label_offsets[f]; k < problem.label_offsets[f + 1]; ++k) {
         const std::size_t at = cursor[label_rank[k]]++;
         member_face[at] = static_cast<std::uint32_t>(f);
-        member_slot[at] = static_cast<std::uint32_t>(k);
+        member_cost[at] = problem.data_cost[k];
       }
   }
 
@@ -37,18 +40,14 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
   result.face_view = std::move(initial);
   auto& face_view = result.face_view;
   result.energy = energy(problem, face_view);
-  // Slot of each face's current view in its label list: data costs without a search per lookup.
-  std::vector<std::uint32_t> current_slot(num_faces, 0);
-  for (std::size_t f = 0; f < num_faces; ++f) {
-    if (face_view[f] == kNoView) continue;
-    const auto face_labels = problem.labels_of(f);
-    const auto at = std::lower_bound(face_labels.begin(), face_labels.end(), face_view[f]);
-    current_slot[f] = problem.label_offsets[f] + static_cast<std::uint32_t>(at - face_labels.begin());
-  }
+  // Data cost of each face's current view.
+  std::vector<Cost> current_cost(num_faces, 0);
+  for (std::size_t f = 0; f < num_faces; ++f)
+    if (face_view[f] != kNoView) current_cost[f] = problem.cost_of(f, face_view[f]);
   const Cost w = problem.potts;
   std::vector<std::int32_t> active_index(num_faces, -1);
-  std::vector<std::uint32_t> active_faces, alpha_slot;
-  std::vector<Cost> unary0, unary1;
+  std::vector<std::uint32_t> active_faces;
+  std::vector<Cost> keep_cost, alpha_cost, unary0, unary1;
   std::vector<std::int32_t> proposed;
   MaxFlow flow;
   // An expansion is a pure function of the labels of its view's members and their neighbours.
@@ -62,27 +61,27 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
       for (std::size_t k = problem.label_offsets[h]; k < problem.label_offsets[h + 1]; ++k) dirty[label_rank[k]] = 1;
   };
 
-  for (int cycle = 0; cycle < max_cycles; ++cycle) {
+  for (int cycle = 0; cycle < options.max_cycles; ++cycle) {
     const Cost energy_before_cycle = result.energy;
     for (std::size_t r = 0; r < views.size(); ++r) {
       if (!dirty[r]) continue;
       interrupter.check_cancelled();
       const std::int32_t alpha = views[r];
       active_faces.clear();
-      alpha_slot.clear();
-      unary0.clear();
-      unary1.clear();
+      keep_cost.clear();
+      alpha_cost.clear();
       for (std::size_t m = view_offsets[r]; m < view_offsets[r + 1]; ++m) {
         const std::uint32_t f = member_face[m];
         if (face_view[f] == alpha) continue;
         active_index[f] = static_cast<std::int32_t>(active_faces.size());
         active_faces.push_back(f);
-        alpha_slot.push_back(member_slot[m]);
-        unary0.push_back(problem.data_cost[current_slot[f]]);
-        unary1.push_back(problem.data_cost[member_slot[m]]);
+        keep_cost.push_back(current_cost[f]);
+        alpha_cost.push_back(member_cost[m]);
       }
       dirty[r] = 0;
       if (active_faces.empty()) continue;
+      unary0.assign(keep_cost.begin(), keep_cost.end());
+      unary1.assign(alpha_cost.begin(), alpha_cost.end());
 
       // Energy of the terms this move can change, for the current labeling; the cut's value
       // gives the best the move can reach (plus the same constant).
@@ -125,7 +124,7 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
       Cost after = 0;
       for (std::size_t i = 0; i < active_faces.size(); ++i) {
         const std::uint32_t f = active_faces[i];
-        after += problem.data_cost[proposed[i] == alpha ? alpha_slot[i] : current_slot[f]];
+        after += proposed[i] == alpha ? alpha_cost[i] : keep_cost[i];
         for (const std::uint32_t g : problem.adjacency.of(f)) {
           if (face_view[g] == kNoView || (active_index[g] >= 0 && f > g)) continue;
           if (proposed[i] != label_after(g)) after += w;
@@ -137,7 +136,7 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
           const std::uint32_t f = active_faces[i];
           if (face_view[f] == proposed[i]) continue;
           face_view[f] = proposed[i];
-          current_slot[f] = alpha_slot[i];
+          current_cost[f] = alpha_cost[i];
           mark_dependents(f);
         }
         dirty[r] = 0;
@@ -146,7 +145,8 @@ ExpansionResult alpha_expansion(const SelectionProblem& problem, std::vector<std
       }
     }
     result.cycles = cycle + 1;
-    if (result.energy >= energy_before_cycle) break;
+    const Cost gain = energy_before_cycle - result.energy;
+    if (static_cast<double>(gain) <= options.min_cycle_gain * static_cast<double>(energy_before_cycle)) break;
   }
   return result;
 }

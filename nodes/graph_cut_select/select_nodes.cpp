@@ -22,9 +22,9 @@ enum class Solver { AlphaExpansion, BestView, Icm };
 
 class SelectNode : public graph::Node {
  public:
-  // iterations: expansion cycles or ICM sweeps at most; unused by best_view.
-  SelectNode(Solver solver, const SelectionOptions& options, int iterations)
-      : solver_(solver), options_(options), iterations_(iterations) {}
+  // iterations: ICM sweeps at most; expansion: alpha_expansion's limits; both unused by best_view.
+  SelectNode(Solver solver, const SelectionOptions& options, int iterations, const ExpansionOptions& expansion = {})
+      : solver_(solver), options_(options), iterations_(iterations), expansion_(expansion) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -38,7 +38,7 @@ class SelectNode : public graph::Node {
     const Cost best_view_energy = energy(problem, face_view);
     Cost final_energy = best_view_energy;
     if (solver_ == Solver::AlphaExpansion) {
-      ExpansionResult r = alpha_expansion(problem, std::move(face_view), iterations_, ctx);
+      ExpansionResult r = alpha_expansion(problem, std::move(face_view), expansion_, ctx);
       face_view = std::move(r.face_view);
       final_energy = r.energy;
       ctx.stat("cycles", r.cycles);
@@ -77,6 +77,7 @@ class SelectNode : public graph::Node {
   Solver solver_;
   SelectionOptions options_;
   int iterations_ = 0;
+  ExpansionOptions expansion_;
 };
 
 // The MRF's parameters, taken by the three built-in solvers (not by every GraphCutSelect: a
@@ -93,13 +94,12 @@ const graph::ParamTable<SelectionOptions>& selection_params() {
   return table;
 }
 
-struct ExpansionOptions {
-  int max_cycles = 10;
-};
-
 const graph::ParamTable<ExpansionOptions>& expansion_params() {
-  static const auto table = graph::ParamTable<ExpansionOptions>().integer(
-      "max_cycles", &ExpansionOptions::max_cycles, 1, 1000, "expansion cycles over all views at most");
+  static const auto table =
+      graph::ParamTable<ExpansionOptions>()
+          .integer("max_cycles", &ExpansionOptions::max_cycles, 1, 1000, "expansion cycles over all views at most")
+          .real("min_cycle_gain", &ExpansionOptions::min_cycle_gain, 0.0, 1.0,
+                "a cycle lowering the energy by this fraction or less is the last; 0: until no decrease");
   return table;
 }
 
@@ -140,10 +140,11 @@ void register_graph_cut_select(graph::Registry& registry) {
                          "alpha-expansion on Boykov-Kolmogorov max-flow. A face may take only its candidates "
                          "that passed the photo-consistency test; faces with none stay untextured.");
     d.default_impl = true;
+    d.version = 2;  // 2: cycles stop at min_cycle_gain
     d.params = graph::concat_params(std::move(d.params), expansion_params().specs());
     d.create = [](const graph::Params& p) {
-      return std::make_unique<SelectNode>(Solver::AlphaExpansion, selection_params().read(p),
-                                          expansion_params().read(p).max_cycles);
+      return std::make_unique<SelectNode>(Solver::AlphaExpansion, selection_params().read(p), 0,
+                                          expansion_params().read(p));
     };
     registry.add_impl(std::move(d));
   }

@@ -191,15 +191,53 @@ TEST(AlphaExpansionTest, StopsWithCancelledAtTheCheckThatSaysSo) {
   const std::vector<std::int32_t> initial = best_view_labeling(problem);
 
   const graph::testing::RecordingInterrupter never;
-  const ExpansionResult full = alpha_expansion(problem, initial, 10, never);
+  const ExpansionResult full = alpha_expansion(problem, initial, ExpansionOptions{}, never);
   // Every view is expanded at least once in the first cycle, each after a check.
   ASSERT_GE(never.checks(), 6u);
   EXPECT_TRUE(never.reports().empty());
-  EXPECT_EQ(alpha_expansion(problem, initial, 10, graph::no_interrupter()).face_view, full.face_view);
+  EXPECT_EQ(alpha_expansion(problem, initial, ExpansionOptions{}, graph::no_interrupter()).face_view, full.face_view);
 
   const graph::testing::RecordingInterrupter at_fourth(4);
-  EXPECT_THROW(alpha_expansion(problem, initial, 10, at_fourth), graph::Cancelled);
+  EXPECT_THROW(alpha_expansion(problem, initial, ExpansionOptions{}, at_fourth), graph::Cancelled);
   EXPECT_EQ(at_fourth.checks(), 4u);
+}
+
+// The cycles stop after the first one whose gain is at most min_cycle_gain of the energy before it:
+// the energies after each cycle come from runs capped at that many cycles, which the tolerance
+// must then reproduce exactly.
+TEST(AlphaExpansionTest, StopsAfterTheFirstCycleWhoseGainIsBelowTheTolerance) {
+  const int cols = 24, rows = 24;
+  const auto mesh = grid_mesh(cols, rows);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> q(0.0f, 1.0f);
+  std::vector<std::vector<float>> quality(2 * cols * rows, std::vector<float>(8));
+  for (auto& f : quality)
+    for (auto& v : f) v = q(rng);
+  const Problem p = make_problem(quality);
+  const SelectionProblem problem = build_selection_problem(*mesh, p.candidates, p.scores, SelectionOptions{0.3});
+  const std::vector<std::int32_t> initial = best_view_labeling(problem);
+  auto run_capped = [&](int cycles, double gain) {
+    ExpansionOptions o;
+    o.max_cycles = cycles;
+    o.min_cycle_gain = gain;
+    return alpha_expansion(problem, initial, o, graph::no_interrupter());
+  };
+  const ExpansionResult until_no_decrease = run_capped(1000, 0.0);
+  ASSERT_GE(until_no_decrease.cycles, 3) << "the scene must need several cycles";
+  std::vector<double> gain_of_cycle;  // relative gain of cycle k + 1
+  Cost before = energy(problem, initial);
+  for (int k = 1; k < until_no_decrease.cycles; ++k) {
+    const Cost after = run_capped(k, 0.0).energy;
+    gain_of_cycle.push_back(static_cast<double>(before - after) / static_cast<double>(before));
+    before = after;
+  }
+  ASSERT_GT(gain_of_cycle[0], gain_of_cycle[1]);
+  const double tolerance = 0.5 * (gain_of_cycle[0] + gain_of_cycle[1]);
+  const ExpansionResult stopped = run_capped(1000, tolerance);
+  EXPECT_EQ(stopped.cycles, 2);
+  EXPECT_EQ(stopped.face_view, run_capped(2, 0.0).face_view);
+  EXPECT_GE(stopped.energy, until_no_decrease.energy);
+  EXPECT_EQ(run_capped(1000, 1.0).cycles, 1);
 }
 
 TEST_F(GraphCutSelectTest, FaceWithoutCandidatesStaysUntextured) {
