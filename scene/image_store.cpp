@@ -11,20 +11,12 @@
 #include <OpenImageIO/typedesc.h>
 #include <OpenImageIO/ustring.h>
 
+#include "scene/srgb8_to_linear.h"
 #include "scene/strip_cache.h"
 
 namespace utx::scene {
 
 namespace {
-
-const std::array<float, 256>& srgb8_table() {
-  static const std::array<float, 256> table = [] {
-    std::array<float, 256> t{};
-    for (int i = 0; i < 256; ++i) t[i] = srgb_to_linear(static_cast<float>(i) / 255.0f);
-    return t;
-  }();
-  return table;
-}
 
 const std::vector<float>& srgb16_table() {
   static const std::vector<float> table = [] {
@@ -194,7 +186,7 @@ ImageRegion ImageStore::read_rgb(const std::filesystem::path& path, PixelRect re
     case Storage::UInt8: {
       std::vector<std::uint8_t> raw(count * channels);
       fetch(OIIO::TypeDesc::UINT8, raw.data());
-      const auto& table = srgb8_table();
+      const auto& table = srgb8_to_linear_table();
       expand([&](std::size_t i) { return table[raw[i]]; });
       break;
     }

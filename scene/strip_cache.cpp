@@ -151,6 +151,16 @@ struct StripCache::Impl {
     f.open = false;
   }
 
+  // Strip s of f with room for `rows` rows, not yet filled.
+  std::shared_ptr<Strip> new_strip(File& f, const Geometry& g, int s, int rows) const {
+    auto strip = std::make_shared<Strip>();
+    strip->bytes = row_bytes(g) * static_cast<std::size_t>(rows);
+    strip->samples = std::make_unique_for_overwrite<std::uint8_t[]>(strip->bytes);
+    strip->file = &f;
+    strip->index = s;
+    return strip;
+  }
+
   // Reads the strips missing from `held` from the file's decoded copy, if it has one of its shape;
   // true when some are still missing. A copy that fails a read is dropped and removed (a later run
   // writes it again), and this read goes on from the photo itself.
@@ -172,11 +182,7 @@ struct StripCache::Impl {
         auto& slot = held[static_cast<std::size_t>(s - s0)];
         if (slot) continue;
         const int y0 = s * rows, y1 = std::min(g.height, y0 + rows);
-        auto strip = std::make_shared<Strip>();
-        strip->bytes = row_bytes(g) * static_cast<std::size_t>(y1 - y0);
-        strip->samples = std::make_unique_for_overwrite<std::uint8_t[]>(strip->bytes);
-        strip->file = &f;
-        strip->index = s;
+        auto strip = new_strip(f, g, s, y1 - y0);
         copy->read_rows(y0, y1, strip->samples.get());
         insert(f, strip);
         slot = std::move(strip);
@@ -226,11 +232,7 @@ struct StripCache::Impl {
       if (!matches(f.input->spec())) throw fail("the file changed while it was being read");
     }
     const OIIO::ImageSpec& spec = f.input->spec();
-    auto strip = std::make_shared<Strip>();
-    strip->bytes = row_bytes(g) * static_cast<std::size_t>(y1 - y0);
-    strip->samples = std::make_unique_for_overwrite<std::uint8_t[]>(strip->bytes);
-    strip->file = &f;
-    strip->index = s;
+    auto strip = new_strip(f, g, s, y1 - y0);
     // Native samples straight into the strip: no staging buffer, no conversion. A row above the
     // decoder's position makes the reader reopen the file (baseline JPEG decodes from the top).
     // libjpeg reports a truncated or corrupt file as a warning and returns grey rows: OIIO then

@@ -11,7 +11,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "scene/image_write.h"
-#include "scene/srgb.h"
+#include "scene/srgb8_to_linear.h"
 
 namespace utx::nodes::tileset {
 namespace {
@@ -27,11 +27,7 @@ const char* name_for(const std::vector<std::uint8_t>& page) { return page_mime_t
 // what halving needs, at a fraction of the cost of OIIO's general resampling filter.
 std::vector<std::uint8_t> box_halved(const std::uint8_t* source, int width, int height, int source_channels,
                                      int channels, int out_width, int out_height) {
-  static const std::array<float, 256> linear = [] {
-    std::array<float, 256> t{};
-    for (int i = 0; i < 256; ++i) t[i] = scene::srgb_to_linear(static_cast<float>(i) / 255.0f);
-    return t;
-  }();
+  const std::array<float, 256>& linear = scene::srgb8_to_linear_table();
   const int step_x = out_width == width ? 1 : 2, step_y = out_height == height ? 1 : 2;
   std::vector<std::uint8_t> out(static_cast<std::size_t>(out_width) * out_height * channels);
   for (int y = 0; y < out_height; ++y)
