@@ -1,19 +1,13 @@
 #pragma once
 
-#include <cstddef>
-
 namespace utx::core {
 
-// Keeps freed large blocks (photo tiles, depth windows, per-view buffers) in the heap for reuse.
-// With glibc's defaults each such block is a fresh mmap whose pages are faulted in and zeroed by
-// the kernel again (what that cost: docs/changelog.md). All threads share one heap, so what one
-// tile frees serves the next tile whichever thread runs it.
+// Keeps freed blocks (photo strips, depth windows, per-view buffers, a tile's tables) in the heap
+// for reuse instead of giving their pages back to the system. On the virtual machines this runs on
+// a page fault costs about 12 µs, so every page given back and touched again by the next tile
+// costs more than it saves: returning the free heap after each tile cost 330k extra faults and
+// 10 % of a medium run for 3 % of its peak (docs/memory.md). All threads share one heap, so what
+// one tile frees serves the next tile whichever thread runs it.
 void tune_allocator_for_large_buffers();
-
-// Hands the free pages inside the heap back to the system (glibc's malloc_trim). The heap keeps
-// what a tile freed for reuse, but the next tile's blocks come in other sizes and seldom fit the
-// holes, so without this the heap's resident size ratchets up tile after tile (docs/memory.md).
-// Meant for once per tile, not per buffer: the pages it returns are faulted in again when reused.
-void return_free_heap_to_system();
 
 }  // namespace utx::core

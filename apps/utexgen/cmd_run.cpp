@@ -26,7 +26,6 @@
 #include "apps/utexgen/pipeline_file.h"
 #include "apps/utexgen/run_report_writer.h"
 #include "apps/utexgen/tile_inputs_key.h"
-#include "core/allocator_tuning.h"
 #include "core/atomic_file.h"
 #include "distributed/launcher.h"
 #ifdef UTEXGEN_WITH_MPI
@@ -338,9 +337,6 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
       const auto& id = outcome.report.tile;
       if (outcome.report.status == graph::TileStatus::Done) store_key(out / "tiles" / id, tile_keys.at(id));
       else remove_outdated_results(out / "tiles" / id, tile_keys.at(id));
-      // The tile's intermediate tables are freed by now: give their pages back before the next
-      // tile grows the heap again (on every rank).
-      core::return_free_heap_to_system();
 #ifdef UTEXGEN_WITH_MPI
       if (ranks != nullptr && !lead) {
         ranks->send_to_first_rank({{"tile_report", graph::tile_report_to_json(outcome.report)}});
