@@ -1,5 +1,7 @@
 #include "core/allocator_tuning.h"
 
+#include <cstdlib>  // defines __GLIBC__ on glibc, which nothing included before this tests for
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
