@@ -4,7 +4,10 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
+#include <shared_mutex>
 #include <string>
+#include <unordered_map>
 
 #include <OpenImageIO/imagecache.h>
 #include <OpenImageIO/imageio.h>
@@ -85,6 +88,40 @@ struct ImageStore::Impl {
     }
   }
 
+  // What the reads need of a file's header. Asked on every read of every window, band and strip,
+  // so it is kept per path (until invalidate) rather than copied out of OIIO's spec each time.
+  struct Layout {
+    int width = 0, height = 0, channels = 0;
+    OIIO::TypeDesc format;
+    bool strip_cached = false;  // untiled 8/16-bit samples of one format: read through `strips`
+  };
+  mutable std::shared_mutex layouts_mutex;
+  mutable std::unordered_map<std::string, Layout> layouts;
+
+  Layout layout(const std::filesystem::path& path) const {
+    const std::string key = path.string();
+    {
+      std::shared_lock lock(layouts_mutex);
+      if (auto it = layouts.find(key); it != layouts.end()) return it->second;
+    }
+    const OIIO::ImageSpec s = spec(path);
+    Layout l;
+    l.width = s.width;
+    l.height = s.height;
+    l.channels = s.nchannels;
+    l.format = s.format;
+    l.strip_cached = s.tile_width == 0 && s.channelformats.empty() &&
+                     (s.format == OIIO::TypeDesc::UINT8 || s.format == OIIO::TypeDesc::UINT16);
+    std::unique_lock lock(layouts_mutex);
+    layouts.insert_or_assign(key, l);
+    return l;
+  }
+
+  void forget_layout(const std::filesystem::path& path) const {
+    std::unique_lock lock(layouts_mutex);
+    layouts.erase(path.string());
+  }
+
   // With its own Perthread too: a lookup by name through the implicit one can meet a file entry of
   // a destroyed ImageStore's cache and wait for ever on that entry's freed mutex.
   OIIO::ImageSpec spec(const std::filesystem::path& path) const {
@@ -146,31 +183,29 @@ ImageStore::ImageStore(Options options) : impl_(std::make_unique<Impl>()) {
 ImageStore::~ImageStore() { OIIO::ImageCache::destroy(impl_->cache); }
 
 ImageInfo ImageStore::info(const std::filesystem::path& path) const {
-  const OIIO::ImageSpec s = impl_->spec(path);
+  const Impl::Layout s = impl_->layout(path);
   ImageInfo out;
   out.width = s.width;
   out.height = s.height;
-  out.channels = s.nchannels;
+  out.channels = s.channels;
   out.bits = static_cast<int>(s.format.size() * 8);
   out.linear = storage_of(s.format) == Storage::Float;
   return out;
 }
 
 ImageRegion ImageStore::read_rgb(const std::filesystem::path& path, PixelRect rect) const {
-  const OIIO::ImageSpec s = impl_->spec(path);
+  const Impl::Layout s = impl_->layout(path);
   const PixelRect r = clip(rect, s.width, s.height);
   // Grey (+ alpha) photos are read as grey and replicated; alpha is never colour.
-  const int channels = s.nchannels >= 3 ? 3 : 1;
+  const int channels = s.channels >= 3 ? 3 : 1;
   const std::size_t count = static_cast<std::size_t>(r.width()) * r.height();
   std::vector<float> rgb(count * 3, 0.0f);
   if (count == 0) return ImageRegion(r, 3, std::move(rgb));
 
   const OIIO::ustring name(path.string());
-  const bool strip_cached = s.tile_width == 0 && s.channelformats.empty() &&
-                            (s.format == OIIO::TypeDesc::UINT8 || s.format == OIIO::TypeDesc::UINT16);
   auto fetch = [&](OIIO::TypeDesc type, void* out) {
-    if (strip_cached) {
-      const StripCache::Geometry geometry{s.width, s.height, s.nchannels, static_cast<int>(s.format.size())};
+    if (s.strip_cached) {
+      const StripCache::Geometry geometry{s.width, s.height, s.channels, static_cast<int>(s.format.size())};
       impl_->strips->read(path, geometry, r, channels, out);
       return;
     }
@@ -214,7 +249,7 @@ ImageRegion ImageStore::read_rgb(const std::filesystem::path& path) const {
 }
 
 ImageRegion ImageStore::read_channel(const std::filesystem::path& path, PixelRect rect) const {
-  const OIIO::ImageSpec s = impl_->spec(path);
+  const Impl::Layout s = impl_->layout(path);
   const PixelRect r = clip(rect, s.width, s.height);
   std::vector<float> values(static_cast<std::size_t>(r.width()) * r.height(), 0.0f);
   const OIIO::ustring name(path.string());
@@ -226,6 +261,7 @@ ImageRegion ImageStore::read_channel(const std::filesystem::path& path, PixelRec
 }
 
 void ImageStore::invalidate(const std::filesystem::path& path) const {
+  impl_->forget_layout(path);
   impl_->cache->invalidate(OIIO::ustring(path.string()), /*force=*/true);
   impl_->strips->invalidate(path);
 }
