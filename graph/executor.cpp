@@ -10,6 +10,7 @@
 #include <tbb/flow_graph.h>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include "graph/node_checks.h"
 
@@ -383,19 +384,19 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
       }
     }
 
-  // Global and after-tiles nodes run once each, in dependency order; false when the run must end.
+  // Global and after-tiles nodes run once each, in dependency order. `prepare` gathers a node's
+  // inputs, `commit` records its run and keeps its outputs; false when the run must end.
   std::map<std::string, Packet> shared = global_sources;
-  const auto run_once = [&](const PipelineNode& node) {
-    if (options.cancel != nullptr && options.cancel->load()) return false;
+  const auto prepare = [&](const PipelineNode& node) {
     std::map<std::string, Packet> inputs;
     for (const auto& [port, c] : node.inputs)
       inputs[port] = shared.at(c.from_source ? c.node : output_key(c.node, c.port));
-    NodeRun run;
-    std::map<std::string, Packet> outputs;
-    const NodeRunStatus status = invoke(node, *instances[node.name], {}, std::move(inputs), options, run, outputs);
+    return inputs;
+  };
+  const auto commit = [&](const PipelineNode& node, NodeRun run, std::map<std::string, Packet>& outputs) {
     report.global_nodes.push_back(run);
-    if (status != NodeRunStatus::Ok) {
-      if (status == NodeRunStatus::Failed)
+    if (run.status != NodeRunStatus::Ok) {
+      if (run.status == NodeRunStatus::Failed && report.failure.empty())
         report.failure = (node.scope() == Scope::Global ? "global node '" : "after-tiles node '") + node.name +
                          "' failed: " + run.error;
       return false;
@@ -406,6 +407,14 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
     }
     return true;
   };
+  const auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
+  const auto run_once = [&](const PipelineNode& node) {
+    if (cancelled()) return false;
+    NodeRun run;
+    std::map<std::string, Packet> outputs;
+    invoke(node, *instances[node.name], {}, prepare(node), options, run, outputs);
+    return commit(node, std::move(run), outputs);
+  };
 
   // Without tiles, only the global nodes an after-tiles node depends on are worth running.
   std::set<std::string> needed_without_tiles;
@@ -415,9 +424,44 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
       for (const auto& [port, c] : it->inputs)
         if (!c.from_source) needed_without_tiles.insert(c.node);
     }
-  for (const PipelineNode* node : global_order(pipeline_, options.share)) {
-    if (tiles.tile_ids.empty() && !needed_without_tiles.contains(node->name)) continue;
-    if (!run_once(*node)) return finish();
+  std::vector<const PipelineNode*> global_nodes;
+  for (const PipelineNode* node : global_order(pipeline_, options.share))
+    if (!tiles.tile_ids.empty() || needed_without_tiles.contains(node->name)) global_nodes.push_back(node);
+  if (options.share != nullptr && options.share->ranks() > 1) {
+    // The ranks' collectives must meet in the same order: one node at a time, in global_order.
+    for (const PipelineNode* node : global_nodes)
+      if (!run_once(*node)) return finish();
+  } else {
+    // Nodes that do not depend on each other run together: each alone leaves a core idle through
+    // its serial parts (mesh loading, writing files). Runs are reported wave by wave, each wave in
+    // pipeline order; a failure ends the run once its wave is through.
+    std::set<std::string> done;
+    while (!global_nodes.empty()) {
+      if (cancelled()) return finish();
+      std::vector<const PipelineNode*> wave, later;
+      for (const PipelineNode* node : global_nodes) {
+        bool ready = true;
+        for (const auto& [port, c] : node->inputs) ready = ready && (c.from_source || done.contains(c.node));
+        (ready ? wave : later).push_back(node);
+      }
+      if (wave.empty()) wave.push_back(later.front()), later.erase(later.begin());  // pipeline order is a dependency order
+      std::vector<std::map<std::string, Packet>> inputs, outputs(wave.size());
+      for (const PipelineNode* node : wave) inputs.push_back(prepare(*node));
+      std::vector<NodeRun> runs(wave.size());
+      tbb::task_group group;
+      for (std::size_t i = 0; i < wave.size(); ++i)
+        group.run([&, i] {
+          invoke(*wave[i], *instances[wave[i]->name], {}, std::move(inputs[i]), options, runs[i], outputs[i]);
+        });
+      group.wait();
+      bool ok = true;
+      for (std::size_t i = 0; i < wave.size(); ++i) {
+        ok = commit(*wave[i], std::move(runs[i]), outputs[i]) && ok;
+        done.insert(wave[i]->name);
+      }
+      if (!ok) return finish();
+      global_nodes = std::move(later);
+    }
   }
 
   RunState state;
