@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <mutex>
 #include <thread>
 
@@ -405,6 +406,89 @@ const char* kAfterTilesPipeline = R"({"nodes": {
   "sum":  {"type": "Add", "inputs": {"a": "read.value", "b": "unused_by_summary.base"}},
   "summary": {"type": "Summary", "inputs": {"base": "base.base"}}
 }})";
+
+// A global node type that takes an Int and gives it on; while it runs it counts itself among the
+// running ones and waits (a bounded spin) for `partners` others to be running, noting whether they came.
+struct Overlap {
+  std::atomic<int> running{0};
+  std::mutex mutex;
+  std::map<std::string, bool> met_partners;
+  std::vector<std::string> started;
+};
+void add_overlap_node(Registry& registry, Overlap* overlap) {
+  NodeDescriptor d;
+  d.type = "Overlap";
+  d.impl = "spin";
+  d.default_impl = true;
+  d.doc = "framework test node";
+  d.scope = Scope::Global;
+  d.inputs = {PortSpec::of<IntValue>("in", "a global value")};
+  d.outputs = {PortSpec::of<IntValue>("out", "the value plus one")};
+  d.params = {ParamSpec::integer("partners", 0, 0, 10, "other nodes to wait for")};
+  struct OverlapNode : Node {
+    Overlap* overlap;
+    int partners;
+    OverlapNode(Overlap* o, int n) : overlap(o), partners(n) {}
+    void process(NodeContext& ctx) const override {
+      {
+        std::lock_guard lock(overlap->mutex);
+        overlap->started.push_back(ctx.node_name());
+      }
+      overlap->running.fetch_add(1);
+      // Bounded by time, not by yields: run one after the other, each waits the full bound.
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      spin_until([&] { return overlap->running.load() >= partners + 1 || std::chrono::steady_clock::now() > give_up; });
+      const bool met = overlap->running.load() >= partners + 1;
+      {
+        std::lock_guard lock(overlap->mutex);
+        overlap->met_partners[ctx.node_name()] = met;
+      }
+      // Leaves only once every partner has seen it running.
+      spin_until([&] {
+        std::lock_guard lock(overlap->mutex);
+        return overlap->met_partners.size() >= static_cast<std::size_t>(partners + 1) ||
+               std::chrono::steady_clock::now() > give_up;
+      });
+      overlap->running.fetch_sub(1);
+      ctx.out("out", IntValue{ctx.in<IntValue>("in").value + 1});
+    }
+  };
+  d.create = [overlap](const Params& p) {
+    return std::make_unique<OverlapNode>(overlap, static_cast<int>(p.get_int("partners")));
+  };
+  registry.add(std::move(d));
+}
+
+// Globals that do not depend on each other run at the same time; one that reads another's output
+// starts after it, sees its value, and the report lists the runs wave by wave.
+TEST(Executor, IndependentGlobalNodesRunTogetherAndDependentOnesAfterThem) {
+  Registry registry;
+  register_test_nodes(registry);
+  Overlap overlap;
+  add_overlap_node(registry, &overlap);
+  const Pipeline p = load_test_pipeline(registry, R"({"nodes": {
+    "base": {"type": "Base", "params": {"factor": 3}, "inputs": {"config": "scene"}},
+    "first": {"type": "Overlap", "params": {"partners": 1}, "inputs": {"in": "base.base"}},
+    "after_first": {"type": "Overlap", "inputs": {"in": "first.out"}},
+    "second": {"type": "Overlap", "params": {"partners": 1}, "inputs": {"in": "base.base"}},
+    "read": {"type": "Read", "inputs": {"tile": "tile"}},
+    "sum":  {"type": "Add", "inputs": {"a": "read.value", "b": "after_first.out", "c": "second.out"}}
+  }})");
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+  tbb::task_arena arena(2);
+  RunReport report;
+  Executor executor(p);
+  arena.execute([&] { report = executor.run({{"scene", Packet::make(TestConfig{10})}}, numbered_tiles(1)); });
+  ASSERT_TRUE(report.ok()) << report.summary();
+  EXPECT_TRUE(overlap.met_partners.at("first")) << "first ran alone";
+  EXPECT_TRUE(overlap.met_partners.at("second")) << "second ran alone";
+  EXPECT_EQ(overlap.started.back(), "after_first");
+  std::vector<std::string> reported;
+  for (const auto& n : report.global_nodes) reported.push_back(n.node);
+  EXPECT_EQ(reported, (std::vector<std::string>{"base", "first", "second", "after_first"}));
+  EXPECT_EQ(executor.global_outputs().at("after_first.out").get<IntValue>().value,
+            executor.global_outputs().at("first.out").get<IntValue>().value + 1);
+}
 
 TEST(Executor, AfterTilesNodeRunsOnceWhenEveryTileHasFinished) {
   Registry registry;
