@@ -208,6 +208,34 @@ def photos(binary, preset, out, rounds):
         print(f"| {photo_format} | ratio | {walls['decode once'] / walls['decode per tile']:.3f} | | | | | | | |")
 
 
+def against(binary, preset, out, rounds, other_checkout):
+    """This build's default pipeline against another checkout's build of it (its build/release),
+    one after the other, on JPEG and PNG photos: wall, peak RSS and eval of each."""
+    variants = {"other": (os.path.join(other_checkout, "build", "release", "bin", "utexgen"),
+                          os.path.join(other_checkout, "pipelines", "utexgen.json")),
+                "this": (binary, os.path.join("pipelines", "utexgen.json"))}
+    print(f"\n## {preset}: this build against {other_checkout}\n")
+    print(f"{rounds} runs of each, alternating, fresh folders; eval of each build's last run.\n")
+    print("| photos | build | wall s | median | peak RSS MiB | PSNR dB | gross error % | tile-seam jump excess | jump control |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for photo_format in ("png", "jpg"):
+        scene_dir = scene(binary, preset, out, photo_format=photo_format)
+        walls = {name: [] for name in variants}
+        rss = {name: [] for name in variants}
+        for r in range(rounds):
+            for name, (exe, pipeline) in variants.items():
+                record = run(exe, pipeline, scene_dir, os.path.join(out, f"against_{preset}_{photo_format}_{name}"))
+                walls[name].append(record["measured_wall_seconds"])
+                rss[name].append(record.get("peak_rss_mib", 0))
+        for name in variants:
+            e = evaluate(binary, scene_dir, os.path.join(out, f"against_{preset}_{photo_format}_{name}"))
+            seams = e.get("seams", {})
+            print(f"| {photo_format} | {name} | {', '.join(f'{w:.1f}' for w in walls[name])} | "
+                  f"{statistics.median(walls[name]):.1f} | {statistics.median(rss[name]):.0f} | {e['psnr']:.4f} | "
+                  f"{100 * e['gross_error_rate']:.3f} | {seams.get('jump_excess', 0):.5f} | {seams.get('control_excess', 0):.5f} |")
+        print(f"| {photo_format} | ratio | | {statistics.median(walls['this']) / statistics.median(walls['other']):.3f} | | | | | |")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--utexgen", required=True)
@@ -218,13 +246,18 @@ def main():
     parser.add_argument("--grids", default="2x2,4x4,8x6", help="--scale: the tile grids, smallest first")
     parser.add_argument("--photos", action="store_true",
                         help="only the photo decoding table: the default pipeline with and without DecodePhotos, JPEG and PNG")
-    parser.add_argument("--rounds", type=int, default=3, help="--photos: runs of each pipeline per photo format")
+    parser.add_argument("--against", metavar="CHECKOUT",
+                        help="only this build against another checkout's build/release, JPEG and PNG photos")
+    parser.add_argument("--rounds", type=int, default=3, help="--photos, --against: runs of each per photo format")
     parser.add_argument("--reuse", action="store_true",
                         help="--scale: tabulate a grid's finished run from an earlier bench instead of running it again")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     if args.photos:
         photos(args.utexgen, args.preset, args.out, args.rounds)
+        return
+    if args.against:
+        against(args.utexgen, args.preset, args.out, args.rounds, args.against)
         return
     if args.scale:
         scale(args.utexgen, args.scale_preset, [g for g in args.grids.split(",") if g], args.out, args.reuse)
