@@ -175,7 +175,7 @@ const graph::ParamTable<BakeOptions>& bake_option_params() {
       graph::ParamTable<BakeOptions>()
           .real("texel_density", &BakeOptions::texel_density, 0.01, 64.0,
                 "chart texels per photo pixel (1 = the photo's own resolution)")
-          .integer("padding", &BakeOptions::padding, 0, 64, "texels dilated around every chart so filtering never bleeds")
+          .integer("padding", &BakeOptions::padding, 0, 64, "texels of padding around every chart (the photo under them) so filtering never bleeds")
           .integer("max_page_size", &BakeOptions::max_page_size, 64, 16384, "largest atlas page side, texels")
           .boolean("write_glb", &BakeOptions::write_glb, "also write a binary glTF 2.0 file with the pages embedded")
           .boolean("fill_unseen", &BakeOptions::fill_unseen,

@@ -27,27 +27,35 @@ std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, cons
   const int w = chart.width, h = chart.height;
   const std::size_t texels = static_cast<std::size_t>(w) * h;
   std::vector<float> colour(texels * 3, 0.0f);
+  std::vector<Eigen::Vector3f> adjust_at(texels, Eigen::Vector3f::Zero());
 
-  std::size_t covered = 0;
   const double inverse_scale = 1.0 / chart.scale;
+  auto photo_colour = [&](int i, int j, const Eigen::Vector3f& adjust) {
+    const double px = (i + 0.5 + chart.origin.x()) * inverse_scale, py = (j + 0.5 + chart.origin.y()) * inverse_scale;
+    const Eigen::Vector3f value = apply_adjustment(photo.bilinear(px, py), adjust, model).cwiseMax(0.0f).cwiseMin(1.0f);
+    float* out = &colour[(static_cast<std::size_t>(j) * w + i) * 3];
+    out[0] = value.x();
+    out[1] = value.y();
+    out[2] = value.z();
+  };
   std::vector<std::uint8_t> filled =
       visit_covered_texels(chart, [&](int i, int j, std::size_t k, double wa, double wb, double wc) {
         const auto& c = chart.corners[k];
-        const double px = (i + 0.5 + chart.origin.x()) * inverse_scale, py = (j + 0.5 + chart.origin.y()) * inverse_scale;
         const Eigen::Vector3f adjust = static_cast<float>(wa) * adjustment[c[0]] + static_cast<float>(wb) * adjustment[c[1]] +
                                        static_cast<float>(wc) * adjustment[c[2]];
-        const Eigen::Vector3f value =
-            apply_adjustment(photo.bilinear(px, py), adjust, model).cwiseMax(0.0f).cwiseMin(1.0f);
-        float* out = &colour[(static_cast<std::size_t>(j) * w + i) * 3];
-        out[0] = value.x();
-        out[1] = value.y();
-        out[2] = value.z();
+        adjust_at[static_cast<std::size_t>(j) * w + i] = adjust;
+        photo_colour(i, j, adjust);
       });
+  std::size_t covered = 0;
   for (const std::uint8_t f : filled) covered += f;
 
-  // Dilation: each round, an empty texel next to filled ones takes their mean (decided from the
-  // previous round only, so the result does not depend on the scan order). Only the rows and
-  // columns next to what is filled can change, so each round scans the filled box grown by one.
+  // Padding: each round, an empty texel next to filled ones takes the mean of their colour
+  // adjustments (decided from the previous round only, so the result does not depend on the scan
+  // order) and the photo's colour under it, which the chart's scale and offset give for every
+  // texel. Filtering across a chart's edge then reads what the photo shows there: where a patch
+  // was cut into two charts of one photo, both sides continue each other as in one chart, which
+  // repeating the edge texels' colour did not. Only the rows and columns next to what is filled
+  // can change, so each round scans the filled box grown by one.
   int box_i0 = w, box_i1 = -1, box_j0 = h, box_j1 = -1;
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i)
@@ -68,20 +76,19 @@ std::size_t bake_chart(const Chart& chart, const scene::ImageRegion& photo, cons
       for (int i = box_i0; i <= box_i1; ++i) {
         const std::size_t t = static_cast<std::size_t>(j) * w + i;
         if (filled[t]) continue;
-        float acc[3] = {0, 0, 0};
+        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
         int n = 0;
         for (int y = std::max(0, j - 1); y <= std::min(h - 1, j + 1); ++y) {
           for (int x = std::max(0, i - 1); x <= std::min(w - 1, i + 1); ++x) {
             const std::size_t u = static_cast<std::size_t>(y) * w + x;
             if (!filled[u]) continue;
-            acc[0] += colour[3 * u];
-            acc[1] += colour[3 * u + 1];
-            acc[2] += colour[3 * u + 2];
+            sum += adjust_at[u];
             ++n;
           }
         }
         if (n == 0) continue;
-        for (int ch = 0; ch < 3; ++ch) colour[3 * t + ch] = acc[ch] / static_cast<float>(n);
+        adjust_at[t] = sum / static_cast<float>(n);
+        photo_colour(i, j, adjust_at[t]);
         next[t] = 1;
         changed = true;
       }

@@ -1,9 +1,10 @@
 #pragma once
 // Fills a chart's rectangle of an atlas page: every texel inside a face gets the photo's colour
 // (bilinear, linear RGB) plus the colour adjustment interpolated barycentrically from the face's
-// vertices; the texels around the faces are then dilated over `padding` texels so that texture
-// filtering never reaches another chart. Nothing else of the chart's rectangle is written: the
-// packer may have put other charts there (chart_footprint.h).
+// vertices; over `padding` texels around the faces, the adjustment is dilated and the photo
+// sampled under each texel, so that texture filtering never reaches another chart and reads the
+// photo's own continuation at the chart's edge. Nothing else of the chart's rectangle is written:
+// the packer may have put other charts there (chart_footprint.h).
 
 #include <cstddef>
 #include <cstdint>

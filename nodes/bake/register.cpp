@@ -56,12 +56,13 @@ void register_bake(graph::Registry& registry) {
   graph::NodeImpl d;
   d.type = "Bake";
   d.impl = "atlas";
-  d.version = 3;  // 2: .glb written +Y up, with _VIEW; 3: charts split and packed by outline, page_format
+  d.version = 4;  // 2: .glb written +Y up, with _VIEW; 3: charts split and packed by outline, page_format;
+                  // 4: padding sampled from the photo
   d.default_impl = true;
   d.doc =
       "Cuts every texture patch into charts laid out by its projection into its own photo (split where the "
       "projection folds or overlaps itself, scaled down where a chart would exceed a page), samples the photo "
-      "bilinearly plus the interpolated colour adjustment, dilates around each chart, packs the charts into "
+      "bilinearly plus the interpolated colour adjustment, also in a padding ring around each chart, packs the charts into "
       "atlas pages (by their outlines, tallest first) and writes <id>.obj/.mtl, <id>_page<N>.png (or .jpg), <id>.glb "
       "and the "
       "per-face sidecar <id>.faces.json into the tile's output folder atomically. Faces without a usable photo "

@@ -72,6 +72,51 @@ TEST(ChartFootprint, BakeWritesTheCoveredTexelsAndThePaddingAndNothingElse) {
   EXPECT_GT(gap, 0u);  // the rectangle between the two arms is left to other charts
 }
 
+// The padding shows what the photo shows under it, with the colour adjustment of the texels it
+// borders: a chart cut out of a patch then continues into its neighbour's texels across the cut.
+TEST(ChartFootprint, PaddingTexelsTakeThePhotoUnderThemWithTheAdjacentAdjustment) {
+  constexpr int kPadding = 2;
+  const Chart chart = two_triangle_chart();
+  // Red grows by 0.01 per photo column, green by 0.01 per row; blue is flat.
+  scene::PixelRect rect{0, 0, 64, 64};
+  std::vector<float> rgb(64 * 64 * 3);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      float* p = &rgb[(static_cast<std::size_t>(y) * 64 + x) * 3];
+      p[0] = 0.01f * static_cast<float>(x);
+      p[1] = 0.01f * static_cast<float>(y);
+      p[2] = 0.5f;
+    }
+  const scene::ImageRegion photo(rect, 3, std::move(rgb));
+  PageImage page;
+  page.width = 50;
+  page.height = 40;
+  page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0);
+  const Eigen::Vector3f offset(0.0f, 0.0f, 0.1f);  // every vertex: +0.1 blue
+  const std::vector<Eigen::Vector3f> adjustment(chart.vertices.size(), offset);
+  bake_chart(chart, photo, adjustment, AdjustmentModel::Offset, kPadding, page);
+
+  const std::vector<std::uint8_t> covered =
+      visit_covered_texels(chart, [](int, int, std::size_t, double, double, double) {});
+  std::size_t padding_checked = 0;
+  for (int j = 0; j < chart.height; ++j)
+    for (int i = 0; i < chart.width; ++i) {
+      if (covered[static_cast<std::size_t>(j) * chart.width + i]) continue;
+      bool near = false;
+      for (int v = std::max(0, j - kPadding); v <= std::min(chart.height - 1, j + kPadding) && !near; ++v)
+        for (int u = std::max(0, i - kPadding); u <= std::min(chart.width - 1, i + kPadding) && !near; ++u)
+          near = covered[static_cast<std::size_t>(v) * chart.width + u] != 0;
+      if (!near) continue;
+      // Texel (i, j) lies over photo pixel (i + 10, j + 10): its centre, so bilinear gives the value there.
+      const std::uint8_t* texel = &page.srgb8[(static_cast<std::size_t>(chart.y + j) * page.width + chart.x + i) * 3];
+      EXPECT_EQ(texel[0], scene::srgb8_from_linear(0.01f * static_cast<float>(i + 10))) << "texel " << i << "," << j;
+      EXPECT_EQ(texel[1], scene::srgb8_from_linear(0.01f * static_cast<float>(j + 10))) << "texel " << i << "," << j;
+      EXPECT_EQ(texel[2], scene::srgb8_from_linear(0.6f)) << "texel " << i << "," << j;
+      ++padding_checked;
+    }
+  EXPECT_GT(padding_checked, 40u);
+}
+
 TEST(PageBackground, UnwrittenTexelsTakeTheNearestWrittenOneOfTheirRowAndEmptyRowsTheNearestRow) {
   PageImage page;
   page.width = 7;
