@@ -444,7 +444,10 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
         for (const auto& [port, c] : node->inputs) ready = ready && (c.from_source || done.contains(c.node));
         (ready ? wave : later).push_back(node);
       }
-      if (wave.empty()) wave.push_back(later.front()), later.erase(later.begin());  // pipeline order is a dependency order
+      if (wave.empty()) {  // cannot happen: pipeline order is a dependency order
+        wave.push_back(later.front());
+        later.erase(later.begin());
+      }
       std::vector<std::map<std::string, Packet>> inputs, outputs(wave.size());
       for (const PipelineNode* node : wave) inputs.push_back(prepare(*node));
       std::vector<NodeRun> runs(wave.size());

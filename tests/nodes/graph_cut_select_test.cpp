@@ -158,14 +158,21 @@ TEST_F(GraphCutSelectTest, SmoothnessRemovesANoisyFaceThatBestViewKeeps) {
   EXPECT_NEAR(graph_cut.energy, 0.1, 1e-4);
 }
 
+// Qualities uniform in [0, 1) for every (face, view): a noisy problem with no clear best view.
+std::vector<std::vector<float>> random_qualities(int faces, int views, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> q(0.0f, 1.0f);
+  std::vector<std::vector<float>> quality(static_cast<std::size_t>(faces),
+                                          std::vector<float>(static_cast<std::size_t>(views)));
+  for (auto& f : quality)
+    for (auto& v : f) v = q(rng);
+  return quality;
+}
+
 TEST_F(GraphCutSelectTest, AlphaExpansionBeatsIcmAndBestViewOnNoisyData) {
   const int cols = 12, rows = 12;
   const auto mesh = grid_mesh(cols, rows);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> q(0.0f, 1.0f);
-  std::vector<std::vector<float>> quality(2 * cols * rows, std::vector<float>(6));
-  for (auto& f : quality)
-    for (auto& v : f) v = q(rng);
+  const std::vector<std::vector<float>> quality = random_qualities(2 * cols * rows, 6, 3);
   const Problem p = make_problem(quality);
   const Labeling best = run("best_view", mesh, p, 0.5);
   const Labeling icm = run("icm", mesh, p, 0.5);
@@ -181,11 +188,7 @@ TEST_F(GraphCutSelectTest, AlphaExpansionBeatsIcmAndBestViewOnNoisyData) {
 TEST(AlphaExpansionTest, StopsWithCancelledAtTheCheckThatSaysSo) {
   const int cols = 12, rows = 12;
   const auto mesh = grid_mesh(cols, rows);
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> q(0.0f, 1.0f);
-  std::vector<std::vector<float>> quality(2 * cols * rows, std::vector<float>(6));
-  for (auto& f : quality)
-    for (auto& v : f) v = q(rng);
+  const std::vector<std::vector<float>> quality = random_qualities(2 * cols * rows, 6, 5);
   const Problem p = make_problem(quality);
   const SelectionProblem problem = build_selection_problem(*mesh, p.candidates, p.scores, SelectionOptions{0.5});
   const std::vector<std::int32_t> initial = best_view_labeling(problem);
@@ -208,11 +211,7 @@ TEST(AlphaExpansionTest, StopsWithCancelledAtTheCheckThatSaysSo) {
 TEST(AlphaExpansionTest, StopsAfterTheFirstCycleWhoseGainIsBelowTheTolerance) {
   const int cols = 24, rows = 24;
   const auto mesh = grid_mesh(cols, rows);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> q(0.0f, 1.0f);
-  std::vector<std::vector<float>> quality(2 * cols * rows, std::vector<float>(8));
-  for (auto& f : quality)
-    for (auto& v : f) v = q(rng);
+  const std::vector<std::vector<float>> quality = random_qualities(2 * cols * rows, 8, 11);
   const Problem p = make_problem(quality);
   const SelectionProblem problem = build_selection_problem(*mesh, p.candidates, p.scores, SelectionOptions{0.3});
   const std::vector<std::int32_t> initial = best_view_labeling(problem);
