@@ -14,9 +14,9 @@ namespace utx::nodes {
 
 struct ExpansionOptions {
   int max_cycles = 10;
-  // A cycle that lowers the energy by this fraction of it or less is the last one. After the
-  // second cycle the gains are a few parts in 1e5 while each further cycle costs nearly as much as
-  // the first (almost every view has a face whose neighbourhood changed); 0 runs until no decrease.
+  // A cycle that lowers the energy by this fraction of it or less is the last one: late cycles
+  // gain little but cost nearly as much as the first, since almost every view has a face whose
+  // neighbourhood changed (docs/selection.md). 0 runs until a cycle gives no decrease.
   double min_cycle_gain = 1e-3;
 };
 

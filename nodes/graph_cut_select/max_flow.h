@@ -14,9 +14,9 @@ namespace utx::nodes {
 
 // Boykov-Kolmogorov max-flow over arrays that stay allocated across expansions. Node i's terminal
 // arcs are folded into one signed residual (> 0: residual from the source, < 0: residual to the
-// sink). The arcs of an edge are stored side by side (arc a's reverse is a ^ 1), so walking a tree
-// path reads one arc pair and one node record per step: the walks of augment and adopt are where
-// the time goes, and each of their steps used to touch five arrays.
+// sink). The arcs of an edge are stored side by side (arc a's reverse is a ^ 1) and each node's
+// state is one record, so a step of the tree walks in augment and adopt, where the time goes,
+// reads one arc pair and one node record.
 class MaxFlow {
  public:
   // Each arc's residual stays below twice this, in 32 bits.
