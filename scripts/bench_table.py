@@ -179,6 +179,16 @@ def same_tiles(a, b):
     return fa == fb and all(filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False) for f in fa)
 
 
+def interleaved_runs(variants, scene_dir, rounds, out_dir_of):
+    """Runs each variant (name: (binary, pipeline)) `rounds` times, one after the other in turn,
+    each in a fresh folder; returns each variant's run records."""
+    records = {name: [] for name in variants}
+    for _ in range(rounds):
+        for name, (binary, pipeline) in variants.items():
+            records[name].append(run(binary, pipeline, scene_dir, out_dir_of(name)))
+    return records
+
+
 def photos(binary, preset, out, rounds):
     """The default pipeline with and without DecodePhotos, one after the other, on JPEG and PNG photos."""
     default = os.path.join("pipelines", "utexgen.json")
@@ -189,11 +199,8 @@ def photos(binary, preset, out, rounds):
     print("|---|---|---|---|---|---|---|---|---|---|")
     for photo_format in ("jpg", "png"):
         scene_dir = scene(binary, preset, out, photo_format=photo_format)
-        records = {name: [] for name in variants}
-        for r in range(rounds):
-            for name, pipeline in variants.items():
-                out_dir = os.path.join(out, f"photos_{preset}_{photo_format}_{name.replace(' ', '_')}")
-                records[name].append(run(binary, pipeline, scene_dir, out_dir))
+        records = interleaved_runs({name: (binary, pipeline) for name, pipeline in variants.items()}, scene_dir, rounds,
+                                   lambda name: os.path.join(out, f"photos_{preset}_{photo_format}_{name.replace(' ', '_')}"))
         identical = same_tiles(*(os.path.join(out, f"photos_{preset}_{photo_format}_{n.replace(' ', '_')}") for n in variants))
         walls = {}
         for name, rs in records.items():
@@ -220,15 +227,12 @@ def against(binary, preset, out, rounds, other_checkout):
     print("|---|---|---|---|---|---|---|---|---|")
     for photo_format in ("png", "jpg"):
         scene_dir = scene(binary, preset, out, photo_format=photo_format)
-        walls = {name: [] for name in variants}
-        rss = {name: [] for name in variants}
-        for r in range(rounds):
-            for name, (exe, pipeline) in variants.items():
-                record = run(exe, pipeline, scene_dir, os.path.join(out, f"against_{preset}_{photo_format}_{name}"))
-                walls[name].append(record["measured_wall_seconds"])
-                rss[name].append(record.get("peak_rss_mib", 0))
+        out_dir = lambda name: os.path.join(out, f"against_{preset}_{photo_format}_{name}")
+        records = interleaved_runs(variants, scene_dir, rounds, out_dir)
+        walls = {name: [r["measured_wall_seconds"] for r in rs] for name, rs in records.items()}
+        rss = {name: [r.get("peak_rss_mib", 0) for r in rs] for name, rs in records.items()}
         for name in variants:
-            e = evaluate(binary, scene_dir, os.path.join(out, f"against_{preset}_{photo_format}_{name}"))
+            e = evaluate(binary, scene_dir, out_dir(name))
             seams = e.get("seams", {})
             print(f"| {photo_format} | {name} | {', '.join(f'{w:.1f}' for w in walls[name])} | "
                   f"{statistics.median(walls[name]):.1f} | {statistics.median(rss[name]):.0f} | {e['psnr']:.4f} | "

@@ -185,12 +185,15 @@ TEST_F(GraphCutSelectTest, AlphaExpansionBeatsIcmAndBestViewOnNoisyData) {
   EXPECT_NEAR(brute_force_energy(quality, pairs, 0.5, got), ae.energy, quality.size() * 1e-4);
 }
 
-TEST(AlphaExpansionTest, StopsWithCancelledAtTheCheckThatSaysSo) {
-  const int cols = 12, rows = 12;
+// The MRF of a cols x rows grid with random qualities for `views` views, at this Potts weight.
+SelectionProblem random_grid_problem(int cols, int rows, int views, unsigned seed, double potts_weight) {
   const auto mesh = grid_mesh(cols, rows);
-  const std::vector<std::vector<float>> quality = random_qualities(2 * cols * rows, 6, 5);
-  const Problem p = make_problem(quality);
-  const SelectionProblem problem = build_selection_problem(*mesh, p.candidates, p.scores, SelectionOptions{0.5});
+  const Problem p = make_problem(random_qualities(2 * cols * rows, views, seed));
+  return build_selection_problem(*mesh, p.candidates, p.scores, SelectionOptions{potts_weight});
+}
+
+TEST(AlphaExpansionTest, StopsWithCancelledAtTheCheckThatSaysSo) {
+  const SelectionProblem problem = random_grid_problem(12, 12, 6, 5, 0.5);
   const std::vector<std::int32_t> initial = best_view_labeling(problem);
 
   const graph::testing::RecordingInterrupter never;
@@ -209,11 +212,7 @@ TEST(AlphaExpansionTest, StopsWithCancelledAtTheCheckThatSaysSo) {
 // the energies after each cycle come from runs capped at that many cycles, which the tolerance
 // must then reproduce exactly.
 TEST(AlphaExpansionTest, StopsAfterTheFirstCycleWhoseGainIsBelowTheTolerance) {
-  const int cols = 24, rows = 24;
-  const auto mesh = grid_mesh(cols, rows);
-  const std::vector<std::vector<float>> quality = random_qualities(2 * cols * rows, 8, 11);
-  const Problem p = make_problem(quality);
-  const SelectionProblem problem = build_selection_problem(*mesh, p.candidates, p.scores, SelectionOptions{0.3});
+  const SelectionProblem problem = random_grid_problem(24, 24, 8, 11, 0.3);
   const std::vector<std::int32_t> initial = best_view_labeling(problem);
   auto run_capped = [&](int cycles, double gain) {
     ExpansionOptions o;
