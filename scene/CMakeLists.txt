@@ -27,6 +27,7 @@ add_library(utexgen_scene STATIC
   image_store.cpp
   strip_cache.cpp
   decoded_photo.cpp
+  png_reader.cpp
   image_write.cpp
   raycaster.cpp
   georeference.cpp
@@ -37,4 +38,4 @@ add_library(utexgen_scene STATIC
 )
 target_link_libraries(utexgen_scene
   PUBLIC utexgen_scene_formats Eigen3::Eigen
-  PRIVATE OpenImageIO::OpenImageIO embree OpenMeshCore nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE OpenImageIO::OpenImageIO PkgConfig::libdeflate embree OpenMeshCore nlohmann_json::nlohmann_json TBB::tbb)

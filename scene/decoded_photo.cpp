@@ -12,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "core/atomic_file.h"
+#include "scene/png_reader.h"
 
 namespace utx::scene {
 namespace {
@@ -121,24 +122,83 @@ PhotoStamp stamp_of_photo(const std::filesystem::path& photo) {
           static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + static_cast<std::int64_t>(st.st_mtim.tv_nsec)};
 }
 
+namespace {
+
+// Where write() takes its rows from: the project's PNG reader for the PNGs it takes, OpenImageIO
+// for the rest. Both give the same samples.
+class PhotoRows {
+ public:
+  explicit PhotoRows(const std::filesystem::path& photo) : photo_(photo) {
+    try {
+      png_ = PngReader::open(photo);
+    } catch (const PngError& e) {
+      throw DecodedPhotoError(e.what());
+    }
+    if (png_) return;
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);  // as the strip cache decodes: alpha never multiplied in
+    input_ = OIIO::ImageInput::open(photo.string(), &config);
+    if (!input_) throw DecodedPhotoError("photo '" + photo.string() + "': cannot read (" + OIIO::geterror() + ")");
+  }
+
+  // nullopt for a photo the strip cache never reads as strips (tiled, float, per-channel formats).
+  std::optional<DecodedPhoto::Geometry> geometry() const {
+    DecodedPhoto::Geometry g;
+    if (png_) {
+      g.width = png_->width();
+      g.height = png_->height();
+      g.channels = png_->channels();
+      g.sample_bytes = png_->sample_bytes();
+      return g;
+    }
+    const OIIO::ImageSpec& spec = input_->spec();
+    if (spec.tile_width != 0 || !spec.channelformats.empty() || spec.depth > 1 ||
+        (spec.format != OIIO::TypeDesc::UINT8 && spec.format != OIIO::TypeDesc::UINT16))
+      return std::nullopt;
+    g.width = spec.width;
+    g.height = spec.height;
+    g.channels = spec.nchannels;
+    g.sample_bytes = static_cast<int>(spec.format.size());
+    return g;
+  }
+
+  // Rows are asked for top to bottom, once each.
+  void read(int y0, int y1, std::uint8_t* out) {
+    if (png_) {
+      try {
+        if (y0 == 0) png_->decode();
+      } catch (const PngError& e) {
+        throw DecodedPhotoError(e.what());
+      }
+      for (int y = y0; y < y1; ++y) {
+        std::memcpy(out, png_->row(y), png_->row_bytes());
+        out += png_->row_bytes();
+      }
+      return;
+    }
+    const int top = input_->spec().y;
+    // libjpeg reports a truncated file as a warning with grey rows: taken as the failure it is.
+    if (!input_->read_native_scanlines(0, 0, top + y0, top + y1, 0, out) || input_->has_error())
+      throw DecodedPhotoError("photo '" + photo_.string() + "': cannot read pixels (" + input_->geterror() + ")");
+  }
+
+ private:
+  std::filesystem::path photo_;
+  std::optional<PngReader> png_;
+  std::unique_ptr<OIIO::ImageInput> input_;
+};
+
+}  // namespace
+
 std::variant<DecodedPhoto, DecodedPhoto::NoCopy> DecodedPhoto::write(const std::filesystem::path& photo,
                                                                     const std::filesystem::path& copy, int strip_rows,
                                                                     std::uint64_t keep_free_bytes) {
   const PhotoStamp source = stamp_of_photo(photo);
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // as the strip cache decodes: alpha never multiplied in
-  auto input = OIIO::ImageInput::open(photo.string(), &config);
-  if (!input) throw DecodedPhotoError("photo '" + photo.string() + "': cannot read (" + OIIO::geterror() + ")");
-  const OIIO::ImageSpec spec = input->spec();
-  const bool strip_photo = spec.tile_width == 0 && spec.channelformats.empty() && spec.depth <= 1 &&
-                           (spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
-  if (!strip_photo) return NoCopy::NotAStripPhoto;
-  Geometry g;
-  g.width = spec.width;
-  g.height = spec.height;
-  g.channels = spec.nchannels;
-  g.sample_bytes = static_cast<int>(spec.format.size());
-  g.strip_rows = strip_rows > 0 ? strip_rows : std::max(1, spec.height);
+  PhotoRows rows(photo);
+  const std::optional<Geometry> geometry = rows.geometry();
+  if (!geometry) return NoCopy::NotAStripPhoto;
+  Geometry g = *geometry;
+  g.strip_rows = strip_rows > 0 ? strip_rows : std::max(1, g.height);
   if (g.width <= 0 || g.height <= 0 || g.width > kMaxSide || g.height > kMaxSide || g.channels <= 0 ||
       g.channels > kMaxChannels)
     throw DecodedPhotoError("photo '" + photo.string() + "': unsupported size " + std::to_string(g.width) + "x" +
@@ -153,9 +213,7 @@ std::variant<DecodedPhoto, DecodedPhoto::NoCopy> DecodedPhoto::write(const std::
     out.write(reinterpret_cast<const char*>(header.data()), header.size());
     for (int y0 = 0; y0 < g.height; y0 += g.strip_rows) {
       const int y1 = std::min(g.height, y0 + g.strip_rows);
-      // libjpeg reports a truncated file as a warning with grey rows: taken as the failure it is.
-      if (!input->read_native_scanlines(0, 0, spec.y + y0, spec.y + y1, 0, strip.data()) || input->has_error())
-        throw DecodedPhotoError("photo '" + photo.string() + "': cannot read pixels (" + input->geterror() + ")");
+      rows.read(y0, y1, strip.data());
       const std::size_t bytes = g.row_bytes() * static_cast<std::size_t>(y1 - y0);
       checksums.push_back(strip_checksum(strip.data(), bytes));
       out.write(reinterpret_cast<const char*>(strip.data()), static_cast<std::streamsize>(bytes));

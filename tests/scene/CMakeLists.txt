@@ -7,12 +7,13 @@ utexgen_add_test(utexgen_scene_tests
     decoded_photo_test.cpp
     fingerprint_test.cpp
     image_test.cpp
+    png_reader_test.cpp
     strip_cache_test.cpp
     mesh_test.cpp
     raycaster_test.cpp
     scene_test.cpp
     tiling_test.cpp
-  LIBS utexgen_scene utexgen_scene_index)
+  LIBS utexgen_scene utexgen_scene_index PkgConfig::libdeflate OpenImageIO::OpenImageIO)
 
 # Runs the `utexgen` binary (tile, info) as a user would.
 utexgen_add_test(utexgen_scene_cli_tests
