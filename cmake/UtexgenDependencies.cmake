@@ -1,4 +1,6 @@
 # Every third-party package, found once. The comments say which packaging pitfall a workaround is for.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)  # the PNG reader; Debian ships no CMake config for it
 if(UTEXGEN_FUZZ)
   # The fuzz build compiles only core/, graph/ and the scene's file formats: scripts/fuzz needs no more.
   find_package(TBB 2021 CONFIG REQUIRED)
@@ -14,8 +16,6 @@ find_package(OpenMesh CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)          # Tileset reads the tiles' .glb back; tests read every .glb
 find_package(meshoptimizer CONFIG REQUIRED)     # Tileset's levels of detail
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(libdeflate REQUIRED IMPORTED_TARGET libdeflate)  # DecodePhotos' PNG reader; Debian ships no CMake config for it
 
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)
 # Debian's OIIO target names /usr/include/opencv4, absent without OpenCV's dev files; OIIO's

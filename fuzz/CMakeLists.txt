@@ -22,5 +22,6 @@ utexgen_add_fuzzer(fuzz_colmap_binary SOURCES colmap_fuzzer.cpp LIBS utexgen_sce
 target_compile_definitions(fuzz_colmap_binary PRIVATE UTEXGEN_FUZZ_COLMAP_BINARY=1)
 utexgen_add_fuzzer(fuzz_ply SOURCES ply_fuzzer.cpp LIBS utexgen_scene_formats)
 utexgen_add_fuzzer(fuzz_obj SOURCES obj_fuzzer.cpp LIBS utexgen_scene_formats)
+utexgen_add_fuzzer(fuzz_png SOURCES png_fuzzer.cpp LIBS utexgen_scene_formats)
 
 add_custom_target(utexgen_fuzzers DEPENDS ${UTEXGEN_FUZZERS})

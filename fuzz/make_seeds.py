@@ -5,6 +5,7 @@ reads, plus a few broken ones. Crash inputs found by fuzzing are added beside th
 import os
 import struct
 import shutil
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
@@ -202,6 +203,35 @@ s off
     write("fuzz_obj", "bad.obj", "v 0 0\nv 1 x 0\nv nan 0 0\nf 1 2\nf 0 1 2\nf 1 2 99\nv 1 0 0 1 0 0\n")
 
 
+def png_bytes(width, height, depth, colour, rows, filters, interlace=0, extra=(), crc_damage=False):
+    """A PNG of the given rows (bytes per row, as stored after unfiltering), each row stored with
+    the filter byte of `filters` (cycled) and its bytes left as they are: the decoded values are
+    whatever the filters make of them, which is all a fuzzer seed needs."""
+    def chunk(kind, data):
+        crc = zlib.crc32(kind + data) ^ (0xFFFFFFFF if crc_damage and kind == b"IDAT" else 0)
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
+    raw = b"".join(bytes([filters[y % len(filters)]]) + rows[y] for y in range(height))
+    header = struct.pack(">IIBBBBB", width, height, depth, colour, 0, 0, interlace)
+    data = zlib.compress(raw, 6)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + b"".join(chunk(k, d) for k, d in extra) + chunk(b"IDAT", data[: len(data) // 2]) +
+            chunk(b"IDAT", data[len(data) // 2:]) + chunk(b"IEND", b""))
+
+
+def png_seeds():
+    def rows(width, height, pixel_bytes):
+        return [bytes((x * 7 + y * 13) % 256 for x in range(width * pixel_bytes)) for y in range(height)]
+    write("fuzz_png", "rgb8_every_filter.png", png_bytes(5, 6, 8, 2, rows(5, 6, 3), [0, 1, 2, 3, 4]))
+    write("fuzz_png", "rgba16.png", png_bytes(3, 4, 16, 6, rows(3, 4, 8), [4, 3]))
+    write("fuzz_png", "grey8.png", png_bytes(7, 2, 8, 0, rows(7, 2, 1), [1, 2]))
+    write("fuzz_png", "grey_alpha8.png", png_bytes(4, 4, 8, 4, rows(4, 4, 2), [3, 4]))
+    write("fuzz_png", "rgba8.png", png_bytes(4, 3, 8, 6, rows(4, 3, 4), [4, 3, 1]))
+    write("fuzz_png", "palette.png", png_bytes(4, 2, 8, 3, rows(4, 2, 1), [0],
+                                               extra=[(b"PLTE", b"\x00\x00\x00")]))
+    write("fuzz_png", "adam7.png", png_bytes(4, 4, 8, 2, rows(4, 4, 3), [0], interlace=1))
+    write("fuzz_png", "bad_filter.png", png_bytes(4, 4, 8, 2, rows(4, 4, 3), [0, 9]))
+    write("fuzz_png", "bad_crc.png", png_bytes(4, 4, 8, 2, rows(4, 4, 3), [2], crc_damage=True))
+
+
 if __name__ == "__main__":
     pipeline_seeds()
     json_seeds()
@@ -209,3 +239,4 @@ if __name__ == "__main__":
     colmap_binary_seeds()
     ply_seeds()
     obj_seeds()
+    png_seeds()

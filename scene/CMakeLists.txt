@@ -1,5 +1,6 @@
-# The scene's file formats: meshes (PLY, OBJ), COLMAP models, scene.json, tiles.json, cameras.
-# No image or ray-tracing library, so the fuzz targets (fuzz/) build and link only this part.
+# The scene's file formats: meshes (PLY, OBJ), COLMAP models, scene.json, tiles.json, cameras, and
+# the PNG reader of DecodePhotos. No image or ray-tracing library (libdeflate only inflates), so
+# the fuzz targets (fuzz/) build and link only this part.
 add_library(utexgen_scene_formats STATIC
   camera.cpp
   colmap.cpp
@@ -8,6 +9,7 @@ add_library(utexgen_scene_formats STATIC
   obj_reader.cpp
   ply_reader.cpp
   ply_writer.cpp
+  png_reader.cpp
   scene_json.cpp
   srgb.cpp
   tile_id.cpp
@@ -16,7 +18,7 @@ add_library(utexgen_scene_formats STATIC
 utexgen_include_view(utexgen_scene_formats PUBLIC core scene)
 target_link_libraries(utexgen_scene_formats
   PUBLIC utexgen_core Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb PkgConfig::libdeflate)
 if(UTEXGEN_FUZZ)
   return()  # the fuzz targets need the formats only
 endif()
@@ -27,7 +29,6 @@ add_library(utexgen_scene STATIC
   image_store.cpp
   strip_cache.cpp
   decoded_photo.cpp
-  png_reader.cpp
   image_write.cpp
   raycaster.cpp
   georeference.cpp
@@ -38,4 +39,4 @@ add_library(utexgen_scene STATIC
 )
 target_link_libraries(utexgen_scene
   PUBLIC utexgen_scene_formats Eigen3::Eigen
-  PRIVATE OpenImageIO::OpenImageIO PkgConfig::libdeflate embree OpenMeshCore nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE OpenImageIO::OpenImageIO embree OpenMeshCore nlohmann_json::nlohmann_json TBB::tbb)

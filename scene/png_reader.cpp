@@ -20,6 +20,7 @@ namespace {
 constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 // The PNG limit on a side; the caller applies its own, smaller ones before decode().
 constexpr std::uint32_t kPngMaxSide = 0x7fffffffu;
+constexpr double kMaxDeflateRatio = 1032.0;
 
 std::uint32_t big_endian32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
@@ -173,8 +174,9 @@ bool unfilter_row(int filter, std::uint8_t* row, const std::uint8_t* above, std:
   return unfilter_row_portable(filter, row, above, bytes, pixel_bytes);
 }
 
-std::optional<PngReader> PngReader::open(const std::filesystem::path& file) {
-  std::vector<std::uint8_t> bytes = read_whole_file(file);
+std::optional<PngReader> PngReader::open(const std::filesystem::path& file) { return parse(read_whole_file(file), file); }
+
+std::optional<PngReader> PngReader::parse(std::vector<std::uint8_t> bytes, const std::filesystem::path& file) {
   if (bytes.size() < sizeof kSignature || std::memcmp(bytes.data(), kSignature, sizeof kSignature) != 0)
     return std::nullopt;
   PngReader reader;
@@ -235,6 +237,10 @@ std::optional<PngReader> PngReader::open(const std::filesystem::path& file) {
 void PngReader::decode() {
   const std::size_t row = row_bytes();
   const auto height = static_cast<std::size_t>(height_);
+  // Deflate cannot expand its input more than 1032 times (a 258-byte match per 2 bits, at most).
+  if (static_cast<double>(height) * static_cast<double>(row + 1) > kMaxDeflateRatio * static_cast<double>(compressed_.size()) + 1024.0)
+    fail_png(file_, "image data is shorter than its size says (" + std::to_string(compressed_.size()) +
+                        " compressed bytes for " + std::to_string(width_) + " x " + std::to_string(height_) + " pixels)");
   image_.resize(height * (row + 1));
   const std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> inflater(
       libdeflate_alloc_decompressor(), libdeflate_free_decompressor);

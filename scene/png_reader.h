@@ -26,6 +26,8 @@ class PngReader {
   // PNG or is one this reader does not take; throws PngError naming the file when it cannot be
   // read or is a damaged PNG (a chunk beyond the end of the file, a wrong chunk checksum).
   static std::optional<PngReader> open(const std::filesystem::path& file);
+  // The same for a file's bytes already in memory; `file` only names it in messages.
+  static std::optional<PngReader> parse(std::vector<std::uint8_t> bytes, const std::filesystem::path& file);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -34,7 +36,8 @@ class PngReader {
   std::size_t row_bytes() const { return static_cast<std::size_t>(width_) * channels_ * sample_bytes_; }
 
   // Inflates and unfilters every row; throws PngError naming the file when the image data is
-  // damaged (a bad checksum, too short or too long, a filter PNG does not define).
+  // damaged (a bad checksum, too short or too long, a filter PNG does not define). A size that
+  // the data could not hold even at deflate's largest ratio is refused before any allocation.
   void decode();
   // Row y of the decoded image, row_bytes() long (decode() first).
   const std::uint8_t* row(int y) const { return image_.data() + static_cast<std::size_t>(y) * (row_bytes() + 1) + 1; }

@@ -277,6 +277,13 @@ TEST(PngReader, DamageIsAnErrorNamingTheFileAndWhatIsWrong) {
   EXPECT_NE(shorter.find("short.png"), std::string::npos) << shorter;
   EXPECT_NE(shorter.find("shorter than its size says"), std::string::npos) << shorter;
 
+  HandMadePng huge = png;
+  huge.stored_rows = png.filtered_rows();
+  huge.width = huge.height = 100000;  // 30 GB of pixels from 4 KB of data: refused, not allocated
+  const std::string too_large = error_of_decoding(write("huge.png", huge.file_bytes()));
+  EXPECT_NE(too_large.find("huge.png"), std::string::npos) << too_large;
+  EXPECT_NE(too_large.find("shorter than its size says"), std::string::npos) << too_large;
+
   HandMadePng split = png;
   split.text_between_data_chunks = true;
   const std::string apart = error_of_decoding(write("split.png", split.file_bytes()));
