@@ -10,6 +10,7 @@ add_library(utexgen_scene_formats STATIC
   ply_reader.cpp
   ply_writer.cpp
   png_reader.cpp
+  png_writer.cpp
   scene_json.cpp
   srgb.cpp
   tile_id.cpp

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "scene/image_store.h"
+#include "scene/png_writer.h"
 
 namespace utx::scene {
 namespace {
@@ -174,6 +175,17 @@ void write_image(const std::filesystem::path& path, int width, int height, int c
 void write_srgb8_image(const std::filesystem::path& path, int width, int height, int channels,
                        const std::vector<std::uint8_t>& srgb8, const Srgb8Compression& compression) {
   checked_count(path, width, height, channels, srgb8.size());
+  if (compression.png_up_filter_only && path.extension() == ".png") {
+    const std::vector<std::uint8_t> png = encode_png8(width, height, channels, srgb8, compression.png_level);
+    try {
+      core::write_file_atomically(path, [&](std::ostream& file) {
+        file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+      });
+    } catch (const core::FileWriteError& e) {
+      throw ImageError(e.what());
+    }
+    return;
+  }
   write_typed(path, width, height, channels, OIIO::TypeDesc::UINT8, srgb8.data(), Encoding::Srgb8, compression);
 }
 

@@ -28,7 +28,9 @@ std::uint8_t srgb8_from_linear(float linear);
 struct Srgb8Compression {
   int jpeg_quality = 95;           // 1-100
   int png_level = 3;               // zlib level 0-9
-  bool png_up_filter_only = false; // one PNG filter (each row minus the one above) instead of libpng's adaptive choice
+  // One PNG filter (each row minus the one above) instead of libpng's adaptive choice, and the
+  // project's encoder (scene/png_writer.h, libdeflate at png_level) instead of libpng and zlib.
+  bool png_up_filter_only = false;
 };
 
 // `srgb8` holds width*height*channels sRGB-encoded bytes (alpha, if any, stored as is).

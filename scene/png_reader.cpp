@@ -1,5 +1,6 @@
 #include "scene/png_reader.h"
 
+#include <bit>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -7,6 +8,8 @@
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <libdeflate.h>
 
@@ -195,7 +198,7 @@ std::optional<PngReader> PngReader::parse(std::vector<std::uint8_t> bytes, const
     std::memcpy(type, bytes.data() + at + 4, 4);
     const std::uint8_t* data = bytes.data() + at + 8;
     const bool critical = (type[0] & 0x20) == 0;
-    if (critical || is_chunk(type, "tRNS")) {
+    if (critical) {
       const auto crc = static_cast<std::uint32_t>(libdeflate_crc32(0, bytes.data() + at + 4, length + 4));
       if (crc != big_endian32(data + length))
         fail_png(file, "chunk '" + std::string(reinterpret_cast<const char*>(type), 4) + "' at byte " + std::to_string(at) +
@@ -262,10 +265,7 @@ void PngReader::decode() {
     if (!unfilter_row(stored[0], stored + 1, above, row, pixel_bytes))
       fail_png(file_, "row " + std::to_string(y) + " names filter " + std::to_string(stored[0]) + ", which PNG does not define");
   }
-  const std::uint16_t probe = 1;
-  std::uint8_t first_byte = 0;
-  std::memcpy(&first_byte, &probe, 1);
-  if (sample_bytes_ == 2 && first_byte == 1)  // PNG stores 16-bit samples most significant byte first
+  if (sample_bytes_ == 2 && std::endian::native == std::endian::little)  // PNG stores them most significant byte first
     for (int y = 0; y < height_; ++y) {
       std::uint8_t* samples = image_.data() + static_cast<std::size_t>(y) * (row + 1) + 1;
       for (std::size_t i = 0; i + 1 < row; i += 2) std::swap(samples[i], samples[i + 1]);

@@ -1,6 +1,7 @@
 // The PNG reader DecodePhotos uses (scene/png_reader.h): the samples OpenImageIO gives for every
 // kind of PNG it takes, each of PNG's five row filters undone, the PNGs it does not take left to
-// OpenImageIO, and damage reported with the file and what is wrong.
+// OpenImageIO, and damage reported with the file and what is wrong. Then the encoder of Bake's
+// pages (scene/png_writer.h): what it writes, OpenImageIO and the reader read back exactly.
 
 #include <array>
 #include <cstdint>
@@ -15,7 +16,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include "scene/decoded_photo.h"
+#include "scene/image_write.h"
 #include "scene/png_reader.h"
+#include "scene/png_writer.h"
 #include "tests/scene/temp_dir.h"
 
 namespace utx::scene {
@@ -304,6 +307,27 @@ TEST(PngReader, DamagedPngLeavesNoDecodedCopy) {
     EXPECT_NE(std::string(e.what()).find("p.png"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "p.rows"));
+}
+
+TEST(PngWriter, PagesReadBackExactlyThroughOpenImageIoAndTheReader) {
+  TempDir dir;
+  for (int channels = 1; channels <= 4; ++channels)
+    for (int level : {0, 1, 6}) {
+      const int w = 45, h = 17;
+      const auto pixels = photo_like<std::uint8_t>(w, h, channels, static_cast<std::uint32_t>(channels + 10 * level));
+      const std::filesystem::path file = dir / ("page" + std::to_string(channels) + "_" + std::to_string(level) + ".png");
+      Srgb8Compression compression;
+      compression.png_level = level;
+      compression.png_up_filter_only = true;
+      write_srgb8_image(file, w, h, channels, pixels, compression);
+      EXPECT_EQ(decode_with_openimageio(file), pixels) << file.filename();
+      EXPECT_EQ(decode_with_reader(file), pixels) << file.filename();
+    }
+  const auto noise = random_bytes(300 * 200 * 3, 3);
+  EXPECT_GT(encode_png8(300, 200, 3, noise, 1).size(), noise.size()) << "noise does not compress";
+  EXPECT_LT(encode_png8(300, 200, 3, std::vector<std::uint8_t>(noise.size(), 90), 1).size(), 2000u) << "a flat page does";
+  EXPECT_THROW((void)encode_png8(300, 200, 5, noise, 1), std::invalid_argument);  // no 5-channel PNG
+  EXPECT_THROW((void)encode_png8(300, 199, 3, noise, 1), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
-// Decoding PNG photos: the project's reader (scene/png_reader.h, as DecodePhotos uses it) against
-// OpenImageIO reading the same rows in strips of 64 (as DecodePhotos did before), one thread.
+// PNG on one thread. Decoding photos: the project's reader (scene/png_reader.h, as DecodePhotos
+// uses it) against OpenImageIO reading the same rows in strips of 64 (as DecodePhotos did before).
+// Encoding an atlas page of the first photo's pixels as Bake does (up filter, level 1): the
+// project's encoder (scene/png_writer.h) against OpenImageIO with libpng and zlib.
 // Results: docs/results.md ("PNG photos read by the project's reader").
 //
-//   utexgen_png_decode_bench [--photos DIR] [benchmark flags]
+//   utexgen_png_bench [--photos DIR] [benchmark flags]
 //
 // Without --photos, one 1280 x 960 photo-like RGB PNG is written to a temporary folder (OIIO's
 // default compression); with it, the first 30 PNGs of DIR (e.g. a synth scene's images/).
@@ -16,9 +18,11 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "scene/png_reader.h"
+#include "scene/png_writer.h"
 
 namespace {
 
@@ -27,7 +31,7 @@ namespace fs = std::filesystem;
 std::vector<fs::path> g_photos;
 
 fs::path write_photo_like_png() {
-  const fs::path file = fs::temp_directory_path() / "utexgen_png_decode_bench.png";
+  const fs::path file = fs::temp_directory_path() / "utexgen_png_bench.png";
   const int w = 1280, h = 960;
   std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);
   std::mt19937 rng(1);
@@ -80,6 +84,45 @@ void BM_OpenImageIoStrips(benchmark::State& state) {
   }
 }
 
+std::vector<std::uint8_t> first_photo_pixels(int* width, int* height) {
+  auto png = utx::scene::PngReader::open(g_photos.front());
+  if (!png || png->channels() != 3 || png->sample_bytes() != 1) return {};
+  png->decode();
+  *width = png->width();
+  *height = png->height();
+  std::vector<std::uint8_t> pixels;
+  for (int y = 0; y < png->height(); ++y) pixels.insert(pixels.end(), png->row(y), png->row(y) + png->row_bytes());
+  return pixels;
+}
+
+void BM_ProjectWriter(benchmark::State& state) {
+  int w = 0, h = 0;
+  const auto pixels = first_photo_pixels(&w, &h);
+  if (pixels.empty()) return state.SkipWithError("the first photo is not 8-bit RGB");
+  std::size_t bytes = 0;
+  for (auto _ : state) bytes = utx::scene::encode_png8(w, h, 3, pixels, 1).size();
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+
+void BM_OpenImageIoWriter(benchmark::State& state) {
+  int w = 0, h = 0;
+  const auto pixels = first_photo_pixels(&w, &h);
+  if (pixels.empty()) return state.SkipWithError("the first photo is not 8-bit RGB");
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    OIIO::Filesystem::IOVecOutput memory;
+    OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("png:compressionLevel", 1);
+    spec.attribute("png:filter", 0x20);  // libpng's PNG_FILTER_UP
+    auto out = OIIO::ImageOutput::create("page.png");
+    if (!out || !out->set_ioproxy(&memory) || !out->open("page.png", spec) ||
+        !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close())
+      return state.SkipWithError("OpenImageIO cannot encode the page");
+    bytes = memory.buffer().size();
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,6 +148,8 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&rest_count, rest.data());
   benchmark::RegisterBenchmark("png_decode/project_reader", BM_ProjectReader)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("png_decode/openimageio_strips", BM_OpenImageIoStrips)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("png_encode/project_writer", BM_ProjectWriter)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("png_encode/openimageio_libpng", BM_OpenImageIoWriter)->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
