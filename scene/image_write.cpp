@@ -88,8 +88,8 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
   const std::string format = out->format_name();
   // Stated rather than left to the library default, so photos written here have a known quality.
   if (format == "jpeg") spec.attribute("Compression", "jpeg:" + std::to_string(std::clamp(compression.jpeg_quality, 1, 100)));
-  // Level 3 instead of zlib's 6 by default: Bake spends a third less time on its pages, which come
-  // out a few per cent larger (docs/changelog.md).
+  // Level 3 instead of zlib's 6 by default: much faster for files a few per cent larger. Bake's
+  // pages do not come here (scene/png_writer.h).
   if (format == "png") {
     spec.attribute("png:compressionLevel", std::clamp(compression.png_level, 0, 9));
     if (compression.png_up_filter_only) spec.attribute("png:filter", kPngFilterUp);
