@@ -23,6 +23,17 @@ constexpr int kPngFilterUp = 0x20;
   throw ImageError("image '" + path.string() + "': cannot write (" + why + ")");
 }
 
+// An image already encoded in memory, through the checked atomic writer.
+void write_encoded(const std::filesystem::path& path, const std::uint8_t* bytes, std::size_t size) {
+  try {
+    core::write_file_atomically(path, [&](std::ostream& file) {
+      file.write(reinterpret_cast<const char*>(bytes), static_cast<std::streamsize>(size));
+    });
+  } catch (const core::FileWriteError& e) {
+    throw ImageError(e.what());
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -112,13 +123,7 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
   if (out->supports("ioproxy") && out->set_ioproxy(&memory)) {
     const bool ok = out->open(path.string(), spec) && out->write_image(type, data) && out->close();
     if (!ok) fail(path, out->geterror());
-    try {
-      core::write_file_atomically(path, [&](std::ostream& file) {
-        file.write(reinterpret_cast<const char*>(memory.buffer().data()), static_cast<std::streamsize>(memory.buffer().size()));
-      });
-    } catch (const core::FileWriteError& e) {
-      throw ImageError(e.what());
-    }
+    write_encoded(path, memory.buffer().data(), memory.buffer().size());
     return;
   }
   const std::filesystem::path temp = core::temporary_sibling(path);
@@ -177,13 +182,7 @@ void write_srgb8_image(const std::filesystem::path& path, int width, int height,
   checked_count(path, width, height, channels, srgb8.size());
   if (compression.png_up_filter_only && path.extension() == ".png") {
     const std::vector<std::uint8_t> png = encode_png8(width, height, channels, srgb8, compression.png_level);
-    try {
-      core::write_file_atomically(path, [&](std::ostream& file) {
-        file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-      });
-    } catch (const core::FileWriteError& e) {
-      throw ImageError(e.what());
-    }
+    write_encoded(path, png.data(), png.size());
     return;
   }
   write_typed(path, width, height, channels, OIIO::TypeDesc::UINT8, srgb8.data(), Encoding::Srgb8, compression);

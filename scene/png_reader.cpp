@@ -35,9 +35,19 @@ bool is_chunk(const std::uint8_t* type, const char* name) { return std::memcmp(t
   throw PngError("PNG '" + file.string() + "': " + why);
 }
 
-std::vector<std::uint8_t> read_whole_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary | std::ios::ate);
+bool has_signature(const std::uint8_t* bytes, std::size_t size) {
+  return size >= sizeof kSignature && std::memcmp(bytes, kSignature, sizeof kSignature) == 0;
+}
+
+// The whole file when it starts as a PNG does; nothing else of it is read otherwise (DecodePhotos
+// asks about every photo, JPEGs included).
+std::optional<std::vector<std::uint8_t>> read_if_png(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
   if (!in) fail_png(file, std::string("cannot open (") + std::strerror(errno) + ")");
+  std::uint8_t start[sizeof kSignature] = {};
+  in.read(reinterpret_cast<char*>(start), sizeof start);
+  if (!has_signature(start, static_cast<std::size_t>(in.gcount()))) return std::nullopt;
+  in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) fail_png(file, "cannot tell its size");
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
@@ -152,36 +162,25 @@ bool unfilter_row(int filter, std::uint8_t* row, const std::uint8_t* above, std:
       return true;
 #if defined(__SSE2__)
     case 3:
-      if (pixel_bytes == 3) {
-        unfilter_average_sse2<3>(row, above, bytes);
-        return true;
-      }
-      if (pixel_bytes == 4) {
-        unfilter_average_sse2<4>(row, above, bytes);
-        return true;
-      }
-      break;
     case 4:
-      if (pixel_bytes == 3) {
-        unfilter_paeth_sse2<3>(row, above, bytes);
-        return true;
-      }
-      if (pixel_bytes == 4) {
-        unfilter_paeth_sse2<4>(row, above, bytes);
-        return true;
-      }
-      break;
+      if (pixel_bytes != 3 && pixel_bytes != 4) break;
+      if (filter == 3) pixel_bytes == 3 ? unfilter_average_sse2<3>(row, above, bytes) : unfilter_average_sse2<4>(row, above, bytes);
+      else pixel_bytes == 3 ? unfilter_paeth_sse2<3>(row, above, bytes) : unfilter_paeth_sse2<4>(row, above, bytes);
+      return true;
 #endif
     default: break;
   }
   return unfilter_row_portable(filter, row, above, bytes, pixel_bytes);
 }
 
-std::optional<PngReader> PngReader::open(const std::filesystem::path& file) { return parse(read_whole_file(file), file); }
+std::optional<PngReader> PngReader::open(const std::filesystem::path& file) {
+  std::optional<std::vector<std::uint8_t>> bytes = read_if_png(file);
+  if (!bytes) return std::nullopt;
+  return parse(std::move(*bytes), file);
+}
 
 std::optional<PngReader> PngReader::parse(std::vector<std::uint8_t> bytes, const std::filesystem::path& file) {
-  if (bytes.size() < sizeof kSignature || std::memcmp(bytes.data(), kSignature, sizeof kSignature) != 0)
-    return std::nullopt;
+  if (!has_signature(bytes.data(), bytes.size())) return std::nullopt;
   PngReader reader;
   reader.file_ = file;
   bool have_header = false, have_end = false, data_ended = false;

@@ -57,7 +57,7 @@ std::vector<std::uint8_t> encode_png8(int width, int height, int channels, const
 
   constexpr std::uint8_t kColourType[5] = {0, 0, 4, 2, 6};
   std::vector<std::uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  png.reserve(compressed.size() + 64 + compressed.size() / (1u << 30) * 12);
+  png.reserve(compressed.size() + 128);
   std::vector<std::uint8_t> header;
   put_big_endian32(header, static_cast<std::uint32_t>(width));
   put_big_endian32(header, static_cast<std::uint32_t>(height));
