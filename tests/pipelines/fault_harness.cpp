@@ -128,13 +128,28 @@ std::map<std::string, std::string> without_timings(std::map<std::string, std::st
   return files;
 }
 
+std::string differing_files(const std::map<std::string, std::string>& a, const std::map<std::string, std::string>& b) {
+  std::string names;
+  const auto add = [&](const std::string& name, const char* why) { names += "\n  " + name + " (" + why + ")"; };
+  for (const auto& [name, content] : a) {
+    const auto other = b.find(name);
+    if (other == b.end()) add(name, "only in the first");
+    else if (other->second != content) add(name, "content differs");
+  }
+  for (const auto& [name, content] : b)
+    if (!a.count(name)) add(name, "only in the second");
+  return names;
+}
+
+bool is_leftover_name(const std::string& name) {
+  return name.find(".tmp") != std::string::npos || name.find(".bake-") != std::string::npos || name == ".utexgen.lock";
+}
+
 std::vector<std::string> leftovers(const fs::path& dir) {
   std::vector<std::string> found;
   if (!fs::exists(dir)) return found;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.find(".tmp") != std::string::npos || name.find(".bake-") != std::string::npos || name == ".utexgen.lock")
-      found.push_back(fs::relative(e.path(), dir).string());
+    if (is_leftover_name(e.path().filename().string())) found.push_back(fs::relative(e.path(), dir).string());
   }
   return found;
 }

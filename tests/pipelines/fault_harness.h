@@ -47,6 +47,11 @@ std::map<std::string, std::string> read_tree(const std::filesystem::path& dir);
 // `files` (read_tree) with the timings in each faces.json's "stats" taken out: what must be equal,
 // byte for byte, between two runs of the same inputs.
 std::map<std::string, std::string> without_timings(std::map<std::string, std::string> files);
+// The names whose content differs between `a` and `b`, or that only one of them has: what a
+// failed comparison prints.
+std::string differing_files(const std::map<std::string, std::string>& a, const std::map<std::string, std::string>& b);
+// Whether a file name is that of a temporary file, a staging folder or a run's lock.
+bool is_leftover_name(const std::string& name);
 // Paths under `dir` that are temporary files, staging folders or a lock of a finished run.
 std::vector<std::string> leftovers(const std::filesystem::path& dir);
 

@@ -97,7 +97,8 @@ class Faults : public ::testing::Test {
     const Outcome again = run(out);
     EXPECT_EQ(again.exit_code, 0) << why << "\n" << again.log;
     EXPECT_EQ(leftovers(out), std::vector<std::string>{}) << why;
-    EXPECT_TRUE(tiles_of(out) == tiles_of(reference())) << why << ": tiles differ from the undisturbed run";
+    const auto tiles = tiles_of(out), undisturbed = tiles_of(reference());
+    EXPECT_TRUE(tiles == undisturbed) << why << ": tiles differ from the undisturbed run" << differing_files(tiles, undisturbed);
   }
 };
 
@@ -223,7 +224,7 @@ TEST_F(Faults, FileSizeLimitAtEachKindOfWriteFailsCleanlyAndTheRerunRecovers) {
         auto files = comparable(read_tree(out / "tiles" / id));
         auto expected = comparable(read_tree(reference() / "tiles" / id));
         if (!files.count(".utexgen-key")) expected.erase(".utexgen-key");
-        EXPECT_TRUE(files == expected) << kind << " " << id;
+        EXPECT_TRUE(files == expected) << kind << " " << id << differing_files(files, expected);
       }
   }
   expect_clean_recovery(out, "after every file-size limit");
@@ -348,13 +349,16 @@ TEST_F(Faults, KillAtSeveralPointsThenRerunLeavesNoLeftoversAndIdenticalTiles) {
     };
     const Outcome r = run_utexgen(s);
     ASSERT_TRUE(r.killed_by_test) << point.name << ": the event never came\n" << r.log;
-    // A tile folder that holds results holds all of them (its key may not be stored yet).
+    // A tile folder that holds results holds all of them (its key may not be stored yet, and the
+    // temporary of a key being written when the kill came may be there: the next run removes it,
+    // which expect_clean_recovery checks).
     for (const std::string& id : tile_ids())
       if (fs::exists(out / "tiles" / id / (id + ".obj"))) {
         auto files = comparable(read_tree(out / "tiles" / id));
+        std::erase_if(files, [](const auto& file) { return is_leftover_name(fs::path(file.first).filename().string()); });
         auto expected = comparable(read_tree(reference() / "tiles" / id));
         if (!files.count(".utexgen-key")) expected.erase(".utexgen-key");
-        EXPECT_TRUE(files == expected) << point.name << " " << id;
+        EXPECT_TRUE(files == expected) << point.name << " " << id << differing_files(files, expected);
       }
   }
   expect_clean_recovery(out, "after kill -9 at every point");
