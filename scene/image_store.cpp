@@ -48,17 +48,6 @@ PixelRect clip(PixelRect rect, int width, int height) {
 
 }  // namespace
 
-Eigen::Vector3f ImageRegion::bilinear(double x, double y) const {
-  if (rect_.empty()) return Eigen::Vector3f::Zero();
-  // Continuous COLMAP coordinates: the centre of pixel i is at i + 0.5.
-  const double fx = std::clamp(x - 0.5, static_cast<double>(rect_.x0), static_cast<double>(rect_.x1 - 1));
-  const double fy = std::clamp(y - 0.5, static_cast<double>(rect_.y0), static_cast<double>(rect_.y1 - 1));
-  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-  const int x1 = std::min(x0 + 1, rect_.x1 - 1), y1 = std::min(y0 + 1, rect_.y1 - 1);
-  const float ax = static_cast<float>(fx - x0), ay = static_cast<float>(fy - y0);
-  return (1 - ay) * ((1 - ax) * rgb(x0, y0) + ax * rgb(x1, y0)) + ay * ((1 - ax) * rgb(x0, y1) + ax * rgb(x1, y1));
-}
-
 struct ImageStore::Impl {
   OIIO::ImageCache* cache = nullptr;  // depth maps, float and tiled images
   std::unique_ptr<StripCache> strips;  // untiled 8/16-bit photos

@@ -4,6 +4,8 @@
 // strips (scene/strip_cache.h), everything else (depth maps) through OpenImageIO's ImageCache.
 // OIIO headers stay in the .cpp files.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <memory>
@@ -44,7 +46,16 @@ class ImageRegion {
     return channels_ >= 3 ? Eigen::Vector3f(p[0], p[1], p[2]) : Eigen::Vector3f::Constant(p[0]);
   }
   // Bilinear lookup at continuous COLMAP coordinates (pixel centres at +0.5), clamped to the rect.
-  Eigen::Vector3f bilinear(double x, double y) const;
+  // Inline: photo-consistency, the window means and Bake call it per sample, millions of times a tile.
+  Eigen::Vector3f bilinear(double x, double y) const {
+    if (rect_.empty()) return Eigen::Vector3f::Zero();
+    const double fx = std::clamp(x - 0.5, static_cast<double>(rect_.x0), static_cast<double>(rect_.x1 - 1));
+    const double fy = std::clamp(y - 0.5, static_cast<double>(rect_.y0), static_cast<double>(rect_.y1 - 1));
+    const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+    const int x1 = std::min(x0 + 1, rect_.x1 - 1), y1 = std::min(y0 + 1, rect_.y1 - 1);
+    const float ax = static_cast<float>(fx - x0), ay = static_cast<float>(fy - y0);
+    return (1 - ay) * ((1 - ax) * rgb(x0, y0) + ax * rgb(x1, y0)) + ay * ((1 - ax) * rgb(x0, y1) + ax * rgb(x1, y1));
+  }
   const std::vector<float>& data() const { return pixels_; }
 
  private:
