@@ -12,6 +12,7 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include "graph/cache_key.h"
 #include "graph/node_checks.h"
 
 namespace utx::graph {
@@ -68,6 +69,7 @@ using TileMsg = std::shared_ptr<TileState>;
 struct TileNodePlan {
   const PipelineNode* node = nullptr;
   const Node* instance = nullptr;
+  std::uint64_t cache_key = 0;
   std::vector<std::size_t> producers;      // per-tile node indices it reads from (distinct, sorted)
   std::set<std::string> consumed_outputs;  // "node.port" of its outputs that a per-tile node reads
   int consumers = 0;                       // per-tile nodes reading from it
@@ -99,7 +101,7 @@ struct RunState {
 
 // Calls process() with the inputs gathered for one tile (or for the run, for a global node).
 // Returns the status and fills `run`; on success, `outputs` holds every declared output.
-NodeRunStatus invoke(const PipelineNode& node, const Node& instance, const std::string& tile_id,
+NodeRunStatus invoke(const PipelineNode& node, const Node& instance, std::uint64_t cache_key, const std::string& tile_id,
                      std::map<std::string, Packet> inputs, const ExecutorOptions& options, NodeRun& run,
                      std::map<std::string, Packet>& outputs) {
   run.node = node.name;
@@ -107,6 +109,7 @@ NodeRunStatus invoke(const PipelineNode& node, const Node& instance, const std::
   if (options.progress != nullptr) progress_fn = [sink = options.progress](const ProgressEvent& e) { sink->progress(e); };
   NodeContext ctx(node.name, tile_id, &node.params, std::move(inputs), std::move(progress_fn), options.cancel);
   ctx.set_share(options.share);
+  ctx.set_cache_key(cache_key);
   if (options.progress != nullptr) options.progress->node_started(node.name, tile_id);
   const auto start = Clock::now();
   try {
@@ -238,7 +241,7 @@ struct TileNodeBody {
       }
     }
     std::map<std::string, Packet> outputs;
-    const NodeRunStatus status = invoke(*plan.node, *plan.instance, tile.id, std::move(inputs), *state->options, run, outputs);
+    const NodeRunStatus status = invoke(*plan.node, *plan.instance, plan.cache_key, tile.id, std::move(inputs), *state->options, run, outputs);
     if (status == NodeRunStatus::Failed) {
       tile.mark(TileStatus::Failed, plan.node->name, run.error);
       if (state->pipeline->on_error == OnError::Stop) state->stop.store(true);
@@ -362,6 +365,7 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
     return std::move(report);
   };
 
+  const std::map<std::string, std::uint64_t> keys = node_cache_keys(pipeline_);
   std::map<std::string, std::unique_ptr<Node>> instances;
   for (const auto& node : pipeline_.nodes) {
     try {
@@ -412,7 +416,7 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
     if (cancelled()) return false;
     NodeRun run;
     std::map<std::string, Packet> outputs;
-    invoke(node, *instances[node.name], {}, prepare(node), options, run, outputs);
+    invoke(node, *instances[node.name], keys.at(node.name), {}, prepare(node), options, run, outputs);
     return commit(node, std::move(run), outputs);
   };
 
@@ -454,7 +458,8 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
       tbb::task_group group;
       for (std::size_t i = 0; i < wave.size(); ++i)
         group.run([&, i] {
-          invoke(*wave[i], *instances[wave[i]->name], {}, std::move(inputs[i]), options, runs[i], outputs[i]);
+          invoke(*wave[i], *instances[wave[i]->name], keys.at(wave[i]->name), {}, std::move(inputs[i]), options, runs[i],
+                 outputs[i]);
         });
       group.wait();
       bool ok = true;
@@ -477,7 +482,7 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
   for (const auto& node : pipeline_.nodes)
     if (node.scope() == Scope::PerTile) {
       tile_node_index[node.name] = state.plan.size();
-      state.plan.push_back({&node, instances[node.name].get(), {}, {}, 0, {}});
+      state.plan.push_back({&node, instances[node.name].get(), keys.at(node.name), {}, {}, 0, {}});
     }
   std::map<std::string, int> readers;  // per-tile output -> input ports reading it
   for (const auto& plan : state.plan)

@@ -1,5 +1,6 @@
 #include "graph/harness.h"
 
+#include "graph/cache_key.h"
 #include "graph/diagnostics.h"
 #include "graph/node_checks.h"
 
@@ -66,7 +67,11 @@ NodeHarness& NodeHarness::run() {
   if (!problems.empty()) throw ValidationError("NodeHarness " + d.type + "/" + d.impl, problems);
 
   const std::unique_ptr<Node> node = d.create(params);
+  // The key a pipeline would give this node with its inputs from sources named after their ports.
+  std::vector<KeyedInput> keyed;
+  for (const auto& [port, packet] : inputs) keyed.push_back({port, true, port, 0, {}});
   NodeContext ctx(d.type, d.scope == Scope::Global ? std::string{} : tile_id_, &params, std::move(inputs));
+  ctx.set_cache_key(node_cache_key(d, params, keyed));
   node->process(ctx);
 
   Diagnostics missing;

@@ -3,6 +3,7 @@
 // listings and docs) and the Node interface the executor and NodeHarness call.
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -157,6 +158,14 @@ class NodeContext : public Interrupter {
   WorkShare& share() const { return *share_; }
   void set_share(WorkShare* share) { share_ = share != nullptr ? share : &single_process_share(); }
 
+  // The node's cache key (graph/cache_key.h): its type, implementation, version, the parameters
+  // that affect its result and the keys of what is upstream; run sources enter by name only. A
+  // node that keeps a product across runs records this key with it, together with fingerprints of
+  // the source data it reads (only the node knows which cameras, meshes or files those are), and
+  // reuses the product only while both match.
+  std::uint64_t cache_key() const { return cache_key_; }
+  void set_cache_key(std::uint64_t key) { cache_key_ = key; }
+
   std::map<std::string, Packet>& outputs() { return outputs_; }
   const std::map<std::string, double>& stats() const { return stats_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -173,6 +182,7 @@ class NodeContext : public Interrupter {
   std::vector<std::string> warnings_;
   ProgressFn progress_;
   const std::atomic<bool>* cancel_flag_;
+  std::uint64_t cache_key_ = 0;
   WorkShare* share_ = &single_process_share();
 };
 

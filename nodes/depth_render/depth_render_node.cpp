@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/atomic_file.h"
+#include "core/hash.h"
 #include "graph/param_table.h"
 #include "graph/registry.h"
 #include "nodes/common/depth_maps.h"
@@ -60,7 +61,7 @@ class DepthRenderNode : public graph::Node {
     std::filesystem::create_directories(dir);
 
     scene::Fingerprint fp;
-    fp.add("DepthRender").add(std::int64_t{kVersion}).add(resolution_).add(std::int64_t{ray_cast_});
+    fp.add(core::to_hex(ctx.cache_key()));
     scene::add_cameras(fp, scene);
     scene::add_tile_meshes(fp, scene);
     const std::filesystem::path manifest = dir / "manifest.json";

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/hash.h"
 #include "graph/param_table.h"
 #include "graph/registry.h"
 #include "nodes/common/run_inputs.h"
@@ -76,7 +77,7 @@ class SceneIndexNode : public graph::Node {
     const double voxel = choose_voxel_size(scene, voxel_size_, resolution_);
 
     scene::Fingerprint fp;
-    fp.add("SceneIndex").add(std::int64_t{kVersion}).add(voxel);
+    fp.add(core::to_hex(ctx.cache_key()));
     scene::add_tile_meshes(fp, scene);
     const std::filesystem::path vdb = sc.global_dir / "scene_index.vdb";
     const std::filesystem::path manifest = sc.global_dir / "scene_index.json";

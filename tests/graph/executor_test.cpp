@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <map>
 #include <mutex>
 #include <thread>
 
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include "graph/cache_key.h"
+#include "graph/harness.h"
 #include "graph/testing/test_nodes.h"
 
 namespace utx::graph::test {
@@ -672,6 +675,37 @@ TEST(Executor, NodesSeeTheWorkShareOfTheRun) {
   EXPECT_EQ(seen_rank.load(), 1);
   EXPECT_EQ(seen_ranks.load(), 2);
   EXPECT_EQ(report.tiles[0].rank, 1);
+}
+
+// A node keeps products across runs under ctx.cache_key(): the run's key of that node, and the
+// same key when NodeHarness runs it with its inputs from sources of the ports' names.
+TEST(Executor, NodesSeeTheirCacheKeyInARunAndInTheHarness) {
+  Registry registry;
+  std::mutex mutex;
+  std::map<std::string, std::uint64_t> seen;
+  add_hook_node(registry, "Probe", "key", kUnlimited, {"tile"}, {"value"}, [&](NodeContext& ctx) {
+    std::lock_guard lock(mutex);
+    seen[ctx.node_name()] = ctx.cache_key();
+    ctx.out("value", IntValue{1});
+  });
+  add_hook_node(registry, "After", "key", kUnlimited, {"value"}, {"sum"}, [&](NodeContext& ctx) {
+    std::lock_guard lock(mutex);
+    seen[ctx.node_name()] = ctx.cache_key();
+    ctx.out("sum", IntValue{2});
+  });
+  const Pipeline p = load_test_pipeline(registry, R"({"nodes": {
+      "probe": {"type": "Probe", "inputs": {"tile": "tile"}},
+      "after": {"type": "After", "inputs": {"value": "probe.value"}}}})");
+  const RunReport report = run_test_pipeline(p, 2);
+  ASSERT_TRUE(report.ok()) << report.summary();
+  const auto keys = node_cache_keys(p);
+  EXPECT_EQ(seen.at("probe"), keys.at("probe"));
+  EXPECT_EQ(seen.at("after"), keys.at("after"));
+  EXPECT_NE(keys.at("probe"), keys.at("after"));
+
+  NodeHarness harness(registry, "Probe");
+  harness.input("tile", TestTile{"t0", 1}).run();
+  EXPECT_EQ(seen.at("Probe"), keys.at("probe"));
 }
 
 }  // namespace
