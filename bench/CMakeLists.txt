@@ -22,4 +22,9 @@ utexgen_add_bench(utexgen_png_bench SOURCES png_bench.cpp LIBS utexgen_scene Ope
 utexgen_add_bench(utexgen_colour_seams SOURCES colour_seams.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 utexgen_add_bench(utexgen_synth_timing SOURCES synth_timing.cpp LIBS utexgen_eval utexgen_synth)
+# OpenMesh only here: the project's topology is its own edge arrays (docs/results.md, "Mesh topology").
+find_package(OpenMesh CONFIG REQUIRED)
+utexgen_add_bench(utexgen_topology_bench SOURCES topology_bench.cpp
+  LIBS utexgen_node_vertex_adjust utexgen_node_common utexgen_scene OpenMeshCore)
+target_compile_definitions(utexgen_topology_bench PRIVATE UTEXGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # --- end benchmarks ---

@@ -12,7 +12,6 @@ find_package(TBB 2021 CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED)
-find_package(OpenMesh CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)          # Tileset reads the tiles' .glb back; tests read every .glb
 find_package(meshoptimizer CONFIG REQUIRED)     # Tileset's levels of detail

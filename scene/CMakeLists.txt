@@ -40,4 +40,4 @@ add_library(utexgen_scene STATIC
 )
 target_link_libraries(utexgen_scene
   PUBLIC utexgen_scene_formats Eigen3::Eigen
-  PRIVATE OpenImageIO::OpenImageIO embree OpenMeshCore nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE OpenImageIO::OpenImageIO embree nlohmann_json::nlohmann_json TBB::tbb)
