@@ -17,6 +17,7 @@
 #include <iostream>
 #include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -49,7 +50,9 @@ utx::nodes::Labeling cell_labeling(const utx::scene::TriangleMesh& mesh) {
   labeling.face_view.resize(mesh.num_faces());
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     const Eigen::Vector3d c = mesh.face_centroid(f), n = mesh.face_normal(f);
-    const int facing = std::abs(n.z()) > 0.7 ? 0 : (std::abs(n.x()) > std::abs(n.y()) ? (n.x() > 0 ? 1 : 2) : (n.y() > 0 ? 3 : 4));
+    const int facing = std::abs(n.z()) > 0.7              ? 0
+                       : std::abs(n.x()) > std::abs(n.y()) ? (n.x() > 0 ? 1 : 2)
+                                                           : (n.y() > 0 ? 3 : 4);
     const auto cx = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::floor(c.x() / 12.0)) & 0xffff);
     const auto cy = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::floor(c.y() / 12.0)) & 0xffff);
     const std::uint32_t cell = (cx * 73856093u) ^ (cy * 19349663u) ^ (static_cast<std::uint32_t>(facing) * 83492791u);
@@ -90,24 +93,25 @@ struct PatchCounts {
 // the mesh has a border or a face around it lies in another patch (the rules of patch_builder).
 PatchCounts half_edge_patches(const HalfEdgeBuild& b, const utx::nodes::Labeling& labeling) {
   const HalfEdgeMesh& m = b.mesh;
+  const auto at = [](HalfEdgeMesh::FaceHandle f) { return static_cast<std::size_t>(f.idx()); };
   std::vector<std::int32_t> view_of(m.n_faces(), utx::nodes::kNoView);
   for (std::size_t f = 0; f < b.face_of.size(); ++f)
-    if (b.face_of[f].is_valid()) view_of[static_cast<std::size_t>(b.face_of[f].idx())] = labeling.face_view[f];
+    if (b.face_of[f].is_valid()) view_of[at(b.face_of[f])] = labeling.face_view[f];
   constexpr std::uint32_t kNone = UINT32_MAX;
   std::vector<std::uint32_t> patch_of(m.n_faces(), kNone);
   std::vector<HalfEdgeMesh::FaceHandle> stack;
   PatchCounts counts;
   for (const auto seed : m.faces()) {
-    if (patch_of[static_cast<std::size_t>(seed.idx())] != kNone) continue;
+    if (patch_of[at(seed)] != kNone) continue;
     const auto patch = static_cast<std::uint32_t>(counts.patches++);
-    patch_of[static_cast<std::size_t>(seed.idx())] = patch;
+    patch_of[at(seed)] = patch;
     stack.assign(1, seed);
     while (!stack.empty()) {
       const auto f = stack.back();
       stack.pop_back();
       for (const auto g : m.ff_range(f))
-        if (patch_of[static_cast<std::size_t>(g.idx())] == kNone && view_of[static_cast<std::size_t>(g.idx())] == view_of[static_cast<std::size_t>(f.idx())]) {
-          patch_of[static_cast<std::size_t>(g.idx())] = patch;
+        if (patch_of[at(g)] == kNone && view_of[at(g)] == view_of[at(f)]) {
+          patch_of[at(g)] = patch;
           stack.push_back(g);
         }
     }
@@ -115,7 +119,7 @@ PatchCounts half_edge_patches(const HalfEdgeBuild& b, const utx::nodes::Labeling
   std::vector<std::uint32_t> around;
   for (const auto v : m.vertices()) {
     around.clear();
-    for (const auto f : m.vf_range(v)) around.push_back(patch_of[static_cast<std::size_t>(f.idx())]);
+    for (const auto f : m.vf_range(v)) around.push_back(patch_of[at(f)]);
     std::sort(around.begin(), around.end());
     around.erase(std::unique(around.begin(), around.end()), around.end());
     if (around.size() > 1 || m.is_boundary(v)) counts.boundary_vertices += around.size();
@@ -127,7 +131,8 @@ PatchCounts own_patches(const utx::scene::TriangleMesh& mesh, const utx::nodes::
   const utx::nodes::TexturePatches patches = utx::nodes::build_texture_patches(mesh, labeling, 24);
   PatchCounts counts;
   counts.patches = patches.patches.size();
-  for (const auto& p : patches.patches) counts.boundary_vertices += static_cast<std::size_t>(std::accumulate(p.boundary.begin(), p.boundary.end(), 0));
+  for (const auto& p : patches.patches)
+    counts.boundary_vertices += static_cast<std::size_t>(std::accumulate(p.boundary.begin(), p.boundary.end(), 0));
   return counts;
 }
 
@@ -180,7 +185,8 @@ int main(int argc, char** argv) {
     if (arg == "--mesh" && i + 1 < argc) meshes.emplace_back(argv[++i]);
     else rest.push_back(argv[i]);
   }
-  if (meshes.empty()) meshes.push_back(fs::path(UTEXGEN_SOURCE_DIR) / "data" / "brighton_beach_1000" / "mesh_odm_laz_25cm_enu.ply");
+  if (meshes.empty())
+    meshes.push_back(fs::path(UTEXGEN_SOURCE_DIR) / "data" / "brighton_beach_1000" / "mesh_odm_laz_25cm_enu.ply");
   omerr().disable();  // one line per refused face otherwise; they are counted instead
   try {
     for (const fs::path& file : meshes) {
@@ -194,12 +200,14 @@ int main(int argc, char** argv) {
     std::cerr << "utexgen_topology_bench: " << e.what() << "\n";
     return 2;
   }
-  for (const Input& in : g_inputs) {
-    benchmark::RegisterBenchmark(("own_edge_uses/" + in.name).c_str(), BM_OwnEdgeUses, &in)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("openmesh_build/" + in.name).c_str(), BM_OpenMeshBuild, &in)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("own_patches/" + in.name).c_str(), BM_OwnPatches, &in)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("openmesh_patches/" + in.name).c_str(), BM_OpenMeshPatches, &in)->Unit(benchmark::kMillisecond);
-  }
+  using Bench = void (*)(benchmark::State&, const Input*);
+  const std::pair<std::string, Bench> benches[] = {{"own_edge_uses", BM_OwnEdgeUses},
+                                                   {"openmesh_build", BM_OpenMeshBuild},
+                                                   {"own_patches", BM_OwnPatches},
+                                                   {"openmesh_patches", BM_OpenMeshPatches}};
+  for (const Input& in : g_inputs)
+    for (const auto& [name, bench] : benches)
+      benchmark::RegisterBenchmark((name + "/" + in.name).c_str(), bench, &in)->Unit(benchmark::kMillisecond);
   int count = static_cast<int>(rest.size());
   benchmark::Initialize(&count, rest.data());
   if (benchmark::ReportUnrecognizedArguments(count, rest.data())) return 2;
