@@ -22,6 +22,7 @@ add_library(utexgen_graph SHARED
   progress.cpp
   registry.cpp
   run_report.cpp
+  tile_results.cpp
   work_share.cpp
 )
 utexgen_include_view(utexgen_graph PUBLIC core graph)

@@ -286,9 +286,15 @@ struct TileDoneBody {
     }
     if (report.status != TileStatus::NotRun) {
       std::lock_guard lock(state->done_mutex);
-      if (state->options->on_tile_done) {
+      const KeptResults& kept = state->options->kept_results;
+      if (kept.store != nullptr || state->options->on_tile_done) {
         try {
-          state->options->on_tile_done(TileOutcome{report, tile->index, tile->packets});
+          if (kept.store != nullptr) {
+            const std::uint64_t key = kept.keys->at(tile->id);
+            if (report.status == TileStatus::Done) kept.store->store_key(tile->id, key);
+            else kept.store->drop_outdated(tile->id, key);
+          }
+          if (state->options->on_tile_done) state->options->on_tile_done(TileOutcome{report, tile->index, tile->packets});
         } catch (const std::exception& e) {
           if (report.status == TileStatus::Failed) {
             // Keep the node's failure first: it is the cause the user has to act on.

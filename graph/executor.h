@@ -39,6 +39,7 @@
 #include "graph/pipeline.h"
 #include "graph/progress.h"
 #include "graph/run_report.h"
+#include "graph/tile_results.h"
 #include "graph/work_share.h"
 
 namespace utx::graph {
@@ -83,6 +84,10 @@ struct ExecutorOptions {
   std::function<void()> after_tile_phase;
   // False on the ranks of a distributed run that do not write the run's shared products.
   bool run_after_tiles_nodes = true;
+  // Where finished tiles are recorded (graph/tile_results.h): before on_tile_done, a done tile's
+  // key is stored and a tile that did not finish has its outdated results dropped. A failure
+  // there fails the tile's report entry like one of on_tile_done. Unset: nothing is recorded.
+  KeptResults kept_results;
 };
 
 class Executor {

@@ -32,7 +32,6 @@
 #include "distributed/mpi_run.h"
 #endif
 #include "eval/holdout.h"
-#include "graph/cache_key.h"
 #include "graph/executor.h"
 #include "graph/pipeline_load.h"
 #include "graph/progress.h"
@@ -129,16 +128,6 @@ std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std:
   scene.tiles = std::move(usable);
   if (write_record) core::write_file_atomically(record_file, [&](std::ostream& out) { out << checked.dump(1) << "\n"; });
   return broken;
-}
-
-// Old results of a tile that failed now were made from other inputs (or the key would match):
-// they go, so nothing in OUT/tiles can be taken for a result of the current inputs.
-void remove_outdated_results(const std::filesystem::path& tile_dir, std::optional<std::uint64_t> current_key) {
-  const auto stored = read_stored_key(tile_dir);
-  if (stored && current_key && *stored == *current_key) return;
-  std::error_code ec;
-  std::filesystem::remove_all(tile_dir, ec);
-  if (ec) throw core::FileWriteError("cannot remove the outdated results in '" + tile_dir.string() + "': " + ec.message());
 }
 
 #ifdef UTEXGEN_WITH_MPI
@@ -280,18 +269,20 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
              std::find(options.only_tiles.begin(), options.only_tiles.end(), r.tile) == options.only_tiles.end();
     });
 
-    // 4. Skip tiles whose stored key matches their current inputs.
-    const std::uint64_t fingerprint = graph::pipeline_fingerprint(*pipeline);
+    std::map<std::string, const scene::Tile*> tile_by_id;
+    for (const auto* t : tiles) tile_by_id[t->id] = t;
+
+    // 4. The framework skips the tiles whose kept key matches their key now.
     const std::uint64_t scene_key = scene_inputs_key(*scene);
-    std::map<std::string, std::uint64_t> tile_keys;
-    std::vector<std::string> to_run, skipped;
-    for (const auto* tile : tiles) {
-      const std::uint64_t key = tile_inputs_key(fingerprint, scene_key, *tile);
-      tile_keys[tile->id] = key;
-      const auto stored = read_stored_key(out / "tiles" / tile->id);
-      if (!options.force && stored && *stored == key) skipped.push_back(tile->id);
-      else to_run.push_back(tile->id);
-    }
+    TileFolderResults kept(out / "tiles");
+    std::vector<std::string> tile_ids;
+    for (const auto* tile : tiles) tile_ids.push_back(tile->id);
+    const graph::TilePlan plan = graph::plan_tiles(
+        *pipeline, tile_ids,
+        [&](const std::string& id, core::Fnv1a64& key) { add_tile_source_fields(key, scene_key, *tile_by_id.at(id)); },
+        kept, options.force);
+    const std::vector<std::string>& to_run = plan.to_run;
+    const std::vector<std::string>& skipped = plan.skipped;
 
     auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
     nodes::SceneContext scene_context{scene, images, out / "global", out};
@@ -317,9 +308,6 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
 
-    std::map<std::string, const scene::Tile*> tile_by_id;
-    for (const auto* t : tiles) tile_by_id[t->id] = t;
-
     graph::ExecutorOptions exec_options;
     exec_options.cancel = &g_interrupted;
     exec_options.progress = progress.get();
@@ -333,10 +321,8 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
     // Reports of the tiles other ranks ran, by tile id (rank 0 of a distributed run).
     std::mutex remote_mutex;
     std::map<std::string, graph::TileReport> remote_reports;
+    exec_options.kept_results = {&kept, &plan.keys};
     exec_options.on_tile_done = [&](const graph::TileOutcome& outcome) {
-      const auto& id = outcome.report.tile;
-      if (outcome.report.status == graph::TileStatus::Done) store_key(out / "tiles" / id, tile_keys.at(id));
-      else remove_outdated_results(out / "tiles" / id, tile_keys.at(id));
 #ifdef UTEXGEN_WITH_MPI
       if (ranks != nullptr && !lead) {
         ranks->send_to_first_rank({{"tile_report", graph::tile_report_to_json(outcome.report)}});
@@ -437,7 +423,7 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
     }
     for (graph::TileReport& r : broken) {
       // Their old results, if any, were made from another mesh.
-      remove_outdated_results(out / "tiles" / r.tile, std::nullopt);
+      kept.drop_outdated(r.tile, std::nullopt);
       writer.tile_failed_before_start(r);
       report.tiles.push_back(std::move(r));
     }

@@ -62,9 +62,7 @@ std::uint64_t scene_inputs_key(const scene::Scene& scene) {
   return h.value();
 }
 
-std::uint64_t tile_inputs_key(std::uint64_t pipeline_fingerprint, std::uint64_t scene_key, const scene::Tile& tile) {
-  core::Fnv1a64 h;
-  h.field(core::to_hex(pipeline_fingerprint));
+void add_tile_source_fields(core::Fnv1a64& h, std::uint64_t scene_key, const scene::Tile& tile) {
   h.field(core::to_hex(scene_key));
   h.field(tile.id);
   for (int i = 0; i < 3; ++i) {
@@ -73,21 +71,30 @@ std::uint64_t tile_inputs_key(std::uint64_t pipeline_fingerprint, std::uint64_t 
   }
   for (const auto& camera : tile.cameras) h.field(camera);
   add_file_content(h, tile.mesh_path);
-  return h.value();
 }
 
-std::optional<std::uint64_t> read_stored_key(const std::filesystem::path& tile_dir) {
-  std::ifstream in(tile_dir / kKeyFile);
+std::optional<std::uint64_t> TileFolderResults::stored_key(const std::string& tile) const {
+  std::ifstream in(tiles_dir_ / tile / kKeyFile);
   std::string hex;
   if (!(in >> hex)) return std::nullopt;
   return core::from_hex(hex);
 }
 
-void store_key(const std::filesystem::path& tile_dir, std::uint64_t key) {
+void TileFolderResults::store_key(const std::string& tile, std::uint64_t key) {
+  const std::filesystem::path dir = tiles_dir_ / tile;
   std::error_code ec;
-  std::filesystem::create_directories(tile_dir, ec);  // a pipeline without Bake writes no folder
-  if (ec) throw core::FileWriteError("cannot create the folder '" + tile_dir.string() + "': " + ec.message());
-  core::write_file_atomically(tile_dir / kKeyFile, [&](std::ostream& out) { out << core::to_hex(key) << "\n"; });
+  std::filesystem::create_directories(dir, ec);  // a pipeline without Bake writes no folder
+  if (ec) throw core::FileWriteError("cannot create the folder '" + dir.string() + "': " + ec.message());
+  core::write_file_atomically(dir / kKeyFile, [&](std::ostream& out) { out << core::to_hex(key) << "\n"; });
+}
+
+void TileFolderResults::drop_outdated(const std::string& tile, std::optional<std::uint64_t> key) {
+  const auto stored = stored_key(tile);
+  if (stored && key && *stored == *key) return;
+  const std::filesystem::path dir = tiles_dir_ / tile;
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  if (ec) throw core::FileWriteError("cannot remove the outdated results in '" + dir.string() + "': " + ec.message());
 }
 
 }  // namespace utx::app

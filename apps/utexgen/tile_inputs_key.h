@@ -1,13 +1,16 @@
 #pragma once
-// What a tile's result depends on, as one key: the pipeline (types, impls, versions, parameters),
-// the tile's mesh file, the cameras and photos it may use. A rerun skips a tile whose stored key
-// matches, so a crashed or edited run resumes without redoing finished tiles.
+// What a tile's result depends on besides the pipeline, as fields of its key (graph/tile_results.h):
+// the tile's mesh file, the cameras and photos it may use; and where the keys are kept. A rerun
+// skips a tile whose stored key matches, so a crashed or edited run resumes without redoing
+// finished tiles.
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 
+#include "core/hash.h"
+#include "graph/tile_results.h"
 #include "scene/scene.h"
 
 namespace utx::app {
@@ -16,13 +19,24 @@ namespace utx::app {
 // (size and modification time; a rewritten photo changes it).
 std::uint64_t scene_inputs_key(const scene::Scene& scene);
 
-// Combines the pipeline fingerprint, the scene key and the tile's own inputs (its mesh file's
-// content, its box and camera list).
-std::uint64_t tile_inputs_key(std::uint64_t pipeline_fingerprint, std::uint64_t scene_key, const scene::Tile& tile);
+// The tile's own source fields for its key (graph/tile_results.h, after the pipeline's
+// fingerprint): the scene key, the tile's id, box and camera list, and its mesh file's content.
+void add_tile_source_fields(core::Fnv1a64& key, std::uint64_t scene_key, const scene::Tile& tile);
 
-// The key stored beside a finished tile's outputs, if any.
-std::optional<std::uint64_t> read_stored_key(const std::filesystem::path& tile_dir);
-// Written only after the tile's outputs are complete (atomically: temp file + rename).
-void store_key(const std::filesystem::path& tile_dir, std::uint64_t key);
+// Keys kept in each tile's folder, OUT/tiles/<id>/.utexgen-key, written only after the tile's
+// outputs are complete (atomically: temp file + rename).
+class TileFolderResults final : public graph::TileResultStore {
+ public:
+  explicit TileFolderResults(std::filesystem::path tiles_dir) : tiles_dir_(std::move(tiles_dir)) {}
+  std::optional<std::uint64_t> stored_key(const std::string& tile) const override;
+  void store_key(const std::string& tile, std::uint64_t key) override;
+  // Removes the tile's folder unless its stored key is `key`: old results of a tile that failed
+  // now were made from other inputs (or the key would match), and nothing in OUT/tiles may be
+  // taken for a result of the current inputs.
+  void drop_outdated(const std::string& tile, std::optional<std::uint64_t> key) override;
+
+ private:
+  std::filesystem::path tiles_dir_;
+};
 
 }  // namespace utx::app

@@ -237,6 +237,70 @@ TEST(Executor, FailureOfTheDoneCallbackKeepsTheNodesError) {
   EXPECT_THAT(report.tiles[1].error, HasSubstr("recording the failure also failed: cannot write the record"));
 }
 
+// Kept tile results in memory, as OUT/tiles/<id>/.utexgen-key keeps them for the app.
+class MemoryResults final : public TileResultStore {
+ public:
+  std::optional<std::uint64_t> stored_key(const std::string& tile) const override {
+    auto it = keys.find(tile);
+    return it == keys.end() ? std::nullopt : std::optional(it->second);
+  }
+  void store_key(const std::string& tile, std::uint64_t key) override { keys[tile] = key; }
+  void drop_outdated(const std::string& tile, std::optional<std::uint64_t> key) override {
+    dropped.push_back(tile);
+    if (!key || stored_key(tile) != key) keys.erase(tile);
+  }
+  std::map<std::string, std::uint64_t> keys;
+  std::vector<std::string> dropped;
+};
+
+// The framework decides what a rerun computes: only the tiles whose key changed or that did not
+// finish; a changed parameter or source field, or force, runs them again.
+TEST(Executor, RerunComputesOnlyTheTilesWhoseKeyChangedOrThatFailed) {
+  Registry registry;
+  register_test_nodes(registry);
+  MemoryResults kept;
+  std::map<std::string, std::string> source_version = {{"t0", "a"}, {"t1", "a"}, {"t2", "a"}, {"t3", "a"}};
+  const TileSourceFields fields = [&](const std::string& tile, core::Fnv1a64& key) { key.field(source_version.at(tile)); };
+  const std::vector<std::string> ids = {"t0", "t1", "t2", "t3"};
+  const auto run_planned = [&](const Pipeline& p, bool force) {
+    const TilePlan plan = plan_tiles(p, ids, fields, kept, force);
+    TileSource source = numbered_tiles(ids.size());
+    source.tile_ids = plan.to_run;
+    ExecutorOptions options;
+    options.kept_results = {&kept, &plan.keys};
+    Executor executor(p);
+    const RunReport report = executor.run({{"scene", Packet::make(TestConfig{10})}}, source, options);
+    return std::pair(plan, report);
+  };
+
+  const Pipeline failing = load_test_pipeline(registry, kSumPipeline, {R"(read.fail_tiles=["t2"])"});
+  const auto [first, first_report] = run_planned(failing, false);
+  EXPECT_EQ(first.to_run, ids);
+  EXPECT_EQ(first_report.count(TileStatus::Failed), 1u);
+  EXPECT_EQ(kept.keys.size(), 3u);
+  EXPECT_EQ(kept.dropped, std::vector<std::string>{"t2"});
+
+  // The same pipeline again: only the failed tile runs.
+  const auto [again, again_report] = run_planned(failing, false);
+  EXPECT_EQ(again.to_run, std::vector<std::string>{"t2"});
+  EXPECT_EQ(again.skipped, (std::vector<std::string>{"t0", "t1", "t3"}));
+
+  // One tile's source data changes: that tile runs, with the one that failed.
+  source_version["t1"] = "b";
+  const auto [edited, edited_report] = run_planned(failing, false);
+  EXPECT_EQ(edited.to_run, (std::vector<std::string>{"t1", "t2"}));
+  EXPECT_EQ(edited.keys.at("t0"), first.keys.at("t0"));
+  EXPECT_NE(edited.keys.at("t1"), first.keys.at("t1"));
+
+  // A result-affecting parameter changes every key; then nothing is left to do, unless forced.
+  const Pipeline fixed = load_test_pipeline(registry, kSumPipeline);
+  const auto [changed, changed_report] = run_planned(fixed, false);
+  EXPECT_EQ(changed.to_run, ids);
+  EXPECT_TRUE(changed_report.ok()) << changed_report.summary();
+  EXPECT_TRUE(run_planned(fixed, false).first.to_run.empty());
+  EXPECT_EQ(run_planned(fixed, true).first.to_run, ids);
+}
+
 TEST(Executor, StopOnErrorStartsNoNewTiles) {
   Registry registry;
   register_test_nodes(registry);
