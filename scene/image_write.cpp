@@ -181,7 +181,12 @@ void write_srgb8_image(const std::filesystem::path& path, int width, int height,
                        const std::vector<std::uint8_t>& srgb8, const Srgb8Compression& compression) {
   checked_count(path, width, height, channels, srgb8.size());
   if (compression.png_up_filter_only && path.extension() == ".png") {
-    const std::vector<std::uint8_t> png = encode_png8(width, height, channels, srgb8, compression.png_level);
+    std::vector<std::uint8_t> png;
+    try {
+      png = encode_png8(width, height, channels, srgb8, compression.png_level);
+    } catch (const std::exception& e) {
+      fail(path, e.what());
+    }
     write_encoded(path, png.data(), png.size());
     return;
   }

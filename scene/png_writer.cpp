@@ -51,8 +51,11 @@ std::vector<std::uint8_t> encode_png8(int width, int height, int channels, const
       libdeflate_alloc_compressor(std::clamp(level, 0, 12)), libdeflate_free_compressor);
   if (!deflater) throw std::bad_alloc();
   std::vector<std::uint8_t> compressed(libdeflate_zlib_compress_bound(deflater.get(), filtered.size()));
-  compressed.resize(
-      libdeflate_zlib_compress(deflater.get(), filtered.data(), filtered.size(), compressed.data(), compressed.size()));
+  const std::size_t compressed_bytes =
+      libdeflate_zlib_compress(deflater.get(), filtered.data(), filtered.size(), compressed.data(), compressed.size());
+  // 0 means the output did not fit, which the bound rules out; an empty IDAT would be a broken file.
+  if (compressed_bytes == 0) throw std::runtime_error("PNG: libdeflate could not compress the image into its bound");
+  compressed.resize(compressed_bytes);
   filtered = {};
 
   constexpr std::uint8_t kColourType[5] = {0, 0, 4, 2, 6};
