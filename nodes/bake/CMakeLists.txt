@@ -1,6 +1,5 @@
 # Bake: charts, atlas packing, texel sampling, OBJ/MTL, PNG pages, binary glTF, per-face sidecar.
 utexgen_node_library(utexgen_node_bake
-  atlas_packer.cpp
   bake_tile.cpp
   chart.cpp
   chart_footprint.cpp
@@ -9,7 +8,6 @@ utexgen_node_library(utexgen_node_bake
   fill_chart.cpp
   glb_writer.cpp
   obj_writer.cpp
-  page_background.cpp
   register.cpp
   surface_colour.cpp
   tile_layout.cpp

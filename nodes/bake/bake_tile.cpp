@@ -7,7 +7,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "nodes/bake/atlas_packer.h"
+#include "nodes/common/atlas_packer.h"
 #include "nodes/bake/chart.h"
 #include "nodes/bake/chart_footprint.h"
 #include "nodes/bake/chart_sampler.h"
@@ -15,8 +15,8 @@
 #include "nodes/bake/fill_chart.h"
 #include "nodes/bake/glb_writer.h"
 #include "nodes/bake/obj_writer.h"
-#include "nodes/bake/page_background.h"
-#include "nodes/bake/raster.h"
+#include "nodes/common/page_background.h"
+#include "nodes/common/triangle_raster.h"
 #include "nodes/bake/surface_colour.h"
 #include "nodes/bake/tile_layout.h"
 #include "nodes/bake/tile_staging.h"

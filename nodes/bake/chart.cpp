@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "nodes/bake/raster.h"
+#include "nodes/common/triangle_raster.h"
 
 namespace utx::nodes::bake {
 namespace {

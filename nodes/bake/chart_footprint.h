@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "nodes/bake/atlas_packer.h"
+#include "nodes/common/atlas_packer.h"
 #include "nodes/bake/chart.h"
-#include "nodes/bake/raster.h"
+#include "nodes/common/triangle_raster.h"
 
 namespace utx::nodes::bake {
 
@@ -44,9 +44,6 @@ std::vector<std::uint8_t> visit_covered_texels(const Chart& chart, Fn&& fn) {
   }
   return covered;
 }
-
-// The column spans of the covered texels dilated by `padding`: what the packer keeps apart.
-ColumnProfile dilated_column_profile(const std::vector<std::uint8_t>& covered, int width, int height, int padding);
 
 // A photo chart's profile (rasterises its faces).
 ColumnProfile photo_chart_profile(const Chart& chart, int padding);

@@ -13,20 +13,11 @@
 #include <Eigen/Core>
 
 #include "nodes/bake/chart.h"
+#include "nodes/common/page_background.h"
 #include "nodes/common/texture_patches.h"
 #include "scene/image_store.h"
 
 namespace utx::nodes::bake {
-
-struct PageImage {
-  int width = 0, height = 0;
-  // width * height * 3 sRGB-encoded bytes, row-major, top row first: a 4096² page is 48 MiB
-  // this way against 192 MiB as linear floats, and the PNG holds these bytes anyway.
-  std::vector<std::uint8_t> srgb8;
-  // Empty, or one flag per texel that the chart bakes set where they write (for pages whose
-  // unwritten texels are filled afterwards, page_background.h).
-  std::vector<std::uint8_t> written;
-};
 
 // The photo rectangle a chart samples from (clamped to the image; never empty).
 scene::PixelRect chart_photo_rect(const Chart& chart, int image_width, int image_height);

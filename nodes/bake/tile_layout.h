@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "nodes/bake/atlas_packer.h"
+#include "nodes/common/atlas_packer.h"
 #include "nodes/bake/chart.h"
 #include "scene/mesh.h"
 

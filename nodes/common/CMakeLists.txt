@@ -1,8 +1,10 @@
 # Packet types and helpers shared by node folders (and by plugins, which implement node types).
 # Includes only core/, graph/, scene/ and itself.
 add_library(utexgen_node_common STATIC
+  atlas_packer.cpp
   depth_maps.cpp
   edge_uses.cpp
+  page_background.cpp
   seam_measure.cpp
   view_culling.cpp
   window_sampler.cpp

@@ -9,12 +9,16 @@ file(READ ${_viewer_dir}/tileset_viewer.js VIEWER_SCRIPT)
 configure_file(viewer_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp @ONLY)
 
 utexgen_node_library(utexgen_node_tileset
+  axis_charts.cpp
   build_tileset.cpp
+  finer_surface.cpp
   lod_mesh.cpp
   page_resample.cpp
+  rebake_level.cpp
   register.cpp
   simplify.cpp
   stale_contents.cpp
+  tile_surface.cpp
   viewer_files.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
 )

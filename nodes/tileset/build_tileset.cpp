@@ -20,6 +20,7 @@
 #include "core/hash.h"
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/page_resample.h"
+#include "nodes/tileset/rebake_level.h"
 #include "nodes/tileset/simplify.h"
 #include "nodes/tileset/stale_contents.h"
 #include "scene/mesh.h"
@@ -28,7 +29,7 @@ namespace utx::nodes::tileset {
 namespace {
 
 // Bump when the contents written for the same inputs change.
-constexpr int kBuildVersion = 2;
+constexpr int kBuildVersion = 3;
 constexpr const char* kBuildRecord = "build.json";
 // A coarser level that keeps more than this share of the finer one's faces gains too little to
 // be worth a level (its locked borders dominate).
@@ -67,27 +68,6 @@ scene::Box3 scene_bounds(const LodMesh& mesh) {
       box.extend(Eigen::Vector3d(g.x(), -g.z(), g.y()));
     }
   return box;
-}
-
-// Metres per texel over the textured faces: sqrt(surface area / texel area).
-double texel_footprint(const LodMesh& mesh) {
-  double area = 0, texels = 0;
-  for (const auto& p : mesh.primitives) {
-    if (p.page < 0) continue;
-    const PageSize size = page_size(mesh.pages.at(static_cast<std::size_t>(p.page)));
-    for (std::size_t f = 0; f + 2 < p.indices.size(); f += 3) {
-      const auto& a = p.positions[p.indices[f]];
-      const auto& b = p.positions[p.indices[f + 1]];
-      const auto& c = p.positions[p.indices[f + 2]];
-      const Eigen::Vector3d ab = (b - a).cast<double>(), ac = (c - a).cast<double>();
-      area += 0.5 * ab.cross(ac).norm();
-      const Eigen::Vector2d ta = p.texcoords[p.indices[f]].cast<double>(), tb = p.texcoords[p.indices[f + 1]].cast<double>(),
-                            tc = p.texcoords[p.indices[f + 2]].cast<double>();
-      const Eigen::Vector2d u = tb - ta, w = tc - ta;
-      texels += 0.5 * std::abs(u.x() * w.y() - u.y() * w.x()) * size.width * size.height;
-    }
-  }
-  return texels > 0 ? std::sqrt(area / texels) : 0.0;
 }
 
 // One content of the tileset, as build.json records it.
@@ -150,7 +130,8 @@ class Builder {
   Builder(const TilesetInput& input, const TilesetOptions& options, const graph::Interrupter& interrupter)
       : input_(input), options_(options), interrupter_(interrupter) {
     core::Fnv1a64 h;
-    h.field(std::to_string(kBuildVersion)).field(number_text(options.keep)).field(std::to_string(options.min_faces));
+    h.field(std::to_string(kBuildVersion)).field(options.coarse_atlas == CoarseAtlas::rebake ? "rebake" : "halve");
+    h.field(number_text(options.keep)).field(std::to_string(options.min_faces));
     h.field(std::to_string(options.min_page_side)).field(std::to_string(options.jpeg_quality));
     options_key_ = h.value();
     read_record();
@@ -220,8 +201,14 @@ class Builder {
     return c;
   }
 
-  // The next coarser level: simplified, pages halved.
+  // The next coarser level: rebaked, or simplified with its pages halved.
   SimplifyResult coarser(const LodMesh& mesh) const {
+    if (options_.coarse_atlas == CoarseAtlas::rebake) {
+      RebakeOptions rebake;
+      rebake.keep = options_.keep;
+      rebake.jpeg_quality = options_.jpeg_quality;
+      return rebake_coarser_level(mesh, rebake);
+    }
     SimplifyResult r = simplify_level(mesh, options_.keep);
     tbb::parallel_for(std::size_t{0}, r.mesh.pages.size(),
                       [&](std::size_t i) {
@@ -471,11 +458,15 @@ class Builder {
 const graph::ParamTable<TilesetOptions>& tileset_option_params() {
   static const auto table =
       graph::ParamTable<TilesetOptions>()
+          .choice("coarse_atlas", &TilesetOptions::coarse_atlas,
+                  {{"rebake", CoarseAtlas::rebake}, {"halve", CoarseAtlas::halve}},
+                  "coarser levels' texture: an atlas of their own baked from the finer level, so chart seams do not "
+                  "hold the simplifier back (rebake), or the finer level's pages halved (halve)")
           .real("keep", &TilesetOptions::keep, 0.05, 0.9, "faces of each coarser level, as a fraction of the finer level's")
           .integer("min_faces", &TilesetOptions::min_faces, 16, 100000000,
                    "a tile's pyramid ends at a level with at most this many faces")
           .integer("min_page_side", &TilesetOptions::min_page_side, 1, 16384,
-                   "atlas pages are never halved below this many texels a side")
+                   "halve: atlas pages are never halved below this many texels a side")
           .integer("jpeg_quality", &TilesetOptions::jpeg_quality, 0, 100,
                    "coarser levels' atlas pages as JPEG at this quality (0: PNG, as level 0)");
   return table;

@@ -16,10 +16,17 @@
 
 namespace utx::nodes::tileset {
 
+// How a coarser level gets its texture.
+enum class CoarseAtlas {
+  rebake,  // an atlas of its own, baked from the finer level (rebake_level.h)
+  halve,   // the finer level's pages halved; chart seams stay (simplify.h)
+};
+
 struct TilesetOptions {
+  CoarseAtlas coarse_atlas = CoarseAtlas::rebake;
   double keep = 0.25;      // faces of a coarser level, as a fraction of the finer one's
   int min_faces = 2048;    // a tile's pyramid ends at a level this small
-  int min_page_side = 16;  // atlas pages are never halved below this many texels a side
+  int min_page_side = 16;  // `halve`: atlas pages are never halved below this many texels a side
   int jpeg_quality = 90;   // coarser levels' pages as JPEG at this quality; 0: PNG
   // Why these are rejected, or empty.
   std::string check() const;

@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
@@ -16,8 +17,6 @@ namespace utx::nodes::tileset {
 namespace {
 
 using namespace gltf_codes;
-// Linear value of Bake's sRGB mid-grey for untextured faces (nodes/bake/tile_layout.h).
-constexpr double kUntexturedLinear = 0.21404114048223255;
 
 bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
                   int size, void*) {
@@ -72,6 +71,33 @@ std::size_t LodMesh::faces() const {
   std::size_t n = 0;
   for (const auto& p : primitives) n += p.faces();
   return n;
+}
+
+double texel_footprint(const LodMesh& mesh) {
+  std::vector<std::size_t> all(mesh.primitives.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return texel_footprint(mesh, all);
+}
+
+double texel_footprint(const LodMesh& mesh, const std::vector<std::size_t>& primitives) {
+  double area = 0, texels = 0;
+  for (const std::size_t index : primitives) {
+    const LodPrimitive& p = mesh.primitives.at(index);
+    if (p.page < 0 || p.texcoords.empty()) continue;
+    const PageSize size = page_size(mesh.pages.at(static_cast<std::size_t>(p.page)));
+    for (std::size_t f = 0; f + 2 < p.indices.size(); f += 3) {
+      const auto& a = p.positions[p.indices[f]];
+      const auto& b = p.positions[p.indices[f + 1]];
+      const auto& c = p.positions[p.indices[f + 2]];
+      const Eigen::Vector3d ab = (b - a).cast<double>(), ac = (c - a).cast<double>();
+      area += 0.5 * ab.cross(ac).norm();
+      const Eigen::Vector2d ta = p.texcoords[p.indices[f]].cast<double>(), tb = p.texcoords[p.indices[f + 1]].cast<double>(),
+                            tc = p.texcoords[p.indices[f + 2]].cast<double>();
+      const Eigen::Vector2d u = tb - ta, w = tc - ta;
+      texels += 0.5 * std::abs(u.x() * w.y() - u.y() * w.x()) * size.width * size.height;
+    }
+  }
+  return texels > 0 ? std::sqrt(area / texels) : 0.0;
 }
 
 LodMesh read_lod_glb(const std::filesystem::path& path) {

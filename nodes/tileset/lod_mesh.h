@@ -14,6 +14,9 @@
 
 namespace utx::nodes::tileset {
 
+// Linear value of Bake's sRGB mid-grey for untextured faces (nodes/bake/tile_layout.h).
+inline constexpr double kUntexturedLinear = 0.21404114048223255;
+
 struct LodPrimitive {
   std::string tile;  // id of the tile the faces come from
   std::vector<Eigen::Vector3f> positions, normals;
@@ -34,6 +37,11 @@ struct LodMesh {
 
   std::size_t faces() const;
 };
+
+// Metres per texel over the textured faces (of `primitives`, indices into mesh.primitives):
+// sqrt(surface area / texel area); 0 without textured faces.
+double texel_footprint(const LodMesh& mesh);
+double texel_footprint(const LodMesh& mesh, const std::vector<std::size_t>& primitives);
 
 // Throws std::runtime_error naming the file and what is wrong with it (nodes of one file with
 // different translations among it).

@@ -76,42 +76,71 @@ PageSize page_size(const std::vector<std::uint8_t>& page) {
   throw std::runtime_error("an atlas page whose size cannot be read");
 }
 
+DecodedPage decode_page(const std::vector<std::uint8_t>& page) {
+  // Decoded through an ImageInput of our own: an ImageBuf opened by name would go through OIIO's
+  // shared ImageCache, where every page is "page.png" and pages of other threads would collide.
+  OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(page.data()), page.size());
+  auto input = OIIO::ImageInput::open(name_for(page), nullptr, &reader);
+  if (!input) throw std::runtime_error("cannot decode an atlas page: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = input->spec();
+  const int source_channels = spec.nchannels;
+  if (spec.width <= 0 || spec.height <= 0 || source_channels <= 0) throw std::runtime_error("an atlas page without texels");
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(spec.width) * spec.height * source_channels);
+  if (!input->read_image(0, 0, 0, source_channels, OIIO::TypeDesc::UINT8, pixels.data()))
+    throw std::runtime_error("cannot decode an atlas page: " + input->geterror());
+  input->close();
+  DecodedPage out;
+  out.width = spec.width;
+  out.height = spec.height;
+  out.srgb8.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  // Pages are opaque RGB (glTF's opaque mode ignores alpha); a grey page repeats its channel.
+  for (std::size_t t = 0; t < static_cast<std::size_t>(out.width) * out.height; ++t)
+    for (int c = 0; c < 3; ++c) out.srgb8[t * 3 + c] = pixels[t * source_channels + std::min(c, source_channels - 1)];
+  return out;
+}
+
+DecodedPage halved(const DecodedPage& page) {
+  DecodedPage out;
+  out.width = (page.width + 1) / 2;
+  out.height = (page.height + 1) / 2;
+  out.srgb8 = box_halved(page.srgb8.data(), page.width, page.height, 3, 3, out.width, out.height);
+  return out;
+}
+
+std::vector<std::uint8_t> encode_page(const std::uint8_t* srgb8, int width, int height, int jpeg_quality) {
+  const bool jpeg = jpeg_quality > 0;
+  OIIO::ImageBuf image(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8), const_cast<std::uint8_t*>(srgb8));
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput writer(encoded);  // outlives the buffer that writes through it
+  image.set_write_format(OIIO::TypeDesc::UINT8);
+  image.set_write_ioproxy(&writer);
+  if (jpeg) image.specmod().attribute("Compression", "jpeg:" + std::to_string(std::min(jpeg_quality, 100)));
+  if (!image.write(jpeg ? "page.jpg" : "page.png", OIIO::TypeDesc::UINT8, jpeg ? "jpeg" : "png"))
+    throw std::runtime_error("cannot encode an atlas page: " + image.geterror());
+  return {encoded.begin(), encoded.end()};
+}
+
 std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality) {
   const PageSize size = page_size(page);
   const int width = std::min(size.width, std::max(min_side, (size.width + 1) / 2));
   const int height = std::min(size.height, std::max(min_side, (size.height + 1) / 2));
   const bool jpeg = jpeg_quality > 0;
   if (width == size.width && height == size.height && (page_mime_type(page) == "image/jpeg") == jpeg) return page;
-  // Decoded through an ImageInput of our own: an ImageBuf opened by name would go through OIIO's
-  // shared ImageCache, where every page is "page.png" and pages of other threads would collide.
-  OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(page.data()), page.size());
-  auto input = OIIO::ImageInput::open(name_for(page), nullptr, &reader);
-  if (!input) throw std::runtime_error("cannot decode an atlas page: " + OIIO::geterror());
-  OIIO::ImageSpec spec = input->spec();
-  spec.set_format(OIIO::TypeDesc::UINT8);
-  OIIO::ImageBuf source(spec);
-  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, source.localpixels()))
-    throw std::runtime_error("cannot decode an atlas page: " + input->geterror());
-  input->close();
-  const int channels = std::min(source.nchannels(), 3);  // pages are opaque: no alpha in glTF's opaque mode
-  std::vector<unsigned char> encoded;
-  OIIO::Filesystem::IOVecOutput writer(encoded);  // outlives the buffer that writes through it
+  DecodedPage source = decode_page(page);
   // Halving (or keeping a side) is a box filter; only a page held at min_side takes another ratio.
   const bool halves = (width == size.width || width == (size.width + 1) / 2) &&
                       (height == size.height || height == (size.height + 1) / 2);
-  std::vector<std::uint8_t> box;
-  if (halves)
-    box = box_halved(static_cast<const std::uint8_t*>(source.localpixels()), size.width, size.height, source.nchannels(),
-                     channels, width, height);
-  OIIO::ImageBuf halved = halves ? OIIO::ImageBuf(OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8), box.data())
-                                 : OIIO::ImageBufAlgo::resize(source, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, channels));
-  if (halved.has_error()) throw std::runtime_error("cannot resize an atlas page: " + halved.geterror());
-  halved.set_write_format(OIIO::TypeDesc::UINT8);
-  halved.set_write_ioproxy(&writer);
-  if (jpeg) halved.specmod().attribute("Compression", "jpeg:" + std::to_string(std::min(jpeg_quality, 100)));
-  if (!halved.write(jpeg ? "page.jpg" : "page.png", OIIO::TypeDesc::UINT8, jpeg ? "jpeg" : "png"))
-    throw std::runtime_error("cannot encode an atlas page: " + halved.geterror());
-  return {encoded.begin(), encoded.end()};
+  if (halves) {
+    const std::vector<std::uint8_t> box = box_halved(source.srgb8.data(), source.width, source.height, 3, 3, width, height);
+    return encode_page(box.data(), width, height, jpeg_quality);
+  }
+  const OIIO::ImageBuf full(OIIO::ImageSpec(source.width, source.height, 3, OIIO::TypeDesc::UINT8), source.srgb8.data());
+  OIIO::ImageBuf resized = OIIO::ImageBufAlgo::resize(full, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, 3));
+  if (resized.has_error()) throw std::runtime_error("cannot resize an atlas page: " + resized.geterror());
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * 3);
+  if (!resized.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, pixels.data()))
+    throw std::runtime_error("cannot resize an atlas page: " + resized.geterror());
+  return encode_page(pixels.data(), width, height, jpeg_quality);
 }
 
 }  // namespace utx::nodes::tileset

@@ -20,6 +20,19 @@ std::string page_mime_type(const std::vector<std::uint8_t>& page);
 // Throws std::runtime_error when the bytes are not a readable PNG or JPEG.
 PageSize page_size(const std::vector<std::uint8_t>& page);
 
+struct DecodedPage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> srgb8;  // width * height * 3, row-major, top row first
+};
+
+// Throws std::runtime_error when the bytes are not a readable PNG or JPEG.
+DecodedPage decode_page(const std::vector<std::uint8_t>& page);
+// The page at ceil(width / 2) x ceil(height / 2), each texel the mean in linear light of the 2 x 2
+// it covers.
+DecodedPage halved(const DecodedPage& page);
+// JPEG at `jpeg_quality` (1-100), PNG when it is 0. Throws std::runtime_error when encoding fails.
+std::vector<std::uint8_t> encode_page(const std::uint8_t* srgb8, int width, int height, int jpeg_quality);
+
 // The page at ceil(width / 2) x ceil(height / 2), never below `min_side` (nor above the input);
 // JPEG at `jpeg_quality` (1-100), PNG when it is 0.
 std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality);

@@ -1,6 +1,7 @@
 #pragma once
-// One step down the pyramid: every primitive of a level simplified to a fraction of its faces with
-// meshoptimizer's edge-collapse simplifier, border vertices locked.
+// One step down the pyramid that keeps the finer level's atlas (`coarse_atlas: halve`): every
+// primitive of a level simplified to a fraction of its faces with meshoptimizer's edge-collapse
+// simplifier, border vertices locked. (rebake_level.h makes the other kind, with its own atlas.)
 //
 // Each primitive (one tile's faces on one atlas page, or its untextured faces) is simplified on
 // its own, and meshoptimizer locks the vertices of its open edges: the tile's border, and the
@@ -22,8 +23,14 @@ struct SimplifyResult {
 // `keep`: the fraction of faces to aim for, in (0, 1].
 SimplifyResult simplify_level(const LodMesh& mesh, double keep);
 
-// Vertex positions of the open edges of a primitive (edges used by one face, vertices welded by
-// position): what simplify_level keeps fixed. For tests and for checking a level.
-std::vector<Eigen::Vector3f> border_positions(const LodPrimitive& primitive);
+struct SimplifiedTriangles {
+  std::vector<std::uint32_t> indices;  // into the input positions
+  double error = 0;                    // meshoptimizer's measure, metres
+};
+
+// meshoptimizer's edge collapses on one indexed surface, the vertices of its open edges locked,
+// aiming at `keep` of its faces. Surfaces under 16 faces are returned whole.
+SimplifiedTriangles simplify_triangles(const std::vector<Eigen::Vector3f>& positions,
+                                       const std::vector<std::uint32_t>& indices, double keep);
 
 }  // namespace utx::nodes::tileset

@@ -129,7 +129,7 @@ TEST(FillChart, TexelsHoldTheLinearInterpolationOfTheVertexColours) {
   nodes::bake::Chart chart = nodes::bake::make_fill_chart(mesh, 0, padding);
   chart.x = 3, chart.y = 1;
   ASSERT_EQ(chart.width, nodes::bake::kFillChartLegTexels + 2 * padding);
-  nodes::bake::PageImage page;
+  nodes::PageImage page;
   page.width = chart.x + chart.width + 2, page.height = chart.y + chart.height + 2;
   page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, 7);
   const std::vector<Eigen::Vector3f> colour = {{0.2f, 0.2f, 0.2f}, {0.8f, 0.2f, 0.2f}, {0.2f, 0.8f, 0.2f}};

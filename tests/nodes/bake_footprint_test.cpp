@@ -6,7 +6,7 @@
 
 #include "nodes/bake/chart_footprint.h"
 #include "nodes/bake/chart_sampler.h"
-#include "nodes/bake/page_background.h"
+#include "nodes/common/page_background.h"
 
 namespace utx::nodes::bake {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "nodes/bake/atlas_packer.h"
+#include "nodes/common/atlas_packer.h"
 #include "nodes/bake/chart_footprint.h"
 
 namespace utx::nodes::bake {

@@ -4,8 +4,10 @@
 // level, reruns that rebuild only what changed and remove only the node's own files the new tileset no
 // longer references, and the same files whatever the thread count.
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <set>
 
@@ -19,8 +21,10 @@
 #include "nodes/tileset/build_tileset.h"
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/page_resample.h"
+#include "nodes/tileset/rebake_level.h"
 #include "nodes/tileset/simplify.h"
 #include "nodes/tileset/stale_contents.h"
+#include "nodes/tileset/tile_surface.h"
 #include "scene/georeference.h"
 #include "scene/image_store.h"
 #include "scene/image_write.h"
@@ -48,7 +52,10 @@ double height(double x, double y) { return 0.4 * std::sin(3.0 * x) * std::cos(2.
 // A tile as Bake writes it: the scene cell [x0, x0 + 1] x [y0, y0 + 1] as an n x n grid of a
 // height field (scene z up), in glTF's +Y-up frame, one textured page of 64 x 64 texels.
 // Neighbouring cells compute the same positions on their shared edge.
-LodMesh grid_tile(const std::string& id, double x0, double y0, int n, const fs::path& dir) {
+// `texel(i, j)`: the sRGB code of the page's texel (i, j), channel c; by default a pattern that
+// differs from tile to tile.
+using TexelCode = std::function<std::uint8_t(int i, int j, int c)>;
+LodMesh grid_tile(const std::string& id, double x0, double y0, int n, const fs::path& dir, TexelCode texel = {}) {
   LodPrimitive p;
   p.tile = id;
   for (int j = 0; j <= n; ++j)
@@ -65,7 +72,9 @@ LodMesh grid_tile(const std::string& id, double x0, double y0, int n, const fs::
       for (auto v : {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)}) p.indices.push_back(v);
   p.page = 0;
   std::vector<std::uint8_t> texels(64 * 64 * 3);
-  for (std::size_t k = 0; k < texels.size(); ++k) texels[k] = static_cast<std::uint8_t>((k * 37 + id.size() * 11) % 251);
+  for (std::size_t k = 0; k < texels.size(); ++k)
+    texels[k] = texel ? texel(static_cast<int>(k / 3 % 64), static_cast<int>(k / 3 / 64), static_cast<int>(k % 3))
+                      : static_cast<std::uint8_t>((k * 37 + id.size() * 11) % 251);
   const fs::path png = dir / (id + "_page.png");
   scene::write_srgb8_image(png, 64, 64, 3, texels);
   LodMesh mesh;
@@ -214,17 +223,13 @@ std::set<Key> keys_of(const std::vector<Eigen::Vector3f>& points) {
   return out;
 }
 
-std::set<Key> borders(const LodMesh& mesh, const std::string& tile) {
-  std::set<Key> out;
-  for (const auto& p : mesh.primitives)
-    if (p.tile == tile)
-      for (const auto& k : keys_of(border_positions(p))) out.insert(k);
-  return out;
-}
+std::set<Key> borders(const LodMesh& mesh, const std::string& tile) { return keys_of(tile_border_positions(mesh, tile)); }
 
-TEST(Tileset, NeighboursStillShareTheirBorderAtEveryLevel) {
-  const Scene2x2 s = make_scene("cracks");
-  build_tileset(s.input, small_options(), graph::no_interrupter());
+void expect_borders_kept(CoarseAtlas atlas) {
+  const Scene2x2 s = make_scene(atlas == CoarseAtlas::rebake ? "cracks_rebake" : "cracks_halve");
+  TilesetOptions options = small_options();
+  options.coarse_atlas = atlas;
+  build_tileset(s.input, options, graph::no_interrupter());
   // The points of the shared edge x = 1 between tiles 0_0 and 1_0 (glTF: x = 1, z in [-1, 0]).
   std::set<Key> shared;
   const LodMesh left0 = read_lod_glb(s.input.tiles[0].glb);
@@ -251,23 +256,35 @@ TEST(Tileset, NeighboursStillShareTheirBorderAtEveryLevel) {
   }
 }
 
+TEST(Tileset, NeighboursStillShareTheirBorderAtEveryLevel) {
+  expect_borders_kept(CoarseAtlas::rebake);
+  expect_borders_kept(CoarseAtlas::halve);
+}
+
 TEST(Tileset, ContentsAreYUpAndPagesHalvePerLevel) {
-  const Scene2x2 s = make_scene("yup");
-  build_tileset(s.input, small_options(), graph::no_interrupter());
-  const LodMesh l1 = read_lod_glb(s.input.out_dir / "tiles" / "1_1" / "L1.glb");
-  ASSERT_EQ(l1.pages.size(), 1u);
-  EXPECT_EQ(page_size(l1.pages[0]).width, 32);
-  EXPECT_EQ(page_size(l1.pages[0]).height, 32);
-  EXPECT_EQ(page_mime_type(l1.pages[0]), "image/jpeg");
-  // Every vertex of tile 1_1 lies over scene cell [1, 2] x [1, 2]: glTF x in [1, 2], z in [-2, -1], y its height.
-  for (const auto& p : l1.primitives)
-    for (const auto& v : p.positions) {
-      EXPECT_GE(v.x(), 1.0f);
-      EXPECT_LE(v.x(), 2.0f);
-      EXPECT_GE(v.z(), -2.0f);
-      EXPECT_LE(v.z(), -1.0f);
-      EXPECT_NEAR(v.y(), height(v.x(), -v.z()), 1e-5);
+  for (const CoarseAtlas atlas : {CoarseAtlas::rebake, CoarseAtlas::halve}) {
+    const bool halve = atlas == CoarseAtlas::halve;
+    const Scene2x2 s = make_scene(halve ? "yup_halve" : "yup_rebake");
+    TilesetOptions options = small_options();
+    options.coarse_atlas = atlas;
+    build_tileset(s.input, options, graph::no_interrupter());
+    const LodMesh l1 = read_lod_glb(s.input.out_dir / "tiles" / "1_1" / "L1.glb");
+    ASSERT_EQ(l1.pages.size(), 1u);
+    EXPECT_EQ(page_mime_type(l1.pages[0]), "image/jpeg");
+    if (halve) {
+      EXPECT_EQ(page_size(l1.pages[0]).width, 32);
+      EXPECT_EQ(page_size(l1.pages[0]).height, 32);
     }
+    // Every vertex of tile 1_1 lies over scene cell [1, 2] x [1, 2]: glTF x in [1, 2], z in [-2, -1], y its height.
+    for (const auto& p : l1.primitives)
+      for (const auto& v : p.positions) {
+        EXPECT_GE(v.x(), 1.0f);
+        EXPECT_LE(v.x(), 2.0f);
+        EXPECT_GE(v.z(), -2.0f);
+        EXPECT_LE(v.z(), -1.0f);
+        EXPECT_NEAR(v.y(), height(v.x(), -v.z()), 1e-5);
+      }
+  }
 }
 
 TEST(PageResample, HalvingAveragesEachBlockInLinearLight) {
@@ -452,6 +469,98 @@ TEST(Tileset, UnreadableTileGlbIsAnErrorNamingTheFile) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr(s.input.tiles[2].glb.string()));
   }
   EXPECT_FALSE(fs::exists(s.input.out_dir / "tileset.json"));
+}
+
+// The faces of a tile's primitive split into charts of block x block quads, as Bake's atlas cuts
+// a tile: each chart has its own copies of the vertices on its edges, so the seams are open edges
+// of the primitive although the surface is closed there.
+LodMesh split_into_charts(LodMesh mesh, int n, int block) {
+  LodPrimitive& p = mesh.primitives.at(0);
+  LodPrimitive split = p;
+  split.positions.clear();
+  split.normals.clear();
+  split.texcoords.clear();
+  split.views.clear();
+  split.indices.clear();
+  std::map<std::pair<std::uint32_t, int>, std::uint32_t> copy_of;  // (vertex, chart) -> split vertex
+  for (std::size_t f = 0; f < p.faces(); ++f) {
+    const int quad = static_cast<int>(f / 2);
+    const int chart = (quad % n) / block + 1000 * ((quad / n) / block);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = p.indices[3 * f + k];
+      auto [it, fresh] = copy_of.emplace(std::make_pair(v, chart), static_cast<std::uint32_t>(split.positions.size()));
+      if (fresh) {
+        split.positions.push_back(p.positions[v]);
+        split.normals.push_back(p.normals[v]);
+        split.texcoords.push_back(p.texcoords[v]);
+        split.views.push_back(p.views[v]);
+      }
+      split.indices.push_back(it->second);
+    }
+  }
+  p = std::move(split);
+  return mesh;
+}
+
+TEST(Rebake, ChartSeamsDoNotHoldTheSimplifierBack) {
+  const fs::path dir = fresh_dir("seams");
+  // 48 x 48 quads in charts of 2 x 2, as small as the patches of a busy roof: meshoptimizer keeps
+  // every vertex where charts meet.
+  const LodMesh tile = split_into_charts(grid_tile("0_0", 0, 0, 48, dir), 48, 2);
+  const std::size_t faces = tile.faces();
+  ASSERT_EQ(faces, 48u * 48 * 2);
+  const SimplifyResult halved = simplify_level(tile, 0.25);
+  RebakeOptions options;
+  options.keep = 0.25;
+  const SimplifyResult rebaked = rebake_coarser_level(tile, options);
+  EXPECT_GT(halved.mesh.faces(), faces * 35 / 100) << "halve no longer keeps chart seams: this test needs a new reference";
+  EXPECT_LE(rebaked.mesh.faces(), faces * 27 / 100);
+  EXPECT_GT(rebaked.mesh.faces(), faces * 15 / 100);
+  // Only the seams went: the tile's outer border is where it was.
+  EXPECT_EQ(borders(rebaked.mesh, "0_0"), borders(tile, "0_0"));
+}
+
+TEST(Rebake, CoarserTextureIsTheFinerOneAtTheSameSurfacePoint) {
+  const fs::path dir = fresh_dir("rebake_colour");
+  // Red rises with the page's x and green with its y; grid_tile maps the page linearly onto the
+  // tile, so the colour at a surface point is known from where the point is.
+  const auto code = [](double t) { return std::clamp(20.0 + 215.0 * t, 0.0, 255.0); };
+  const TexelCode gradient = [&](int i, int j, int c) -> std::uint8_t {
+    if (c == 2) return 90;
+    return static_cast<std::uint8_t>(std::lround(code(((c == 0 ? i : j) + 0.5) / 64.0)));
+  };
+  const LodMesh tile = split_into_charts(grid_tile("0_0", 0, 0, 48, dir, gradient), 48, 8);
+  RebakeOptions options;
+  options.keep = 0.25;
+  options.jpeg_quality = 0;  // PNG: no coding error in the comparison
+  const SimplifyResult coarse = rebake_coarser_level(tile, options);
+  ASSERT_FALSE(coarse.mesh.pages.empty());
+  std::vector<DecodedPage> pages;
+  for (const auto& page : coarse.mesh.pages) pages.push_back(decode_page(page));
+  std::size_t checked = 0;
+  double worst = 0;
+  for (const auto& p : coarse.mesh.primitives) {
+    ASSERT_GE(p.page, 0);
+    const DecodedPage& page = pages[static_cast<std::size_t>(p.page)];
+    for (std::size_t f = 0; f < p.faces(); ++f) {
+      Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+      Eigen::Vector2f uv = Eigen::Vector2f::Zero();
+      for (int k = 0; k < 3; ++k) {
+        centre += p.positions[p.indices[3 * f + k]] / 3.0f;
+        uv += p.texcoords[p.indices[3 * f + k]] / 3.0f;
+      }
+      const int i = std::clamp(static_cast<int>(uv.x() * static_cast<float>(page.width)), 0, page.width - 1);
+      const int j = std::clamp(static_cast<int>(uv.y() * static_cast<float>(page.height)), 0, page.height - 1);
+      const std::uint8_t* texel = &page.srgb8[(static_cast<std::size_t>(j) * page.width + i) * 3];
+      // The finer page's (u, v) at this point: u = x, v = 1 - y (scene y = -glTF z).
+      const double u = centre.x(), v = 1.0 + centre.z();
+      worst = std::max({worst, std::abs(texel[0] - code(u)), std::abs(texel[1] - code(v)), std::abs(texel[2] - 90.0)});
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, coarse.mesh.faces());
+  // A texel spans 1/32 of the tile, 6.7 codes of the gradient: the centroid's texel is within one.
+  EXPECT_LE(worst, 9.0);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-namespace utx::nodes::bake {
+namespace utx::nodes {
 
 inline double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
   return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
@@ -56,4 +56,4 @@ long rasterize_triangle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, cons
   return visited;
 }
 
-}  // namespace utx::nodes::bake
+}  // namespace utx::nodes

@@ -1,9 +1,9 @@
-#include "nodes/bake/page_background.h"
+#include "nodes/common/page_background.h"
 
 #include <algorithm>
 #include <cstring>
 
-namespace utx::nodes::bake {
+namespace utx::nodes {
 
 void fill_unwritten_texels(PageImage& page) {
   const int w = page.width, h = page.height;
@@ -42,4 +42,4 @@ void fill_unwritten_texels(PageImage& page) {
   }
 }
 
-}  // namespace utx::nodes::bake
+}  // namespace utx::nodes

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace utx::nodes::bake {
+namespace utx::nodes {
 
 struct RectSize {
   int width = 0, height = 0;
@@ -22,6 +22,10 @@ struct ColumnProfile {
   std::uint64_t texels() const;
   static ColumnProfile rectangle(int width, int height);
 };
+
+// The column spans of the texels marked in `covered` (width * height, row-major) dilated by
+// `padding` 8-neighbour steps: what the packer keeps apart.
+ColumnProfile dilated_column_profile(const std::vector<std::uint8_t>& covered, int width, int height, int padding);
 
 struct Placement {
   int page = -1, x = 0, y = 0;
@@ -41,4 +45,4 @@ PackedAtlas pack_profiles(const std::vector<ColumnProfile>& shapes, int max_size
 // Rectangles as full shapes.
 PackedAtlas pack_rectangles(const std::vector<RectSize>& rects, int max_size);
 
-}  // namespace utx::nodes::bake
+}  // namespace utx::nodes

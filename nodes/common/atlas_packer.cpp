@@ -1,4 +1,4 @@
-#include "nodes/bake/atlas_packer.h"
+#include "nodes/common/atlas_packer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace utx::nodes::bake {
+namespace utx::nodes {
 
 std::uint64_t ColumnProfile::texels() const {
   std::uint64_t n = 0;
@@ -23,6 +23,35 @@ ColumnProfile ColumnProfile::rectangle(int width, int height) {
   p.top.assign(static_cast<std::size_t>(std::max(width, 0)), 0);
   p.bottom.assign(static_cast<std::size_t>(std::max(width, 0)), height);
   return p;
+}
+
+ColumnProfile dilated_column_profile(const std::vector<std::uint8_t>& covered, int width, int height, int padding) {
+  // Per column the first and last covered row; the dilation reaches `padding` columns and rows
+  // further, so each column's span is the extreme rows of its neighbourhood, widened.
+  std::vector<int> first(static_cast<std::size_t>(width), height), last(static_cast<std::size_t>(width), -1);
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i)
+      if (covered[static_cast<std::size_t>(j) * width + i]) {
+        const std::size_t c = static_cast<std::size_t>(i);
+        first[c] = std::min(first[c], j);
+        last[c] = std::max(last[c], j);
+      }
+  ColumnProfile profile;
+  profile.width = width;
+  profile.height = height;
+  profile.top.assign(static_cast<std::size_t>(width), 0);
+  profile.bottom.assign(static_cast<std::size_t>(width), 0);
+  for (int i = 0; i < width; ++i) {
+    int lo = height, hi = -1;
+    for (int c = std::max(0, i - padding); c <= std::min(width - 1, i + padding); ++c) {
+      lo = std::min(lo, first[static_cast<std::size_t>(c)]);
+      hi = std::max(hi, last[static_cast<std::size_t>(c)]);
+    }
+    if (hi < 0) continue;  // nothing within reach: the column stays empty
+    profile.top[static_cast<std::size_t>(i)] = std::max(0, lo - padding);
+    profile.bottom[static_cast<std::size_t>(i)] = std::min(height, hi + padding + 1);
+  }
+  return profile;
 }
 
 namespace {
@@ -316,4 +345,4 @@ PackedAtlas pack_rectangles(const std::vector<RectSize>& rects, int max_size) {
   return pack_profiles(shapes, max_size);
 }
 
-}  // namespace utx::nodes::bake
+}  // namespace utx::nodes
