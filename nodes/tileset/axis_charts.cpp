@@ -133,8 +133,10 @@ class ChartMaker {
     const int width = static_cast<int>(std::ceil(hi.x() / texel - offset.x())) + pad + 1;
     const int height = static_cast<int>(std::ceil(hi.y() / texel - offset.y())) + pad + 1;
 
-    std::vector<std::int64_t> owner(static_cast<std::size_t>(width) * height, -1);
+    // Per texel, the chart face (index into chart.faces) whose inside holds its centre.
+    std::vector<std::int32_t> owner(static_cast<std::size_t>(width) * height, -1);
     std::vector<std::size_t> claimed;
+    std::vector<std::uint32_t> without_texels;  // chart faces too small to hold a texel centre
     AxisChart chart;
     chart.width = width;
     chart.height = height;
@@ -147,20 +149,22 @@ class ChartMaker {
       rasterize_triangle(to_texels(corner(f, 0)), to_texels(corner(f, 1)), to_texels(corner(f, 2)), width, height,
                          [&](int i, int j, double, double, double) {
                            const std::size_t t = static_cast<std::size_t>(j) * width + i;
-                           const std::int64_t o = owner[t];
-                           if (o >= 0 && !share_vertex(static_cast<std::uint32_t>(o), f)) overlaps = true;
+                           const std::int32_t o = owner[t];
+                           if (o >= 0 && !share_vertex(chart.faces[static_cast<std::size_t>(o)], f)) overlaps = true;
                            claimed.push_back(t);
                          });
       if (overlaps) {
         rejected.push_back(f);
         continue;
       }
-      for (const auto t : claimed) owner[t] = f;
+      const auto k = static_cast<std::int32_t>(chart.faces.size());
+      for (const auto t : claimed)
+        if (owner[t] < 0) owner[t] = k;
+      if (claimed.empty()) without_texels.push_back(static_cast<std::uint32_t>(k));
       chart.faces.push_back(f);
     }
-    // Vertices, texel positions and the covered texels of the faces kept.
+    // Vertices and texel positions of the faces kept.
     std::vector<std::int64_t>& local = local_index_;  // all -1 between charts
-    chart.covered.assign(owner.size(), 0);
     for (const auto f : chart.faces) {
       std::array<std::uint32_t, 3> c{};
       for (int k = 0; k < 3; ++k) {
@@ -173,17 +177,19 @@ class ChartMaker {
         c[k] = static_cast<std::uint32_t>(local[v]);
       }
       chart.corners.push_back(c);
-      const long n = rasterize_triangle(chart.texel_uv[c[0]], chart.texel_uv[c[1]], chart.texel_uv[c[2]], width, height,
-                                        [&](int i, int j, double, double, double) {
-                                          chart.covered[static_cast<std::size_t>(j) * width + i] = 1;
-                                        });
-      if (n == 0) {
-        const Eigen::Vector2d centroid = (chart.texel_uv[c[0]] + chart.texel_uv[c[1]] + chart.texel_uv[c[2]]) / 3.0;
-        const int i = std::clamp(static_cast<int>(std::floor(centroid.x())), 0, width - 1);
-        const int j = std::clamp(static_cast<int>(std::floor(centroid.y())), 0, height - 1);
-        chart.covered[static_cast<std::size_t>(j) * width + i] = 1;
-      }
     }
+    // A face too small for a texel centre still gets the texel under its centroid (when free).
+    for (const std::uint32_t k : without_texels) {
+      const auto& c = chart.corners[k];
+      const Eigen::Vector2d centroid = (chart.texel_uv[c[0]] + chart.texel_uv[c[1]] + chart.texel_uv[c[2]]) / 3.0;
+      const int i = std::clamp(static_cast<int>(std::floor(centroid.x())), 0, width - 1);
+      const int j = std::clamp(static_cast<int>(std::floor(centroid.y())), 0, height - 1);
+      std::int32_t& o = owner[static_cast<std::size_t>(j) * width + i];
+      if (o < 0) o = static_cast<std::int32_t>(k);
+    }
+    chart.covered.resize(owner.size());
+    for (std::size_t t = 0; t < owner.size(); ++t) chart.covered[t] = owner[t] >= 0 ? 1 : 0;
+    chart.texel_face = std::move(owner);
     for (const auto v : chart.vertices) local[v] = -1;
     return chart;
   }

@@ -28,8 +28,10 @@ struct AxisChart {
   std::vector<Eigen::Vector2d> texel_uv;              // per chart vertex, in chart texels
   int width = 0, height = 0;                          // padding included
   // width * height, row-major: the texels whose centre lies inside a face, and the texel under
-  // the centroid of a face too small to hold a centre.
+  // the centroid of a face too small to hold a centre (where no other face has it)...
   std::vector<std::uint8_t> covered;
+  // ...and which face that is (index into `faces`), -1 elsewhere.
+  std::vector<std::int32_t> texel_face;
   double texel_size = 1;  // metres per texel of this chart (larger when scaled to fit)
   int axis = 0;           // 2k for +k, 2k + 1 for -k (k: 0 x, 1 y, 2 z)
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include <OpenImageIO/filesystem.h>
@@ -11,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "scene/image_write.h"
+#include "scene/png_reader.h"
 #include "scene/srgb8_to_linear.h"
 
 namespace utx::nodes::tileset {
@@ -77,6 +79,26 @@ PageSize page_size(const std::vector<std::uint8_t>& page) {
 }
 
 DecodedPage decode_page(const std::vector<std::uint8_t>& page) {
+  // Bake's PNG pages (8-bit RGB) through the project's reader, several times faster than libpng
+  // through OpenImageIO; anything it does not take goes to OpenImageIO.
+  if (is_png(page))
+    if (std::optional<scene::PngReader> png = scene::PngReader::parse(page, "atlas page");
+        png && png->sample_bytes() == 1 && png->channels() >= 3) {
+      png->decode();
+      DecodedPage out;
+      out.width = png->width();
+      out.height = png->height();
+      out.srgb8.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+      const int channels = png->channels();
+      for (int y = 0; y < out.height; ++y) {
+        const std::uint8_t* row = png->row(y);
+        std::uint8_t* to = &out.srgb8[static_cast<std::size_t>(y) * out.width * 3];
+        if (channels == 3) std::memcpy(to, row, static_cast<std::size_t>(out.width) * 3);
+        else
+          for (int x = 0; x < out.width; ++x) std::memcpy(to + 3 * x, row + channels * x, 3);
+      }
+      return out;
+    }
   // Decoded through an ImageInput of our own: an ImageBuf opened by name would go through OIIO's
   // shared ImageCache, where every page is "page.png" and pages of other threads would collide.
   OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(page.data()), page.size());

@@ -38,30 +38,36 @@ void bake_chart(const AxisChart& chart, const Placement& at, const TileSurface& 
   const std::size_t texels = static_cast<std::size_t>(w) * h;
   std::vector<Eigen::Vector3f> colour(texels, Eigen::Vector3f::Zero());
   std::vector<std::uint8_t> done(texels, 0);
-  // The coarser surface under each texel: its depth and the chart face.
-  std::vector<float> depth(texels, 0.0f);
-  std::vector<std::int32_t> face_at(texels, -1);
-  Eigen::AlignedBox3f chart_box;
-  std::vector<std::uint32_t> nearby;
-  for (std::size_t k = 0; k < chart.faces.size(); ++k) {
+  const std::vector<std::int32_t>& face_at = chart.texel_face;
+  const auto corner_positions = [&](std::size_t k) {
     const std::size_t f = chart.faces[k];
-    const std::array<Eigen::Vector3f, 3> p{surface.positions[indices[3 * f]], surface.positions[indices[3 * f + 1]],
-                                           surface.positions[indices[3 * f + 2]]};
-    const auto cover = [&](int i, int j, double wa, double wb, double wc) {
-      const std::size_t t = static_cast<std::size_t>(j) * w + i;
-      if (face_at[t] >= 0) return;  // a texel on a shared edge: the first face's
-      face_at[t] = static_cast<std::int32_t>(k);
-      depth[t] = static_cast<float>(chart.depth_of(static_cast<float>(wa) * p[0] + static_cast<float>(wb) * p[1] +
-                                                   static_cast<float>(wc) * p[2]));
-    };
-    const auto& c = chart.corners[k];
-    if (rasterize_triangle(chart.texel_uv[c[0]], chart.texel_uv[c[1]], chart.texel_uv[c[2]], w, h, cover) == 0) {
-      const Eigen::Vector2d centroid = (chart.texel_uv[c[0]] + chart.texel_uv[c[1]] + chart.texel_uv[c[2]]) / 3.0;
-      cover(std::clamp(static_cast<int>(std::floor(centroid.x())), 0, w - 1),
-            std::clamp(static_cast<int>(std::floor(centroid.y())), 0, h - 1), 1.0 / 3, 1.0 / 3, 1.0 / 3);
+    return std::array<Eigen::Vector3f, 3>{surface.positions[indices[3 * f]], surface.positions[indices[3 * f + 1]],
+                                          surface.positions[indices[3 * f + 2]]};
+  };
+  // The point of chart face k under texel t's centre (weights clamped: the centroid texel of a
+  // face too small for a centre lies outside it).
+  const auto point_of = [&](std::size_t k, std::size_t t) -> Eigen::Vector3f {
+    const auto& corner = chart.corners[k];
+    const Eigen::Vector2d centre(static_cast<double>(t % static_cast<std::size_t>(w)) + 0.5,
+                                 static_cast<double>(t / static_cast<std::size_t>(w)) + 0.5);
+    const Eigen::Vector2d &a = chart.texel_uv[corner[0]], &b = chart.texel_uv[corner[1]], &c = chart.texel_uv[corner[2]];
+    const double area = orient(a, b, c);
+    Eigen::Vector3d weight = Eigen::Vector3d::Constant(1.0 / 3);
+    if (area != 0) {
+      weight = Eigen::Vector3d(orient(b, c, centre), orient(c, a, centre), orient(a, b, centre)) / area;
+      weight = weight.cwiseMax(0.0);
+      weight /= weight.sum() > 0 ? weight.sum() : 1.0;
     }
-    for (const auto& v : p) chart_box.extend(v);
-  }
+    const auto p = corner_positions(k);
+    return static_cast<float>(weight[0]) * p[0] + static_cast<float>(weight[1]) * p[1] + static_cast<float>(weight[2]) * p[2];
+  };
+  std::vector<float> depth(texels, 0.0f);
+  for (std::size_t t = 0; t < texels; ++t)
+    if (face_at[t] >= 0) depth[t] = static_cast<float>(chart.depth_of(point_of(static_cast<std::size_t>(face_at[t]), t)));
+  Eigen::AlignedBox3f chart_box;
+  for (std::size_t k = 0; k < chart.faces.size(); ++k)
+    for (const auto& v : corner_positions(k)) chart_box.extend(v);
+  std::vector<std::uint32_t> nearby;
   finer.faces_near(chart_box, far, nearby);
 
   // Projection: the finer face nearest in depth wins each texel.
@@ -93,8 +99,7 @@ void bake_chart(const AxisChart& chart, const Placement& at, const TileSurface& 
     done[t] = 1;
     const std::int32_t k = face_at[t];
     const std::size_t f = chart.faces[static_cast<std::size_t>(k)];
-    const std::array<Eigen::Vector3f, 3> p{surface.positions[indices[3 * f]], surface.positions[indices[3 * f + 1]],
-                                           surface.positions[indices[3 * f + 2]]};
+    const std::array<Eigen::Vector3f, 3> p = corner_positions(static_cast<std::size_t>(k));
     Eigen::AlignedBox3f box;
     for (const auto& v : p) box.extend(v);
     if (k != searched_face) {
@@ -103,22 +108,11 @@ void bake_chart(const AxisChart& chart, const Placement& at, const TileSurface& 
       wide_ready = false;
       close_hint = wide_hint = 0;
     }
-    if (close.empty() && !wide_ready) {
-      finer.faces_near(box, far, wide);
-      wide_ready = true;
-    }
     Eigen::Vector3f normal = (p[1] - p[0]).cross(p[2] - p[0]);
     if (!(normal.norm() > 0))
       normal = surface.normals[indices[3 * f]] + surface.normals[indices[3 * f + 1]] + surface.normals[indices[3 * f + 2]];
     normal.normalize();
-    // The texel centre's point of its face (a face too small for a centre: its centroid).
-    const auto& corner = chart.corners[static_cast<std::size_t>(k)];
-    const Eigen::Vector2d centre(static_cast<double>(t % static_cast<std::size_t>(w)) + 0.5,
-                                 static_cast<double>(t / static_cast<std::size_t>(w)) + 0.5);
-    const Eigen::Vector2d &a = chart.texel_uv[corner[0]], &b = chart.texel_uv[corner[1]], &e = chart.texel_uv[corner[2]];
-    const double area = orient(a, b, e);
-    const double wa = area != 0 ? orient(b, e, centre) / area : 1.0 / 3, wb = area != 0 ? orient(e, a, centre) / area : 1.0 / 3;
-    const Eigen::Vector3f point = static_cast<float>(wa) * p[0] + static_cast<float>(wb) * p[1] + static_cast<float>(1 - wa - wb) * p[2];
+    const Eigen::Vector3f point = point_of(static_cast<std::size_t>(k), t);
     FinerSurface::Colour c;
     bool have = false;
     if (!close.empty()) {
@@ -267,8 +261,10 @@ RebakedTile rebake_tile(const LodMesh& finer, const std::string& tile, const Reb
 SimplifyResult rebake_coarser_level(const LodMesh& finer, const RebakeOptions& options) {
   SimplifyResult result;
   result.mesh.translation = finer.translation;
-  for (const std::string& tile : tiles_of(finer)) {
-    RebakedTile part = rebake_tile(finer, tile, options);
+  const std::vector<std::string> tiles = tiles_of(finer);
+  std::vector<RebakedTile> parts(tiles.size());
+  tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t i) { parts[i] = rebake_tile(finer, tiles[i], options); });
+  for (RebakedTile& part : parts) {
     const int offset = static_cast<int>(result.mesh.pages.size());
     for (auto& page : part.pages) result.mesh.pages.push_back(std::move(page));
     for (auto& p : part.primitives) {
