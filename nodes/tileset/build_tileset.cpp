@@ -201,15 +201,18 @@ class Builder {
     return c;
   }
 
-  // The next coarser level: rebaked, or simplified with its pages halved.
-  SimplifyResult coarser(const LodMesh& mesh) const {
+  // The next coarser level: rebaked, or simplified with its pages halved; nullopt when it keeps
+  // more than `max_kept` of the faces.
+  std::optional<SimplifyResult> coarser(const LodMesh& mesh, double max_kept) const {
     if (options_.coarse_atlas == CoarseAtlas::rebake) {
       RebakeOptions rebake;
       rebake.keep = options_.keep;
       rebake.jpeg_quality = options_.jpeg_quality;
+      rebake.max_kept = max_kept;
       return rebake_coarser_level(mesh, rebake);
     }
     SimplifyResult r = simplify_level(mesh, options_.keep);
+    if (static_cast<double>(r.mesh.faces()) > max_kept * static_cast<double>(mesh.faces())) return std::nullopt;
     tbb::parallel_for(std::size_t{0}, r.mesh.pages.size(),
                       [&](std::size_t i) {
       r.mesh.pages[i] = halve_page(r.mesh.pages[i], options_.min_page_side, options_.jpeg_quality);
@@ -264,8 +267,9 @@ class Builder {
     levels[0].faces = level.faces();
     while (level.faces() > static_cast<std::size_t>(options_.min_faces)) {
       interrupter_.check_cancelled();
-      SimplifyResult r = coarser(level);
-      if (static_cast<double>(r.mesh.faces()) > kMinReduction * static_cast<double>(level.faces())) break;
+      std::optional<SimplifyResult> step = coarser(level, kMinReduction);
+      if (!step) break;
+      SimplifyResult& r = *step;
       const Content& finer = levels.back();
       const std::string uri = "tiles/" + tile.id + "/L" + std::to_string(levels.size()) + ".glb";
       Content c = write_content(r.mesh, uri, derived_key(finer.key, "level"));
@@ -345,7 +349,8 @@ class Builder {
         child_simplification = std::max(child_simplification, child.content.simplification_error);
         child_error = std::max(child_error, child.content.geometric_error);
       }
-      SimplifyResult r = coarser(together);
+      // A node above the tiles needs a content, however little it reduces its children.
+      SimplifyResult r = coarser(together, 1.0).value();
       Content c = write_content(r.mesh, uri, key);
       c.simplification_error = child_simplification + r.error;
       c.geometric_error = std::max({c.simplification_error, texel_footprint(r.mesh), child_error});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <tbb/parallel_for.h>
@@ -189,10 +190,28 @@ struct RebakedTile {
   double error = 0;
 };
 
-RebakedTile rebake_tile(const LodMesh& finer, const std::string& tile, const RebakeOptions& options) {
-  const std::vector<std::size_t> primitives = primitives_of_tile(finer, tile);
-  const TileSurface surface = weld_tile_surface(finer, primitives);
-  SimplifiedTriangles kept = simplify_triangles(surface.positions, surface.indices, options.keep);
+// One tile's surface at the finer level and what the simplifier keeps of it.
+struct SimplifiedTile {
+  std::string tile;
+  std::vector<std::size_t> primitives;
+  TileSurface surface;
+  SimplifiedTriangles kept;
+};
+
+SimplifiedTile simplify_tile(const LodMesh& finer, const std::string& tile, double keep) {
+  SimplifiedTile s;
+  s.tile = tile;
+  s.primitives = primitives_of_tile(finer, tile);
+  s.surface = weld_tile_surface(finer, s.primitives);
+  s.kept = simplify_triangles(s.surface.positions, s.surface.indices, keep);
+  return s;
+}
+
+RebakedTile rebake_tile(const LodMesh& finer, const SimplifiedTile& simplified, const RebakeOptions& options) {
+  const std::string& tile = simplified.tile;
+  const std::vector<std::size_t>& primitives = simplified.primitives;
+  const TileSurface& surface = simplified.surface;
+  const SimplifiedTriangles& kept = simplified.kept;
   RebakedTile out;
   out.error = kept.error;
   const double footprint = texel_footprint(finer, primitives);
@@ -258,12 +277,17 @@ RebakedTile rebake_tile(const LodMesh& finer, const std::string& tile, const Reb
 
 }  // namespace
 
-SimplifyResult rebake_coarser_level(const LodMesh& finer, const RebakeOptions& options) {
+std::optional<SimplifyResult> rebake_coarser_level(const LodMesh& finer, const RebakeOptions& options) {
+  const std::vector<std::string> tiles = tiles_of(finer);
+  std::vector<SimplifiedTile> simplified(tiles.size());
+  tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t i) { simplified[i] = simplify_tile(finer, tiles[i], options.keep); });
+  std::size_t kept_faces = 0;
+  for (const auto& s : simplified) kept_faces += s.kept.indices.size() / 3;
+  if (static_cast<double>(kept_faces) > options.max_kept * static_cast<double>(finer.faces())) return std::nullopt;
+  std::vector<RebakedTile> parts(tiles.size());
+  tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t i) { parts[i] = rebake_tile(finer, simplified[i], options); });
   SimplifyResult result;
   result.mesh.translation = finer.translation;
-  const std::vector<std::string> tiles = tiles_of(finer);
-  std::vector<RebakedTile> parts(tiles.size());
-  tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t i) { parts[i] = rebake_tile(finer, tiles[i], options); });
   for (RebakedTile& part : parts) {
     const int offset = static_cast<int>(result.mesh.pages.size());
     for (auto& page : part.pages) result.mesh.pages.push_back(std::move(page));

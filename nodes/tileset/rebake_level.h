@@ -7,6 +7,8 @@
 // per texel and packed (nodes/common/atlas_packer.h); and every texel baked from the finer
 // level's texture at the nearest point of its surface (finer_surface.h).
 
+#include <optional>
+
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/simplify.h"
 
@@ -17,10 +19,13 @@ struct RebakeOptions {
   int padding = 2;         // texels baked around each chart for texture filtering
   int max_page_side = 4096;
   int jpeg_quality = 90;   // pages as JPEG at this quality; 0: PNG
+  // A step whose simplification keeps more than this share of the faces is not baked.
+  double max_kept = 1.0;
 };
 
 // The coarser level (same translation) and the largest simplification error over its tiles, in
-// metres. Throws std::runtime_error when a page of `finer` cannot be decoded.
-SimplifyResult rebake_coarser_level(const LodMesh& finer, const RebakeOptions& options);
+// metres; nullopt when the simplifier keeps more than `max_kept` of the faces (checked before
+// anything is baked). Throws std::runtime_error when a page of `finer` cannot be decoded.
+std::optional<SimplifyResult> rebake_coarser_level(const LodMesh& finer, const RebakeOptions& options);
 
 }  // namespace utx::nodes::tileset

@@ -512,12 +512,17 @@ TEST(Rebake, ChartSeamsDoNotHoldTheSimplifierBack) {
   const SimplifyResult halved = simplify_level(tile, 0.25);
   RebakeOptions options;
   options.keep = 0.25;
-  const SimplifyResult rebaked = rebake_coarser_level(tile, options);
+  const SimplifyResult rebaked = rebake_coarser_level(tile, options).value();
   EXPECT_GT(halved.mesh.faces(), faces * 35 / 100) << "halve no longer keeps chart seams: this test needs a new reference";
   EXPECT_LE(rebaked.mesh.faces(), faces * 27 / 100);
   EXPECT_GT(rebaked.mesh.faces(), faces * 15 / 100);
   // Only the seams went: the tile's outer border is where it was.
   EXPECT_EQ(borders(rebaked.mesh, "0_0"), borders(tile, "0_0"));
+  // A step that keeps more than max_kept of the faces is refused before it is baked.
+  options.max_kept = 0.2;
+  EXPECT_FALSE(rebake_coarser_level(tile, options).has_value());
+  options.max_kept = 0.3;
+  EXPECT_TRUE(rebake_coarser_level(tile, options).has_value());
 }
 
 TEST(Rebake, CoarserTextureIsTheFinerOneAtTheSameSurfacePoint) {
@@ -533,7 +538,7 @@ TEST(Rebake, CoarserTextureIsTheFinerOneAtTheSameSurfacePoint) {
   RebakeOptions options;
   options.keep = 0.25;
   options.jpeg_quality = 0;  // PNG: no coding error in the comparison
-  const SimplifyResult coarse = rebake_coarser_level(tile, options);
+  const SimplifyResult coarse = rebake_coarser_level(tile, options).value();
   ASSERT_FALSE(coarse.mesh.pages.empty());
   std::vector<DecodedPage> pages;
   for (const auto& page : coarse.mesh.pages) pages.push_back(decode_page(page));
