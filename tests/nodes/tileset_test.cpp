@@ -1,8 +1,10 @@
 // The tileset: 3D Tiles 1.1 structure (every content parses with tinygltf, boxes contain their
 // children, errors fall with depth, the finest level holds exactly the input faces), no cracks
-// (tiles that share a border still share it at every level), +Y up contents, pages halved per
-// level, reruns that rebuild only what changed and remove only the node's own files the new tileset no
-// longer references, and the same files whatever the thread count.
+// (tiles that share a border still share it at every level, with either kind of coarse atlas),
+// +Y up contents, pages halved per level (`halve`), rebaked levels that simplify across chart
+// seams and carry the finer level's texture (`rebake`), reruns that rebuild only what changed and
+// remove only the node's own files the new tileset no longer references, and the same files
+// whatever the thread count.
 
 #include <algorithm>
 #include <cmath>
