@@ -34,9 +34,8 @@ std::vector<std::uint8_t> visit_covered_texels(const Chart& chart, Fn&& fn) {
   // slivers (grazing views) is not left empty.
   for (const std::uint32_t k : faces_without_texels) {
     const auto& c = chart.corners[k];
-    const Eigen::Vector2d centroid = (chart.texel_uv[c[0]] + chart.texel_uv[c[1]] + chart.texel_uv[c[2]]) / 3.0;
-    const int i = std::clamp(static_cast<int>(std::floor(centroid.x())), 0, w - 1);
-    const int j = std::clamp(static_cast<int>(std::floor(centroid.y())), 0, h - 1);
+    const Eigen::Vector2i texel = centroid_texel(chart.texel_uv[c[0]], chart.texel_uv[c[1]], chart.texel_uv[c[2]], w, h);
+    const int i = texel.x(), j = texel.y();
     std::uint8_t& cell = covered[static_cast<std::size_t>(j) * w + i];
     if (cell) continue;
     cell = 1;

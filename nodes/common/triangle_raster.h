@@ -56,4 +56,13 @@ long rasterize_triangle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, cons
   return visited;
 }
 
+// The texel of a width x height grid under the triangle's centroid (clamped to the grid): the one
+// texel a triangle too small to hold a texel centre is given.
+inline Eigen::Vector2i centroid_texel(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                                      int width, int height) {
+  const Eigen::Vector2d centroid = (a + b + c) / 3.0;
+  return {std::clamp(static_cast<int>(std::floor(centroid.x())), 0, width - 1),
+          std::clamp(static_cast<int>(std::floor(centroid.y())), 0, height - 1)};
+}
+
 }  // namespace utx::nodes

@@ -181,14 +181,10 @@ class ChartMaker {
     // A face too small for a texel centre still gets the texel under its centroid (when free).
     for (const std::uint32_t k : without_texels) {
       const auto& c = chart.corners[k];
-      const Eigen::Vector2d centroid = (chart.texel_uv[c[0]] + chart.texel_uv[c[1]] + chart.texel_uv[c[2]]) / 3.0;
-      const int i = std::clamp(static_cast<int>(std::floor(centroid.x())), 0, width - 1);
-      const int j = std::clamp(static_cast<int>(std::floor(centroid.y())), 0, height - 1);
-      std::int32_t& o = owner[static_cast<std::size_t>(j) * width + i];
+      const Eigen::Vector2i texel = centroid_texel(chart.texel_uv[c[0]], chart.texel_uv[c[1]], chart.texel_uv[c[2]], width, height);
+      std::int32_t& o = owner[static_cast<std::size_t>(texel.y()) * width + texel.x()];
       if (o < 0) o = static_cast<std::int32_t>(k);
     }
-    chart.covered.resize(owner.size());
-    for (std::size_t t = 0; t < owner.size(); ++t) chart.covered[t] = owner[t] >= 0 ? 1 : 0;
     chart.texel_face = std::move(owner);
     for (const auto v : chart.vertices) local[v] = -1;
     return chart;
@@ -206,6 +202,12 @@ class ChartMaker {
 }  // namespace
 
 Eigen::Vector2d AxisChart::texel_of(const Eigen::Vector3f& p) const { return project(p, axis) / texel_size - offset; }
+
+std::vector<std::uint8_t> AxisChart::covered() const {
+  std::vector<std::uint8_t> mask(texel_face.size());
+  for (std::size_t t = 0; t < mask.size(); ++t) mask[t] = texel_face[t] >= 0 ? 1 : 0;
+  return mask;
+}
 
 std::vector<AxisChart> make_axis_charts(const std::vector<Eigen::Vector3f>& positions,
                                         const std::vector<std::uint32_t>& indices, const AxisChartOptions& options) {

@@ -27,15 +27,16 @@ struct AxisChart {
   std::vector<std::array<std::uint32_t, 3>> corners;  // per face: indices into `vertices`
   std::vector<Eigen::Vector2d> texel_uv;              // per chart vertex, in chart texels
   int width = 0, height = 0;                          // padding included
-  // width * height, row-major: the texels whose centre lies inside a face, and the texel under
-  // the centroid of a face too small to hold a centre (where no other face has it)...
-  std::vector<std::uint8_t> covered;
-  // ...and which face that is (index into `faces`), -1 elsewhere.
+  // width * height, row-major: for the texels whose centre lies inside a face, and the texel
+  // under the centroid of a face too small to hold a centre (where no other face has it), which
+  // face that is (index into `faces`); -1 elsewhere.
   std::vector<std::int32_t> texel_face;
   double texel_size = 1;  // metres per texel of this chart (larger when scaled to fit)
   int axis = 0;           // 2k for +k, 2k + 1 for -k (k: 0 x, 1 y, 2 z)
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();
 
+  // 1 where texel_face holds a face, 0 elsewhere: the texels the faces cover.
+  std::vector<std::uint8_t> covered() const;
   // Where a point projects onto the chart, in its texels.
   Eigen::Vector2d texel_of(const Eigen::Vector3f& p) const;
   // How far a point lies along the chart's axis (larger: further out of the surface).

@@ -97,12 +97,6 @@ FinerSurface::FinerSurface(const LodMesh& mesh, const std::vector<std::size_t>& 
   cell_ = static_cast<float>(cell);
   origin_ = bounds.min();
   for (int k = 0; k < 3; ++k) cells_[k] = static_cast<int>(std::floor(extent[k] / cell_)) + 1;
-  const auto cell_range = [&](const Eigen::AlignedBox3f& box, Eigen::Vector3i& lo, Eigen::Vector3i& hi) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::clamp(static_cast<int>(std::floor((box.min()[k] - origin_[k]) / cell_)), 0, cells_[k] - 1);
-      hi[k] = std::clamp(static_cast<int>(std::floor((box.max()[k] - origin_[k]) / cell_)), 0, cells_[k] - 1);
-    }
-  };
   const std::size_t cell_count = static_cast<std::size_t>(cells_.x()) * cells_.y() * cells_.z();
   cell_start_.assign(cell_count + 1, 0);
   for (int pass = 0; pass < 2; ++pass) {
@@ -113,8 +107,7 @@ FinerSurface::FinerSurface(const LodMesh& mesh, const std::vector<std::size_t>& 
       fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     }
     for (std::size_t f = 0; f < faces_.size(); ++f) {
-      Eigen::Vector3i lo, hi;
-      cell_range(faces_[f].box, lo, hi);
+      const Eigen::Vector3i lo = cell_of(faces_[f].box.min()), hi = cell_of(faces_[f].box.max());
       for (int z = lo.z(); z <= hi.z(); ++z)
         for (int y = lo.y(); y <= hi.y(); ++y)
           for (int x = lo.x(); x <= hi.x(); ++x) {
@@ -130,14 +123,7 @@ void FinerSurface::faces_near(const Eigen::AlignedBox3f& box, float margin, std:
   out.clear();
   if (faces_.empty()) return;
   const Eigen::AlignedBox3f reach(box.min() - Eigen::Vector3f::Constant(margin), box.max() + Eigen::Vector3f::Constant(margin));
-  const auto cell_of = [&](float v, int k) {
-    return std::clamp(static_cast<int>(std::floor((v - origin_[k]) / cell_)), 0, cells_[k] - 1);
-  };
-  Eigen::Vector3i lo, hi;
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = cell_of(reach.min()[k], k);
-    hi[k] = cell_of(reach.max()[k], k);
-  }
+  const Eigen::Vector3i lo = cell_of(reach.min()), hi = cell_of(reach.max());
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int x = lo.x(); x <= hi.x(); ++x) {
@@ -147,12 +133,18 @@ void FinerSurface::faces_near(const Eigen::AlignedBox3f& box, float margin, std:
           if (!face.box.intersects(reach)) continue;
           // A face lies in every cell its box meets: it is reported from the first of those the
           // query visits, so once without sorting.
-          if (x != std::max(lo.x(), cell_of(face.box.min().x(), 0)) || y != std::max(lo.y(), cell_of(face.box.min().y(), 1)) ||
-              z != std::max(lo.z(), cell_of(face.box.min().z(), 2)))
+          const Eigen::Vector3i first = cell_of(face.box.min()).cwiseMax(lo);
+          if (x != first.x() || y != first.y() || z != first.z())
             continue;
           out.push_back(cell_faces_[k]);
         }
       }
+}
+
+Eigen::Vector3i FinerSurface::cell_of(const Eigen::Vector3f& p) const {
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k) c[k] = std::clamp(static_cast<int>(std::floor((p[k] - origin_[k]) / cell_)), 0, cells_[k] - 1);
+  return c;
 }
 
 Eigen::Vector3f FinerSurface::page_colour(int page, const Eigen::Vector2f& uv) const {

@@ -55,6 +55,7 @@ class FinerSurface {
     int page = -1;
   };
   Eigen::Vector3f page_colour(int page, const Eigen::Vector2f& uv) const;
+  Eigen::Vector3i cell_of(const Eigen::Vector3f& point) const;  // clamped to the grid
 
   std::vector<Face> faces_;
   std::vector<DecodedPage> pages_;  // halved, indexed like LodMesh::pages (empty where unused)

@@ -13,6 +13,7 @@
 
 #include "scene/image_write.h"
 #include "scene/png_reader.h"
+#include "scene/png_writer.h"
 #include "scene/srgb8_to_linear.h"
 
 namespace utx::nodes::tileset {
@@ -21,14 +22,19 @@ namespace {
 bool is_png(const std::vector<std::uint8_t>& b) { return b.size() >= 8 && std::memcmp(b.data(), "\x89PNG\r\n\x1a\n", 8) == 0; }
 bool is_jpeg(const std::vector<std::uint8_t>& b) { return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF; }
 
+// The level Bake writes its PNG pages at (nodes/bake/bake_tile.cpp).
+constexpr int kPngLevel = 1;
+
 // OIIO picks the reader by the name's extension.
 const char* name_for(const std::vector<std::uint8_t>& page) { return page_mime_type(page) == "image/png" ? "page.png" : "page.jpg"; }
 
 // Each texel of the halved page is the mean, in linear light, of the 2 x 2 texels it covers (two or
 // one at an odd edge, or along a side that keeps its size): a mip level's box filter, which is
 // what halving needs, at a fraction of the cost of OIIO's general resampling filter.
-std::vector<std::uint8_t> box_halved(const std::uint8_t* source, int width, int height, int source_channels,
-                                     int channels, int out_width, int out_height) {
+std::vector<std::uint8_t> box_halved(const DecodedPage& page, int out_width, int out_height) {
+  constexpr int channels = 3;
+  const std::uint8_t* source = page.srgb8.data();
+  const int width = page.width, height = page.height;
   const std::array<float, 256>& linear = scene::srgb8_to_linear_table();
   const int step_x = out_width == width ? 1 : 2, step_y = out_height == height ? 1 : 2;
   std::vector<std::uint8_t> out(static_cast<std::size_t>(out_width) * out_height * channels);
@@ -39,7 +45,7 @@ std::vector<std::uint8_t> box_halved(const std::uint8_t* source, int width, int 
         int count = 0;
         for (int sy = y * step_y; sy < std::min(height, (y + 1) * step_y); ++sy)
           for (int sx = x * step_x; sx < std::min(width, (x + 1) * step_x); ++sx, ++count)
-            sum += linear[source[(static_cast<std::size_t>(sy) * width + sx) * source_channels + c]];
+            sum += linear[source[(static_cast<std::size_t>(sy) * width + sx) * channels + c]];
         out[(static_cast<std::size_t>(y) * out_width + x) * channels + c] = scene::srgb8_from_linear(sum / static_cast<float>(count));
       }
   return out;
@@ -125,19 +131,25 @@ DecodedPage halved(const DecodedPage& page) {
   DecodedPage out;
   out.width = (page.width + 1) / 2;
   out.height = (page.height + 1) / 2;
-  out.srgb8 = box_halved(page.srgb8.data(), page.width, page.height, 3, 3, out.width, out.height);
+  out.srgb8 = box_halved(page, out.width, out.height);
   return out;
 }
 
-std::vector<std::uint8_t> encode_page(const std::uint8_t* srgb8, int width, int height, int jpeg_quality) {
-  const bool jpeg = jpeg_quality > 0;
-  OIIO::ImageBuf image(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8), const_cast<std::uint8_t*>(srgb8));
+std::vector<std::uint8_t> encode_page(const std::vector<std::uint8_t>& srgb8, int width, int height, int jpeg_quality) {
+  if (jpeg_quality <= 0) {
+    try {
+      return scene::encode_png8(width, height, 3, srgb8, kPngLevel);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("cannot encode an atlas page: ") + e.what());
+    }
+  }
+  OIIO::ImageBuf image(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8), const_cast<std::uint8_t*>(srgb8.data()));
   std::vector<unsigned char> encoded;
   OIIO::Filesystem::IOVecOutput writer(encoded);  // outlives the buffer that writes through it
   image.set_write_format(OIIO::TypeDesc::UINT8);
   image.set_write_ioproxy(&writer);
-  if (jpeg) image.specmod().attribute("Compression", "jpeg:" + std::to_string(std::min(jpeg_quality, 100)));
-  if (!image.write(jpeg ? "page.jpg" : "page.png", OIIO::TypeDesc::UINT8, jpeg ? "jpeg" : "png"))
+  image.specmod().attribute("Compression", "jpeg:" + std::to_string(std::min(jpeg_quality, 100)));
+  if (!image.write("page.jpg", OIIO::TypeDesc::UINT8, "jpeg"))
     throw std::runtime_error("cannot encode an atlas page: " + image.geterror());
   return {encoded.begin(), encoded.end()};
 }
@@ -153,8 +165,8 @@ std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int 
   const bool halves = (width == size.width || width == (size.width + 1) / 2) &&
                       (height == size.height || height == (size.height + 1) / 2);
   if (halves) {
-    const std::vector<std::uint8_t> box = box_halved(source.srgb8.data(), source.width, source.height, 3, 3, width, height);
-    return encode_page(box.data(), width, height, jpeg_quality);
+    const std::vector<std::uint8_t> box = box_halved(source, width, height);
+    return encode_page(box, width, height, jpeg_quality);
   }
   const OIIO::ImageBuf full(OIIO::ImageSpec(source.width, source.height, 3, OIIO::TypeDesc::UINT8), source.srgb8.data());
   OIIO::ImageBuf resized = OIIO::ImageBufAlgo::resize(full, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, 3));
@@ -162,7 +174,7 @@ std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int 
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * 3);
   if (!resized.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, pixels.data()))
     throw std::runtime_error("cannot resize an atlas page: " + resized.geterror());
-  return encode_page(pixels.data(), width, height, jpeg_quality);
+  return encode_page(pixels, width, height, jpeg_quality);
 }
 
 }  // namespace utx::nodes::tileset

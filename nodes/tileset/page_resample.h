@@ -30,8 +30,9 @@ DecodedPage decode_page(const std::vector<std::uint8_t>& page);
 // The page at ceil(width / 2) x ceil(height / 2), each texel the mean in linear light of the 2 x 2
 // it covers.
 DecodedPage halved(const DecodedPage& page);
-// JPEG at `jpeg_quality` (1-100), PNG when it is 0. Throws std::runtime_error when encoding fails.
-std::vector<std::uint8_t> encode_page(const std::uint8_t* srgb8, int width, int height, int jpeg_quality);
+// JPEG at `jpeg_quality` (1-100) through OpenImageIO; PNG when it is 0, through the encoder of
+// Bake's pages (scene/png_writer.h). Throws std::runtime_error when encoding fails.
+std::vector<std::uint8_t> encode_page(const std::vector<std::uint8_t>& srgb8, int width, int height, int jpeg_quality);
 
 // The page at ceil(width / 2) x ceil(height / 2), never below `min_side` (nor above the input);
 // JPEG at `jpeg_quality` (1-100), PNG when it is 0.

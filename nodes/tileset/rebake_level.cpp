@@ -25,7 +25,7 @@ constexpr double kTexelGrowth = 2.0;
 // A texel that no finer face covers looks first among the finer faces this many texels around its face.
 constexpr float kNearTexels = 2.0f;
 
-// Bakes one chart into its footprint on `page` (only texels of its covered mask and their
+// Bakes one chart into its footprint on `page` (only texels its faces cover and their
 // dilation by `padding`, which no other chart's profile reaches). The finer faces near the chart
 // are projected along its axis like the chart itself: a texel takes the colour of the finer face
 // over it whose depth is nearest the coarser surface's there, within `far` (the simplifier's
@@ -226,7 +226,7 @@ RebakedTile rebake_tile(const LodMesh& finer, const SimplifiedTile& simplified, 
   const std::vector<AxisChart> charts = make_axis_charts(surface.positions, kept.indices, chart_options);
   std::vector<ColumnProfile> profiles;
   profiles.reserve(charts.size());
-  for (const auto& chart : charts) profiles.push_back(dilated_column_profile(chart.covered, chart.width, chart.height, options.padding));
+  for (const auto& chart : charts) profiles.push_back(dilated_column_profile(chart.covered(), chart.width, chart.height, options.padding));
   const PackedAtlas atlas = pack_profiles(profiles, options.max_page_side);
 
   const FinerSurface source(finer, primitives);
@@ -248,7 +248,7 @@ RebakedTile rebake_tile(const LodMesh& finer, const SimplifiedTile& simplified, 
   out.pages.resize(pages.size());
   tbb::parallel_for(std::size_t{0}, pages.size(), [&](std::size_t i) {
     if (options.jpeg_quality > 0) fill_unwritten_texels(pages[i]);
-    out.pages[i] = encode_page(pages[i].srgb8.data(), pages[i].width, pages[i].height, options.jpeg_quality);
+    out.pages[i] = encode_page(pages[i].srgb8, pages[i].width, pages[i].height, options.jpeg_quality);
   });
   out.primitives.resize(pages.size());
   for (std::size_t i = 0; i < pages.size(); ++i) {

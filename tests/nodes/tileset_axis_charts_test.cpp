@@ -54,13 +54,9 @@ TEST(AxisCharts, EveryFaceOnceAndNoTexelInsideTwoFacesThatAreNotNeighbours) {
   for (const AxisChart& chart : charts) {
     if (chart.axis / 2 == 1) ++up_charts;  // along y, up or down by the winding
     ASSERT_EQ(chart.corners.size(), chart.faces.size());
-    ASSERT_EQ(chart.covered.size(), static_cast<std::size_t>(chart.width) * chart.height);
-    ASSERT_EQ(chart.texel_face.size(), chart.covered.size());
-    for (std::size_t t = 0; t < chart.covered.size(); ++t) {
-      EXPECT_EQ(chart.covered[t] != 0, chart.texel_face[t] >= 0);
-      EXPECT_LT(chart.texel_face[t], static_cast<std::int32_t>(chart.faces.size()));
-    }
-    std::vector<std::int64_t> owner(chart.covered.size(), -1);
+    ASSERT_EQ(chart.texel_face.size(), static_cast<std::size_t>(chart.width) * chart.height);
+    for (const std::int32_t k : chart.texel_face) EXPECT_LT(k, static_cast<std::int32_t>(chart.faces.size()));
+    std::vector<std::int64_t> owner(chart.texel_face.size(), -1);
     for (std::size_t k = 0; k < chart.faces.size(); ++k) {
       const std::uint32_t f = chart.faces[k];
       ++seen[f];
@@ -73,7 +69,7 @@ TEST(AxisCharts, EveryFaceOnceAndNoTexelInsideTwoFacesThatAreNotNeighbours) {
       rasterize_triangle(chart.texel_uv[c[0]], chart.texel_uv[c[1]], chart.texel_uv[c[2]], chart.width, chart.height,
                          [&](int i, int j, double, double, double) {
                            const std::size_t t = static_cast<std::size_t>(j) * chart.width + i;
-                           EXPECT_TRUE(chart.covered[t]);
+                           EXPECT_GE(chart.texel_face[t], 0);
                            if (owner[t] >= 0) {
                              EXPECT_TRUE(share_vertex(ramp, static_cast<std::uint32_t>(owner[t]), f))
                                  << "faces " << owner[t] << " and " << f << " share texel " << i << ", " << j;
