@@ -26,15 +26,18 @@ std::size_t rasterise_depth(const scene::TriangleMesh& mesh, const std::vector<F
     for (const std::uint32_t v : block.vertices) projected[v] = project_vertex(camera, mesh.vertices[v], buffer.scale);
     for (const std::uint32_t f : block.faces) {
       const scene::Face& face = mesh.faces[f];
-      const ScreenTriangle tri(projected[face[0]], projected[face[1]], projected[face[2]]);
-      if (!tri.valid()) continue;
-      const Eigen::Vector2d lo = tri.min(), hi = tri.max();
-      // Pixel centres (x + 0.5) inside [lo, hi].
+      const ProjectedVertex &a = projected[face[0]], &b = projected[face[1]], &c = projected[face[2]];
+      if (!a.valid || !b.valid || !c.valid) continue;
+      // Pixel centres (x + 0.5) inside the bounding box, found before the triangle's setup (four
+      // divisions): a face smaller than a depth-map pixel often covers no pixel centre at all.
+      const Eigen::Vector2d lo = a.q.cwiseMin(b.q).cwiseMin(c.q), hi = a.q.cwiseMax(b.q).cwiseMax(c.q);
       const int x0 = std::max(0, static_cast<int>(std::ceil(lo.x() - 0.5)));
       const int x1 = std::min(buffer.width - 1, static_cast<int>(std::floor(hi.x() - 0.5)));
       const int y0 = std::max(0, static_cast<int>(std::ceil(lo.y() - 0.5)));
       const int y1 = std::min(buffer.height - 1, static_cast<int>(std::floor(hi.y() - 0.5)));
       if (x0 > x1 || y0 > y1) continue;
+      const ScreenTriangle tri(a, b, c);
+      if (!tri.valid()) continue;
       ++drawn;
       for (int y = y0; y <= y1; ++y) {
         float* row = buffer.depth.data() + static_cast<std::size_t>(y) * buffer.width;

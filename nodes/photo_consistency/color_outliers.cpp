@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 namespace utx::nodes {
 namespace {
@@ -20,17 +20,48 @@ struct Moments {
   }
 };
 
+// The Cholesky factor L of a symmetric positive definite 3 x 3 matrix, written out: this runs once
+// per candidate view of every face (leave-one-out), where a general factorisation's loops and
+// checks cost more than the arithmetic.
+class Cholesky3 {
+ public:
+  // False unless the matrix is positive definite with every pivot above 1e-9: a smaller pivot
+  // means the inverse is unstable (all inliers on a line or a plane).
+  bool compute(const Eigen::Matrix3d& a) {
+    constexpr double kMinPivot = 1e-9;
+    const double d0 = a(0, 0);
+    if (!(d0 > kMinPivot * kMinPivot)) return false;
+    l00_ = std::sqrt(d0);
+    l10_ = a(1, 0) / l00_;
+    l20_ = a(2, 0) / l00_;
+    const double d1 = a(1, 1) - l10_ * l10_;
+    if (!(d1 > kMinPivot * kMinPivot)) return false;
+    l11_ = std::sqrt(d1);
+    l21_ = (a(2, 1) - l20_ * l10_) / l11_;
+    const double d2 = a(2, 2) - l20_ * l20_ - l21_ * l21_;
+    if (!(d2 > kMinPivot * kMinPivot)) return false;
+    l22_ = std::sqrt(d2);
+    return true;
+  }
+  // d^T A^-1 d = |L^-1 d|^2.
+  double mahalanobis_sq(const Eigen::Vector3d& d) const {
+    const double y0 = d.x() / l00_;
+    const double y1 = (d.y() - l10_ * y0) / l11_;
+    const double y2 = (d.z() - l20_ * y0 - l21_ * y1) / l22_;
+    return y0 * y0 + y1 * y1 + y2 * y2;
+  }
+
+ private:
+  double l00_ = 1, l10_ = 0, l11_ = 1, l20_ = 0, l21_ = 0, l22_ = 1;
+};
+
 // Mean and (unbiased) covariance of the moments; false when they do not define a Gaussian.
-bool gaussian_of(const Moments& m, double variance_floor, Eigen::Vector3d& mean, Eigen::LLT<Eigen::Matrix3d>& llt) {
+bool gaussian_of(const Moments& m, double variance_floor, Eigen::Vector3d& mean, Cholesky3& factor) {
   if (m.count < 2) return false;
   mean = m.sum / m.count;
   Eigen::Matrix3d covariance = (m.outer - m.count * mean * mean.transpose()) / (m.count - 1);
   covariance.diagonal().array() += variance_floor;
-  llt.compute(covariance);
-  if (llt.info() != Eigen::Success) return false;
-  // A pivot this small means the inverse is unstable (all inliers on a line or a plane).
-  const double min_pivot = llt.matrixL().toDenseMatrix().diagonal().minCoeff();
-  return min_pivot > 1e-9;
+  return factor.compute(covariance);
 }
 
 }  // namespace
@@ -60,7 +91,7 @@ ColorOutlierResult find_color_outliers(std::span<const Eigen::Vector3f> colors,
     // without leave-one-out): computed once per iteration, when first needed.
     int all_state = -1;  // -1 not computed, 0 degenerate, 1 valid
     Eigen::Vector3d all_mean;
-    Eigen::LLT<Eigen::Matrix3d> all_llt;
+    Cholesky3 all_factor;
     bool degenerate = false;
     for (std::size_t i = 0; i < n && !degenerate; ++i) {
       next[i] = 0;
@@ -70,21 +101,21 @@ ColorOutlierResult find_color_outliers(std::span<const Eigen::Vector3f> colors,
         Moments m = all;
         m.add(c[i], -1);
         Eigen::Vector3d mean;
-        Eigen::LLT<Eigen::Matrix3d> llt;
-        if (!gaussian_of(m, options.variance_floor, mean, llt)) {
+        Cholesky3 factor;
+        if (!gaussian_of(m, options.variance_floor, mean, factor)) {
           degenerate = true;
           break;
         }
         const Eigen::Vector3d d = c[i] - mean;
-        mahalanobis_sq = d.dot(llt.solve(d));
+        mahalanobis_sq = factor.mahalanobis_sq(d);
       } else {
-        if (all_state < 0) all_state = gaussian_of(all, options.variance_floor, all_mean, all_llt) ? 1 : 0;
+        if (all_state < 0) all_state = gaussian_of(all, options.variance_floor, all_mean, all_factor) ? 1 : 0;
         if (all_state == 0) {
           degenerate = true;
           break;
         }
         const Eigen::Vector3d d = c[i] - all_mean;
-        mahalanobis_sq = d.dot(all_llt.solve(d));
+        mahalanobis_sq = all_factor.mahalanobis_sq(d);
       }
       next[i] = std::exp(-0.5 * mahalanobis_sq) > options.gauss_threshold ? 1 : 0;
     }

@@ -9,6 +9,7 @@
 #include <tuple>
 #include <vector>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "nodes/common/window_sampler.h"
@@ -32,6 +33,57 @@ struct VertexView {
   std::uint32_t view, vertex;
   auto operator<=>(const VertexView&) const = default;
 };
+
+// The (view, vertex) windows the targets and the own-photo colours need, each once, in (view,
+// vertex) order (the order sample_in_view_batches reads photos in), and for each candidate entry
+// of a boundary vertex the index of its window. A tile with every vertex pinned has about twenty
+// windows per vertex: bucketing them by view and indexing them directly replaces a sort and a
+// binary search per lookup.
+struct WindowKeys {
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<VertexView> keys;
+  std::vector<std::uint32_t> of_candidate;  // aligned with Candidates::vertex_views; kNone off the boundary
+};
+
+WindowKeys window_keys(const Candidates& candidates, const std::vector<std::uint8_t>& on_boundary,
+                       const TexturePatches& patches, std::size_t num_views) {
+  const auto num_vertices = static_cast<std::uint32_t>(candidates.num_vertices());
+  std::vector<std::size_t> view_begin(num_views + 1, 0);
+  for (std::uint32_t v = 0; v < num_vertices; ++v)
+    if (on_boundary[v])
+      for (const std::uint32_t view : candidates.of_vertex(v)) ++view_begin[view + 1];
+  for (std::size_t i = 0; i < num_views; ++i) view_begin[i + 1] += view_begin[i];
+  std::vector<VertexView> of_candidates(view_begin.back());
+  {
+    std::vector<std::size_t> cursor(view_begin.begin(), view_begin.end() - 1);
+    for (std::uint32_t v = 0; v < num_vertices; ++v)
+      if (on_boundary[v])
+        for (const std::uint32_t view : candidates.of_vertex(v)) of_candidates[cursor[view]++] = {view, v};
+  }
+  std::vector<VertexView> own;
+  for (const auto& patch : patches.patches)
+    for (std::size_t i = 0; i < patch.vertices.size(); ++i)
+      if (patch.boundary[i]) own.push_back({static_cast<std::uint32_t>(patch.view), patch.vertices[i]});
+  std::sort(own.begin(), own.end());
+
+  WindowKeys out;
+  out.keys.resize(of_candidates.size() + own.size());
+  std::merge(of_candidates.begin(), of_candidates.end(), own.begin(), own.end(), out.keys.begin());
+  out.keys.erase(std::unique(out.keys.begin(), out.keys.end()), out.keys.end());
+
+  // A vertex's keys come in ascending view order, as its candidate list does: one cursor per vertex.
+  out.of_candidate.assign(candidates.vertex_views.size(), WindowKeys::kNone);
+  std::vector<std::uint32_t> cursor(candidates.vertex_offsets.begin(), candidates.vertex_offsets.end() - 1);
+  for (std::size_t k = 0; k < out.keys.size(); ++k) {
+    const auto [view, v] = out.keys[k];
+    if (!on_boundary[v]) continue;
+    std::uint32_t& c = cursor[v];
+    while (c < candidates.vertex_offsets[v + 1] && candidates.vertex_views[c] < view) ++c;
+    if (c < candidates.vertex_offsets[v + 1] && candidates.vertex_views[c] == view)
+      out.of_candidate[c] = static_cast<std::uint32_t>(k);
+  }
+  return out;
+}
 
 // Window requests are 80 bytes each and a tile with every vertex pinned has one per (vertex,
 // candidate view): built all at once they were the largest per-tile table of the run. A batch
@@ -107,26 +159,18 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
     for (std::size_t i = 0; i < patch.vertices.size(); ++i)
       if (patch.boundary[i]) on_boundary[patch.vertices[i]] = 1;
 
-  // Every (view, vertex) window the targets and the own-photo colours need, each once.
-  std::vector<VertexView> keys;
-  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) {
-    if (!on_boundary[v]) continue;
-    ++stats.boundary_vertices;
-    for (std::uint32_t view : candidates.of_vertex(v)) keys.push_back({view, v});
-  }
-  for (const auto& patch : patches.patches)
-    for (std::size_t i = 0; i < patch.vertices.size(); ++i)
-      if (patch.boundary[i]) keys.push_back({static_cast<std::uint32_t>(patch.view), patch.vertices[i]});
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  const WindowKeys windows = window_keys(candidates, on_boundary, patches, scene.views.size());
+  const std::vector<VertexView>& keys = windows.keys;
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) stats.boundary_vertices += on_boundary[v];
 
   std::vector<SurfaceSquare> squares;
   if (footprint == WindowFootprint::Surface) {
     squares.resize(mesh.num_vertices());
     const std::vector<Eigen::Vector3d> normals = mesh.vertex_normal_sums();  // from the tile's faces at each vertex
-    for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v)
+    tbb::parallel_for(std::size_t{0}, mesh.num_vertices(), [&](std::size_t v) {
       if (on_boundary[v])
         squares[v] = surface_square(scene, mesh.vertices[v].cast<double>(), normals[v], candidates.of_vertex(v), window);
+    });
   }
   const std::vector<WindowSample> samples = sample_in_view_batches(scene, images, mesh, keys, squares, window,
                                                                      std::max<std::size_t>(1, options.requests_per_batch));
@@ -140,21 +184,23 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
   // order, so it is the same in every tile that holds this position with this candidate set.
   std::vector<Eigen::Vector3f> target(mesh.num_vertices(), Eigen::Vector3f::Zero());
   std::vector<std::uint8_t> has_target(mesh.num_vertices(), 0);
-  std::vector<Eigen::Vector3f> colours;
-  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) {
-    if (!on_boundary[v]) continue;
-    colours.clear();
-    for (std::uint32_t view : candidates.of_vertex(v)) {
-      const WindowSample& s = sample_of(view, v);
-      if (s.valid) colours.push_back(s.mean);
-    }
-    if (colours.empty()) {
-      ++stats.vertices_without_target;
-      continue;
-    }
-    target[v] = statistic == TargetStatistic::Median ? channel_median(colours) : mean(colours);
-    has_target[v] = 1;
-  }
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(mesh.num_vertices())),
+                    [&](const tbb::blocked_range<std::uint32_t>& range) {
+                      std::vector<Eigen::Vector3f> colours;
+                      for (std::uint32_t v = range.begin(); v != range.end(); ++v) {
+                        if (!on_boundary[v]) continue;
+                        colours.clear();
+                        for (std::uint32_t c = candidates.vertex_offsets[v]; c < candidates.vertex_offsets[v + 1]; ++c) {
+                          const std::uint32_t k = windows.of_candidate[c];
+                          const WindowSample& s = k != WindowKeys::kNone ? samples[k] : sample_of(candidates.vertex_views[c], v);
+                          if (s.valid) colours.push_back(s.mean);
+                        }
+                        if (colours.empty()) continue;
+                        target[v] = statistic == TargetStatistic::Median ? channel_median(colours) : mean(colours);
+                        has_target[v] = 1;
+                      }
+                    });
+  for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) stats.vertices_without_target += on_boundary[v] && !has_target[v];
 
   tbb::parallel_for(std::size_t{0}, patches.patches.size(), [&](std::size_t p) {
     TexturePatch& patch = patches.patches[p];
