@@ -76,7 +76,6 @@ WindowKeys window_keys(const Candidates& candidates, const std::vector<std::uint
   std::vector<std::uint32_t> cursor(candidates.vertex_offsets.begin(), candidates.vertex_offsets.end() - 1);
   for (std::size_t k = 0; k < out.keys.size(); ++k) {
     const auto [view, v] = out.keys[k];
-    if (!on_boundary[v]) continue;
     std::uint32_t& c = cursor[v];
     while (c < candidates.vertex_offsets[v + 1] && candidates.vertex_views[c] < view) ++c;
     if (c < candidates.vertex_offsets[v + 1] && candidates.vertex_views[c] == view)
