@@ -8,6 +8,7 @@ utexgen_node_library(utexgen_node_bake
   fill_chart.cpp
   glb_writer.cpp
   obj_writer.cpp
+  padding_edges.cpp
   register.cpp
   surface_colour.cpp
   tile_layout.cpp

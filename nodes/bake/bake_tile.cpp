@@ -15,6 +15,7 @@
 #include "nodes/bake/fill_chart.h"
 #include "nodes/bake/glb_writer.h"
 #include "nodes/bake/obj_writer.h"
+#include "nodes/bake/padding_edges.h"
 #include "nodes/common/page_background.h"
 #include "nodes/common/triangle_raster.h"
 #include "nodes/bake/surface_colour.h"
@@ -175,7 +176,9 @@ const graph::ParamTable<BakeOptions>& bake_option_params() {
       graph::ParamTable<BakeOptions>()
           .real("texel_density", &BakeOptions::texel_density, 0.01, 64.0,
                 "chart texels per photo pixel (1 = the photo's own resolution)")
-          .integer("padding", &BakeOptions::padding, 0, 64, "texels of padding around every chart (the photo under them) so filtering never bleeds")
+          .integer("padding", &BakeOptions::padding, 0, 64,
+                   "texels of padding around every chart so filtering never bleeds: the photo under them where the "
+                   "surface goes on, the chart's edge colour beyond an open edge of the surface")
           .integer("max_page_size", &BakeOptions::max_page_size, 64, 16384, "largest atlas page side, texels")
           .boolean("write_glb", &BakeOptions::write_glb, "also write a binary glTF 2.0 file with the pages embedded")
           .boolean("fill_unseen", &BakeOptions::fill_unseen,
@@ -284,6 +287,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   page_compression.jpeg_quality = options.jpeg_quality;
   page_compression.png_level = 1;
   page_compression.png_up_filter_only = true;
+  const std::vector<std::uint8_t> photo_edges = photo_padding_edges(mesh, tile.tile ? tile.tile->box : mesh.bounds());
   for (std::size_t p = 0; p < layout.pages.size(); ++p) {
     interrupter.check_cancelled();
     const auto sample_start = Clock::now();
@@ -304,7 +308,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
       const scene::ImageRegion photo = scene.images->read_rgb(
           view.image_path, chart_photo_rect(chart, view.camera.width(), view.camera.height()));
       covered[c] = bake_chart(chart, photo, chart_adjustments(chart, patches.patches[chart.patch], patches.adjustments_complete),
-                              patches.model, options.padding, page);
+                              patches.model, options.padding, photo_edges, page);
     });
     if (fill_background) fill_unwritten_texels(page);
     result.sample_seconds += seconds_since(sample_start);

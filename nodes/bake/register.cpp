@@ -56,8 +56,8 @@ void register_bake(graph::Registry& registry) {
   graph::NodeImpl d;
   d.type = "Bake";
   d.impl = "atlas";
-  d.version = 4;  // 2: .glb written +Y up, with _VIEW; 3: charts split and packed by outline, page_format;
-                  // 4: padding sampled from the photo
+  d.version = 5;  // 2: .glb written +Y up, with _VIEW; 3: charts split and packed by outline, page_format;
+                  // 4: padding sampled from the photo; 5: not beyond open edges of the surface
   d.default_impl = true;
   d.doc =
       "Cuts every texture patch into charts laid out by its projection into its own photo (split where the "

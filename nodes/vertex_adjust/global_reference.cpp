@@ -183,21 +183,22 @@ GlobalReferenceStats adjust_boundaries_to_global_reference(const scene::Scene& s
   // order, so it is the same in every tile that holds this position with this candidate set.
   std::vector<Eigen::Vector3f> target(mesh.num_vertices(), Eigen::Vector3f::Zero());
   std::vector<std::uint8_t> has_target(mesh.num_vertices(), 0);
+  const auto find_target = [&](std::uint32_t v, std::vector<Eigen::Vector3f>& colours) {
+    colours.clear();
+    for (std::uint32_t c = candidates.vertex_offsets[v]; c < candidates.vertex_offsets[v + 1]; ++c) {
+      const std::uint32_t k = windows.of_candidate[c];
+      const WindowSample& s = k != WindowKeys::kNone ? samples[k] : sample_of(candidates.vertex_views[c], v);
+      if (s.valid) colours.push_back(s.mean);
+    }
+    if (colours.empty()) return;
+    target[v] = statistic == TargetStatistic::Median ? channel_median(colours) : mean(colours);
+    has_target[v] = 1;
+  };
   tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(mesh.num_vertices())),
                     [&](const tbb::blocked_range<std::uint32_t>& range) {
-                      std::vector<Eigen::Vector3f> colours;
-                      for (std::uint32_t v = range.begin(); v != range.end(); ++v) {
-                        if (!on_boundary[v]) continue;
-                        colours.clear();
-                        for (std::uint32_t c = candidates.vertex_offsets[v]; c < candidates.vertex_offsets[v + 1]; ++c) {
-                          const std::uint32_t k = windows.of_candidate[c];
-                          const WindowSample& s = k != WindowKeys::kNone ? samples[k] : sample_of(candidates.vertex_views[c], v);
-                          if (s.valid) colours.push_back(s.mean);
-                        }
-                        if (colours.empty()) continue;
-                        target[v] = statistic == TargetStatistic::Median ? channel_median(colours) : mean(colours);
-                        has_target[v] = 1;
-                      }
+                      std::vector<Eigen::Vector3f> colours;  // one per task, reused across its vertices
+                      for (std::uint32_t v = range.begin(); v != range.end(); ++v)
+                        if (on_boundary[v]) find_target(v, colours);
                     });
   for (std::uint32_t v = 0; v < mesh.num_vertices(); ++v) stats.vertices_without_target += on_boundary[v] && !has_target[v];
 

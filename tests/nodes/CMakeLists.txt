@@ -17,7 +17,7 @@ utexgen_add_test(utexgen_photo_consistency_tests SOURCES photo_consistency_test.
 utexgen_add_test(utexgen_graph_cut_select_tests SOURCES graph_cut_select_test.cpp
   LIBS utexgen_node_graph_cut_select)
 utexgen_add_test(utexgen_bake_tests
-  SOURCES bake_test.cpp bake_fill_test.cpp bake_footprint_test.cpp bake_glb_test.cpp bake_packer_test.cpp bake_test_scene.cpp
+  SOURCES bake_test.cpp bake_fill_test.cpp bake_footprint_test.cpp bake_glb_test.cpp bake_packer_test.cpp bake_padding_edges_test.cpp bake_test_scene.cpp
   LIBS utexgen_node_bake utexgen_scene TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json)
 utexgen_add_test(utexgen_tileset_tests SOURCES tileset_test.cpp tileset_axis_charts_test.cpp
   LIBS utexgen_node_tileset utexgen_scene TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json)

@@ -28,6 +28,22 @@ Chart two_triangle_chart() {
   return chart;
 }
 
+// Both faces: the surface goes on beyond every edge (padding_edges.h).
+const std::vector<std::uint8_t> kSurfaceGoesOn = {7, 7};
+
+// Red grows by 0.01 per photo column, green by 0.01 per row; blue is flat.
+scene::ImageRegion ramp_photo() {
+  std::vector<float> rgb(64 * 64 * 3);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      float* p = &rgb[(static_cast<std::size_t>(y) * 64 + x) * 3];
+      p[0] = 0.01f * static_cast<float>(x);
+      p[1] = 0.01f * static_cast<float>(y);
+      p[2] = 0.5f;
+    }
+  return scene::ImageRegion(scene::PixelRect{0, 0, 64, 64}, 3, std::move(rgb));
+}
+
 TEST(ChartFootprint, BakeWritesTheCoveredTexelsAndThePaddingAndNothingElse) {
   constexpr int kPadding = 2;
   constexpr std::uint8_t kUntouched = 77;
@@ -39,7 +55,8 @@ TEST(ChartFootprint, BakeWritesTheCoveredTexelsAndThePaddingAndNothingElse) {
   page.height = 40;
   page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, kUntouched);
   const std::vector<Eigen::Vector3f> adjustment(chart.vertices.size(), Eigen::Vector3f::Zero());
-  const std::size_t covered_count = bake_chart(chart, photo, adjustment, AdjustmentModel::Offset, kPadding, page);
+  const std::size_t covered_count =
+      bake_chart(chart, photo, adjustment, AdjustmentModel::Offset, kPadding, kSurfaceGoesOn, page);
 
   const std::vector<std::uint8_t> covered =
       visit_covered_texels(chart, [](int, int, std::size_t, double, double, double) {});
@@ -77,24 +94,14 @@ TEST(ChartFootprint, BakeWritesTheCoveredTexelsAndThePaddingAndNothingElse) {
 TEST(ChartFootprint, PaddingTexelsTakeThePhotoUnderThemWithTheAdjacentAdjustment) {
   constexpr int kPadding = 2;
   const Chart chart = two_triangle_chart();
-  // Red grows by 0.01 per photo column, green by 0.01 per row; blue is flat.
-  scene::PixelRect rect{0, 0, 64, 64};
-  std::vector<float> rgb(64 * 64 * 3);
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x) {
-      float* p = &rgb[(static_cast<std::size_t>(y) * 64 + x) * 3];
-      p[0] = 0.01f * static_cast<float>(x);
-      p[1] = 0.01f * static_cast<float>(y);
-      p[2] = 0.5f;
-    }
-  const scene::ImageRegion photo(rect, 3, std::move(rgb));
+  const scene::ImageRegion photo = ramp_photo();
   PageImage page;
   page.width = 50;
   page.height = 40;
   page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0);
   const Eigen::Vector3f offset(0.0f, 0.0f, 0.1f);  // every vertex: +0.1 blue
   const std::vector<Eigen::Vector3f> adjustment(chart.vertices.size(), offset);
-  bake_chart(chart, photo, adjustment, AdjustmentModel::Offset, kPadding, page);
+  bake_chart(chart, photo, adjustment, AdjustmentModel::Offset, kPadding, kSurfaceGoesOn, page);
 
   const std::vector<std::uint8_t> covered =
       visit_covered_texels(chart, [](int, int, std::size_t, double, double, double) {});
@@ -115,6 +122,47 @@ TEST(ChartFootprint, PaddingTexelsTakeThePhotoUnderThemWithTheAdjacentAdjustment
       ++padding_checked;
     }
   EXPECT_GT(padding_checked, 40u);
+}
+
+// Beyond an open edge of the surface (a roof's rim, say) the photo shows another surface: the
+// padding there repeats the chart's edge colour, while beyond the other edges it still continues
+// the photo.
+TEST(ChartFootprint, PaddingBeyondAnOpenEdgeRepeatsTheEdgeColourInsteadOfThePhoto) {
+  constexpr int kPadding = 2;
+  Chart chart;
+  chart.view = 0;
+  chart.faces = {0};
+  chart.vertices = {0, 1, 2};
+  chart.corners = {{0, 1, 2}};
+  // Edge 0 (corner 0 to 1) along the top row y = 3, edge 2 (corner 2 to 0) down the column x = 3.
+  chart.texel_uv = {{3.0, 3.0}, {30.0, 3.0}, {3.0, 26.0}};
+  chart.width = 34;
+  chart.height = 30;
+  chart.origin = Eigen::Vector2d(10, 10);
+  chart.scale = 1;
+  const scene::ImageRegion photo = ramp_photo();
+  PageImage page;
+  page.width = chart.width;
+  page.height = chart.height;
+  page.srgb8.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0);
+  const std::vector<Eigen::Vector3f> adjustment(3, Eigen::Vector3f::Zero());
+  const std::vector<std::uint8_t> edges = {0b011};  // edge 2 is open
+  bake_chart(chart, photo, adjustment, AdjustmentModel::Offset, kPadding, edges, page);
+
+  const auto texel = [&](int i, int j) { return &page.srgb8[(static_cast<std::size_t>(j) * page.width + i) * 3]; };
+  for (int j = 8; j <= 16; ++j) {
+    // Column 3 is the face's first (centres at x = 3.5); left of it the photo's red falls by 0.01
+    // per column.
+    const std::uint8_t edge_red = texel(3, j)[0];
+    EXPECT_EQ(edge_red, scene::srgb8_from_linear(0.13f)) << j;
+    for (const int i : {1, 2}) {
+      EXPECT_EQ(texel(i, j)[0], edge_red) << "texel " << i << "," << j;
+      EXPECT_NE(texel(i, j)[0], scene::srgb8_from_linear(0.01f * static_cast<float>(i + 10))) << "texel " << i << "," << j;
+    }
+  }
+  for (int i = 8; i <= 16; ++i)
+    for (const int j : {1, 2})  // above edge 0 the photo goes on: green of rows 11 and 12
+      EXPECT_EQ(texel(i, j)[1], scene::srgb8_from_linear(0.01f * static_cast<float>(j + 10))) << "texel " << i << "," << j;
 }
 
 TEST(PageBackground, UnwrittenTexelsTakeTheNearestWrittenOneOfTheirRowAndEmptyRowsTheNearestRow) {
