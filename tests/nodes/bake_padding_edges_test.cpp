@@ -31,13 +31,17 @@ std::uint32_t ground_and_roof(scene::TriangleMesh& mesh) {
   return first_roof_face;
 }
 
+scene::Box3 box_of(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  scene::Box3 box;
+  box.extend(lo);
+  box.extend(hi);
+  return box;
+}
+
 TEST(PaddingEdges, TheTileCutAndSharedEdgesTakeThePhotoARoofRimDoesNot) {
   scene::TriangleMesh mesh;
   const std::uint32_t roof = ground_and_roof(mesh);
-  scene::Box3 box;
-  box.extend(Eigen::Vector3d(0, 0, 0));
-  box.extend(Eigen::Vector3d(10, 10, 5));
-  const std::vector<std::uint8_t> edges = photo_padding_edges(mesh, box);
+  const std::vector<std::uint8_t> edges = photo_padding_edges(mesh, box_of({0, 0, 0}, {10, 10, 5}));
   ASSERT_EQ(edges.size(), mesh.faces.size());
   // Every ground edge either is shared or lies on the cell's outline.
   for (std::uint32_t f = 0; f < roof; ++f) EXPECT_EQ(edges[f], 7) << "ground face " << f;
@@ -52,10 +56,7 @@ TEST(PaddingEdges, TheTileCutAndSharedEdgesTakeThePhotoARoofRimDoesNot) {
 TEST(PaddingEdges, OpenEdgesBeyondTheBoxAreTheCutToo) {
   scene::TriangleMesh mesh;
   const std::uint32_t roof = ground_and_roof(mesh);
-  scene::Box3 cell;
-  cell.extend(Eigen::Vector3d(0.5, 0.5, 0));
-  cell.extend(Eigen::Vector3d(9.5, 9.5, 5));
-  const std::vector<std::uint8_t> edges = photo_padding_edges(mesh, cell);
+  const std::vector<std::uint8_t> edges = photo_padding_edges(mesh, box_of({0.5, 0.5, 0}, {9.5, 9.5, 5}));
   for (std::uint32_t f = 0; f < roof; ++f) EXPECT_EQ(edges[f], 7) << "ground face " << f;
   EXPECT_EQ(edges[roof], 0b100);
 }
@@ -67,10 +68,7 @@ TEST(PaddingEdges, ARimWithinTwoEdgeLengthsOfTheOutlineCountsAsTheCut) {
   const std::uint32_t roof = ground_and_roof(mesh);
   for (std::uint32_t v = static_cast<std::uint32_t>(mesh.vertices.size()) - 4; v < mesh.vertices.size(); ++v)
     mesh.vertices[v].x() += 3.5f;  // the roof spans x 7.5 .. 9.5; the box side is at x = 10
-  scene::Box3 box;
-  box.extend(Eigen::Vector3d(0, 0, 0));
-  box.extend(Eigen::Vector3d(10, 10, 5));
-  const std::vector<std::uint8_t> edges = photo_padding_edges(mesh, box);
+  const std::vector<std::uint8_t> edges = photo_padding_edges(mesh, box_of({0, 0, 0}, {10, 10, 5}));
   EXPECT_EQ(edges[roof], 0b110);      // x = 9.5 (edge 1) is within 2 of x = 10; y = 4 (edge 0) is not
   EXPECT_EQ(edges[roof + 1], 0b001);  // y = 6 and x = 7.5: neither
 }
