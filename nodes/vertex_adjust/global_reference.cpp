@@ -42,7 +42,9 @@ struct VertexView {
 struct WindowKeys {
   static constexpr std::uint32_t kNone = 0xffffffffu;
   std::vector<VertexView> keys;
-  std::vector<std::uint32_t> of_candidate;  // aligned with Candidates::vertex_views; kNone off the boundary
+  // Aligned with Candidates::vertex_views; kNone off the boundary and for a view listed twice for
+  // one vertex (CoarseVisibility never does; another implementation's candidates might).
+  std::vector<std::uint32_t> of_candidate;
 };
 
 WindowKeys window_keys(const Candidates& candidates, const std::vector<std::uint8_t>& on_boundary,
