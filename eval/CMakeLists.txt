@@ -8,6 +8,7 @@ add_library(utexgen_eval STATIC
   report_page.cpp
   result_render.cpp
   textured_mesh.cpp
+  tile_seams.cpp
   truth_eval.cpp
   unseen_faces.cpp
 )

@@ -20,6 +20,9 @@ struct EvalOptions {
   int border_px = 3;             // seam band half-width
   int jump_offset_px = 6;        // colour jump measured from this far on either side of a border
   int jump_span_px = 10;         // ... at this many consecutive offsets (6..15 px)
+  // Held-out mode: the scene whose tile boxes place the border lines (an untiled run scored on
+  // the tiled scene's lines); empty: `scene`.
+  std::filesystem::path seam_tiles;
   bool write_images = true;
 };
 

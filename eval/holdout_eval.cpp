@@ -5,6 +5,7 @@
 #include "eval/holdout.h"
 #include "eval/report_page.h"
 #include "eval/result_render.h"
+#include "eval/tile_seams.h"
 #include "eval/unseen_faces.h"
 #include "scene/image_store.h"
 #include "scene/scene.h"
@@ -13,6 +14,29 @@ namespace utx::eval {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+namespace {
+
+// The tile boxes that place the border lines, in `scene`'s local frame.
+std::vector<scene::Box3> cell_boxes(const scene::Scene& scene, const fs::path& seam_tiles) {
+  if (seam_tiles.empty()) {
+    std::vector<scene::Box3> boxes;
+    for (const scene::Tile& t : scene.tiles) boxes.push_back(t.box);
+    return boxes;
+  }
+  scene::Scene other;
+  try {
+    other = scene::load_scene(seam_tiles);
+  } catch (const scene::SceneError& e) {
+    throw ResultError(std::string("--seam-tiles: ") + e.what());
+  }
+  const Eigen::Vector3d shift = other.origin - scene.origin;
+  std::vector<scene::Box3> boxes;
+  for (const scene::Tile& t : other.tiles) boxes.push_back({t.box.min + shift, t.box.max + shift});
+  return boxes;
+}
+
+}  // namespace
 
 json evaluate_holdout(const EvalOptions& options) {
   if (options.holdout < 2) throw ResultError("--holdout must be at least 2 (every K-th photo held out)");
@@ -37,6 +61,10 @@ json evaluate_holdout(const EvalOptions& options) {
   const std::size_t mesh_count = meshes.size();
   const ResultScene result(std::move(meshes));
   const int supersample = options.supersample > 0 ? options.supersample : 2;
+  const BoxCells cells(cell_boxes(scene, options.seam_tiles));
+  const CellOf cell_of = [&cells](double x, double y) { return cells.cell(x, y); };
+  const SeamOptions seam_options{options.border_px, options.jump_offset_px, options.jump_span_px};
+  SeamSums seams;
 
   ErrorStats total;
   double psnr_sum = 0;
@@ -61,6 +89,8 @@ json evaluate_holdout(const EvalOptions& options) {
     const ErrorStats s = error_stats(pair, ci.gain, options.gross_threshold);
     total.add(s);
     unseen.add_pixels(pair, r, ci.gain, options.gross_threshold);
+    // The result's own surface decides what runs on across a border: the photo has no depth.
+    seams.add(pair, surface_pixels(view.camera, result.caster(), cell_of), ci.gain, seam_options);
     psnr_sum += s.psnr();
     per_photo.push_back({{"name", name}, {"psnr", s.psnr()}, {"mae", s.mae()}, {"gross_error_rate", s.gross_rate()},
                          {"coverage", s.coverage()}, {"gain", ci.gain}});
@@ -70,7 +100,7 @@ json evaluate_holdout(const EvalOptions& options) {
               {"meshes", mesh_count}, {"holdout", options.holdout},
               {"holdout_fold", options.holdout_fold}, {"held_out", held},
               {"psnr", total.psnr()}, {"mean_photo_psnr", psnr_sum / held.size()}, {"mae", total.mae()},
-              {"gross_error_rate", total.gross_rate()}, {"coverage", total.coverage()}, {"unseen", unseen.to_json()}, {"cameras", per_photo}};
+              {"gross_error_rate", total.gross_rate()}, {"coverage", total.coverage()}, {"seams", seams.to_json(seam_options)}, {"unseen", unseen.to_json()}, {"cameras", per_photo}};
   write_report(options.report, out, "held-out photo");
   return out;
 }

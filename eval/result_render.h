@@ -23,6 +23,7 @@ class ResultScene {
  public:
   explicit ResultScene(std::vector<TexturedMesh> meshes);
   const std::vector<TexturedMesh>& meshes() const { return meshes_; }
+  const scene::RayCaster& caster() const { return *caster_; }  // every mesh's faces
   ResultRender render(const scene::Camera& camera, int supersample) const;
 
  private:
