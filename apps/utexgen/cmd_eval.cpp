@@ -69,12 +69,14 @@ void add_eval_command(CLI::App& app, CommandStatus& status) {
   cmd->add_option("--scene", options->scene, "synth scene folder, or (with --holdout) any folder with scene.json")->required();
   cmd->add_option("--result", options->result, "result folder")->required();
   cmd->add_option("--report", options->report, "report folder (default RESULT/eval)");
-  cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)")
-      ->check(holdout_count());
+  CLI::Option* holdout =
+      cmd->add_option("--holdout", options->holdout, "compare with every K-th photo by name (the run must leave them out)")
+          ->check(holdout_count());
   cmd->add_option("--holdout-fold", options->holdout_fold, "hold out the photos at index F modulo K instead (0..K-1)")
       ->check(whole_number(0, 999));
   cmd->add_option("--seam-tiles", options->seam_tiles,
-                  "with --holdout: the scene whose tile boxes place the border lines (default --scene)");
+                  "with --holdout: the scene whose tile boxes place the border lines (default --scene)")
+      ->needs(holdout);
   cmd->add_option("--supersample", options->supersample, "samples per pixel side (default: the preset's, or 2)")
       ->check(whole_number(1, 16));
   cmd->add_option("--gross-threshold", options->gross_threshold, "error counted as gross")->check(real_number(0, 1))->capture_default_str();
