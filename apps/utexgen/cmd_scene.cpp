@@ -22,6 +22,7 @@
 #include "scene/scene.h"
 #include "scene/scene_json.h"
 #include "scene/texrecon_cam.h"
+#include "scene/tile_box_reach.h"
 #include "scene/tiles_json.h"
 #include "scene/tiling.h"
 
@@ -216,14 +217,11 @@ int run_info(const std::string& scene_path, bool skip_meshes) {
         total_faces += mesh.num_faces();
         std::cout << ", " << mesh.num_faces() << " faces, " << mesh.num_vertices() << " vertices";
         for (const std::string& w : report.warnings()) std::cout << "\n    warning: " << w;
-        // The box is in double, the vertices were rounded to floats in the local frame.
-        scene::Box3 allowed = t.box;
-        const double rounding = std::numeric_limits<float>::epsilon() *
-                                std::max({1.0, allowed.min.cwiseAbs().maxCoeff(), allowed.max.cwiseAbs().maxCoeff()});
-        allowed.min.array() -= rounding;
-        allowed.max.array() += rounding;
-        if (!allowed.contains(mesh.bounds().min) || !allowed.contains(mesh.bounds().max)) {
-          std::cout << "\n    problem: mesh extends beyond the tile box (" << format_box(mesh.bounds(), s.origin) << ")";
+        const scene::TileBoxReach reach = scene::tile_box_reach(t.box, mesh.bounds());
+        if (reach.outside()) {
+          std::cout << "\n    problem: mesh extends beyond the tile box (" << format_box(mesh.bounds(), s.origin)
+                    << ") by " << reach.beyond;
+          if (reach.too_far()) std::cout << ", more than the " << reach.allowed << " `run` allows: run refuses this tile";
           ++problems;
         }
       } catch (const std::exception& e) {

@@ -144,7 +144,11 @@ class SceneIndexNode : public graph::Node {
     scene::SceneIndex::Builder builder(voxel);
     for (std::size_t t = 0; t < scene.tiles.size(); ++t) {
       ctx.check_cancelled();
-      builder.add_mesh(scene.load_tile_mesh(scene.tiles[t]));
+      try {
+        builder.add_mesh(scene.load_tile_mesh(scene.tiles[t]), [&] { ctx.check_cancelled(); });
+      } catch (const scene::SceneIndexError& e) {
+        throw scene::SceneIndexError("tile '" + scene.tiles[t].id + "': " + e.what());
+      }
       ctx.progress(double(t + 1) / scene.tiles.size(), "tile " + scene.tiles[t].id);
     }
     auto built = std::make_shared<scene::SceneIndex>(builder.finish());

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <mutex>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <system_error>
 
 #include <Eigen/Geometry>
@@ -60,24 +62,82 @@ double squared_distance_to_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   return (p - (a + ab * (vb * denom) + ac * (vc * denom))).squaredNorm();
 }
 
+// The range [lo, hi] of v over the points of triangle (u, v) coordinates p[0..2] whose u lies in
+// [u0, u1]; false when there is none. The triangle is convex, so the extremes are among its
+// vertices in the strip and its edges' crossings of the strip's two sides.
+bool v_range_in_strip(const std::array<Eigen::Vector2d, 3>& p, double u0, double u1, double& lo, double& hi) {
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  auto take = [&](double v) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  for (int e = 0; e < 3; ++e) {
+    const Eigen::Vector2d& a = p[e];
+    const Eigen::Vector2d& b = p[(e + 1) % 3];
+    if (a.x() >= u0 && a.x() <= u1) take(a.y());
+    for (const double side : {u0, u1})
+      if ((a.x() - side) * (b.x() - side) < 0) take(a.y() + (b.y() - a.y()) * (side - a.x()) / (b.x() - a.x()));
+  }
+  return lo <= hi;
+}
+
 // Index space: voxel (i, j, k) covers [i, i+1) x [j, j+1) x [k, k+1) in units of the voxel size.
-// A voxel is marked when its centre lies within half a diagonal of the triangle: every voxel the
-// triangle touches is marked (conservative), plus a thin shell around it.
+// Of the voxels the triangle's bounding box overlaps, one is marked when its centre lies within
+// half a diagonal of the triangle: every voxel the triangle touches is marked (conservative), plus
+// a thin shell around it.
+//
+// The candidates are visited column by column along the axis the triangle faces most, only where
+// the column's centre is within half a diagonal of the triangle's projection, and within a column
+// only near the triangle's plane: the work grows with the triangle's area, not with the volume of
+// its bounding box (a sliver to a stray vertex would otherwise cost the cube of its length). A
+// degenerate triangle has no plane; its columns run along the bounding box's thinnest axis.
 void voxelise_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                        openvdb::tree::ValueAccessor<MaskTree>& acc) {
   constexpr double kHalfDiagonalSq = 0.75;
+  const double half_diagonal = std::sqrt(kHalfDiagonalSq);
   const Eigen::Vector3d lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  const Eigen::Vector3i first = lo.array().floor().cast<int>(), last = hi.array().floor().cast<int>();
   const Eigen::Vector3d n = (b - a).cross(c - a);
   const double n_len = n.norm();
-  const Eigen::Vector3d unit_n = n_len > 0 ? Eigen::Vector3d(n / n_len) : Eigen::Vector3d::Zero();
-  for (int k = static_cast<int>(std::floor(lo.z())); k <= static_cast<int>(std::floor(hi.z())); ++k)
-    for (int j = static_cast<int>(std::floor(lo.y())); j <= static_cast<int>(std::floor(hi.y())); ++j)
-      for (int i = static_cast<int>(std::floor(lo.x())); i <= static_cast<int>(std::floor(hi.x())); ++i) {
-        const Eigen::Vector3d centre(i + 0.5, j + 0.5, k + 0.5);
-        const double plane = unit_n.dot(centre - a);
-        if (plane * plane > kHalfDiagonalSq) continue;
-        if (squared_distance_to_triangle(centre, a, b, c) <= kHalfDiagonalSq) acc.setValueOn(Coord(i, j, k));
+  const bool has_plane = n_len > 0;
+  const Eigen::Vector3d unit_n = has_plane ? Eigen::Vector3d(n / n_len) : Eigen::Vector3d::Zero();
+  int w = 0;
+  if (has_plane) {
+    unit_n.cwiseAbs().maxCoeff(&w);
+  } else {
+    (hi - lo).minCoeff(&w);
+  }
+  const int u = (w + 1) % 3, v = (w + 2) % 3;
+  const std::array<Eigen::Vector2d, 3> projected = {Eigen::Vector2d(a[u], a[v]), Eigen::Vector2d(b[u], b[v]),
+                                                    Eigen::Vector2d(c[u], c[v])};
+  Eigen::Vector3i voxel;
+  Eigen::Vector3d centre;
+  for (voxel[u] = first[u]; voxel[u] <= last[u]; ++voxel[u]) {
+    centre[u] = voxel[u] + 0.5;
+    // A centre within half a diagonal of the triangle projects within half a diagonal of its
+    // projection.
+    double v_lo = 0, v_hi = 0;
+    if (!v_range_in_strip(projected, centre[u] - half_diagonal, centre[u] + half_diagonal, v_lo, v_hi)) continue;
+    const int j_first = std::max(first[v], static_cast<int>(std::floor(v_lo - half_diagonal - 0.5)));
+    const int j_last = std::min(last[v], static_cast<int>(std::ceil(v_hi + half_diagonal - 0.5)));
+    for (voxel[v] = j_first; voxel[v] <= j_last; ++voxel[v]) {
+      centre[v] = voxel[v] + 0.5;
+      int k_first = first[w], k_last = last[w];
+      if (has_plane) {
+        // |unit_n . (centre - a)| <= half_diagonal, solved for the centre's w coordinate.
+        const double rest = unit_n[u] * (centre[u] - a[u]) + unit_n[v] * (centre[v] - a[v]);
+        const double w1 = a[w] + (-half_diagonal - rest) / unit_n[w], w2 = a[w] + (half_diagonal - rest) / unit_n[w];
+        k_first = std::max(k_first, static_cast<int>(std::floor(std::min(w1, w2) - 0.5)));
+        k_last = std::min(k_last, static_cast<int>(std::ceil(std::max(w1, w2) - 0.5)));
       }
+      for (voxel[w] = k_first; voxel[w] <= k_last; ++voxel[w]) {
+        centre[w] = voxel[w] + 0.5;
+        if (squared_distance_to_triangle(centre, a, b, c) <= kHalfDiagonalSq)
+          acc.setValueOn(Coord(voxel[0], voxel[1], voxel[2]));
+      }
+    }
+  }
 }
 
 // Amanatides–Woo traversal of cells 2^level voxels wide along p(t) = o + t d for t in [t0, t1].
@@ -145,9 +205,18 @@ SceneIndex::Builder::Builder(double voxel_size) : impl_(std::make_unique<Impl>()
 }
 SceneIndex::Builder::~Builder() = default;
 
-void SceneIndex::Builder::add_mesh(const TriangleMesh& mesh) {
+void SceneIndex::Builder::add_mesh(const TriangleMesh& mesh, const std::function<void()>& check_cancelled) {
   const double inv = 1.0 / impl_->voxel_size;
+  // Voxel coordinates are ints: a vertex beyond their range cannot be indexed (and would be
+  // undefined behaviour to convert).
+  constexpr double kLimit = double(1 << 30);
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    if (!((mesh.vertices[i].cast<double>() * inv).cwiseAbs().maxCoeff() < kLimit))
+      throw SceneIndexError("vertex " + std::to_string(i) + " lies " + std::to_string(mesh.vertices[i].norm()) +
+                            " from the scene origin, beyond what an index of voxel size " +
+                            std::to_string(impl_->voxel_size) + " can hold");
   auto voxelise_range = [&](const tbb::blocked_range<std::size_t>& range, MaskTree::Ptr tree) {
+    if (check_cancelled) check_cancelled();
     if (!tree) tree = std::make_shared<MaskTree>();
     openvdb::tree::ValueAccessor<MaskTree> acc(*tree);
     for (std::size_t f = range.begin(); f != range.end(); ++f) {

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -33,8 +34,10 @@ class SceneIndex {
     Builder(const Builder&) = delete;
     Builder& operator=(const Builder&) = delete;
     // Voxelises the mesh (in parallel) and merges it; the result does not depend on thread count
-    // or on the order meshes are added (a union of voxel sets).
-    void add_mesh(const TriangleMesh& mesh);
+    // or on the order meshes are added (a union of voxel sets). `check_cancelled`, when given, is
+    // called between batches of faces and may throw to stop the work. Throws SceneIndexError for a
+    // vertex too far from the origin to be indexed.
+    void add_mesh(const TriangleMesh& mesh, const std::function<void()>& check_cancelled = {});
     SceneIndex finish();
 
    private:

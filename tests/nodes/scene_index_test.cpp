@@ -1,7 +1,10 @@
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <random>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -152,6 +155,114 @@ TEST(SceneIndexNode, BuildsFromAllTilesOnceAndReusesTheFile) {
   graph::NodeHarness coarser(registry(), "SceneIndex");
   coarser.param("resolution", 256).input("scene", ctx).run();
   EXPECT_EQ(coarser.stats().at("recomputed"), 1.0);
+}
+
+// Distance from p to triangle abc, by projection onto the plane and, outside the triangle, the
+// nearest of its three edges: a different construction from the index's own.
+double distance_to_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            const Eigen::Vector3d& c) {
+  auto to_segment = [&](const Eigen::Vector3d& s, const Eigen::Vector3d& e) {
+    const Eigen::Vector3d d = e - s;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - s).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return (p - (s + t * d)).norm();
+  };
+  const double edges = std::min({to_segment(a, b), to_segment(b, c), to_segment(c, a)});
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  if (n.squaredNorm() == 0) return edges;
+  const Eigen::Vector3d unit = n.normalized();
+  const Eigen::Vector3d q = p - unit * unit.dot(p - a);
+  const bool inside = (b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 &&
+                      (a - c).cross(q - c).dot(n) >= 0;
+  return inside ? std::abs(unit.dot(p - a)) : edges;
+}
+
+// The index's contract, voxel by voxel: of the voxels a triangle's bounding box overlaps, one is
+// active exactly when its centre lies within half a voxel diagonal of the triangle; no other is.
+// Triangles of every shape: flat, steep, slivers, degenerate.
+TEST(SceneIndex, MarksExactlyTheVoxelsWithinHalfADiagonalOfEachTriangle) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coord(0.0, 6.0);
+  const double voxel = 0.5;
+  for (int trial = 0; trial < 40; ++trial) {
+    Eigen::Vector3d a(coord(rng), coord(rng), coord(rng)), b(coord(rng), coord(rng), coord(rng)),
+        c(coord(rng), coord(rng), coord(rng));
+    if (trial % 8 == 1) c = a + 0.37 * (b - a);                            // degenerate: collinear
+    if (trial % 8 == 2) c = a + Eigen::Vector3d(0.01, -0.02, 0.015);      // sliver
+    if (trial % 8 == 3) c.z() = b.z() = a.z();                             // horizontal
+    if (trial % 8 == 4) c.x() = b.x() = a.x();                             // wall
+    scene::TriangleMesh mesh;
+    mesh.vertices = {a.cast<float>(), b.cast<float>(), c.cast<float>()};
+    mesh.faces = {{0, 1, 2}};
+    scene::SceneIndex::Builder builder(voxel);
+    builder.add_mesh(mesh);
+    const scene::SceneIndex index = builder.finish();
+    const Eigen::Vector3d fa = mesh.vertices[0].cast<double>() / voxel, fb = mesh.vertices[1].cast<double>() / voxel,
+                          fc = mesh.vertices[2].cast<double>() / voxel;
+    const Eigen::Vector3d lo = fa.cwiseMin(fb).cwiseMin(fc), hi = fa.cwiseMax(fb).cwiseMax(fc);
+    auto in_box = [&](int i, int j, int k) {
+      const Eigen::Vector3d corner(i, j, k);
+      return (corner.array() <= hi.array()).all() && ((corner.array() + 1.0) > lo.array()).all();
+    };
+    std::size_t expected = 0;
+    for (int k = -2; k < 16; ++k)
+      for (int j = -2; j < 16; ++j)
+        for (int i = -2; i < 16; ++i) {
+          const Eigen::Vector3d centre(i + 0.5, j + 0.5, k + 0.5);
+          const double d = distance_to_triangle(centre, fa, fb, fc);
+          if (std::abs(d * d - 0.75) < 1e-9) continue;  // on the boundary: either answer is right
+          const bool inside = d * d < 0.75 && in_box(i, j, k);
+          expected += inside;
+          // A short segment inside the voxel only: it is blocked exactly when the voxel is active.
+          const Eigen::Vector3f from = ((centre - Eigen::Vector3d(0.25, 0.1, 0.05)) * voxel).cast<float>();
+          const float length = static_cast<float>(0.5 * voxel);
+          ASSERT_EQ(index.blocked(from, Eigen::Vector3f(1, 0.4f, 0.2f).normalized(), 0, length * 0.9f), inside)
+              << "trial " << trial << ", voxel " << i << " " << j << " " << k << ", distance " << d;
+        }
+    EXPECT_EQ(index.active_voxels(), expected) << "trial " << trial;
+  }
+}
+
+// A vertex far from the rest (a stray point of a reconstruction) makes long slivers: indexing
+// them costs their projected area, so this finishes; a cost growing with the cube of the
+// distance would not finish in the test's time limit.
+TEST(SceneIndex, AVertexFarAboveTheRestIsIndexedAlongItsSlivers) {
+  scene::TriangleMesh mesh = terrain(20);
+  const std::size_t stray = mesh.vertices.size() / 2 + 7;
+  mesh.vertices[stray] += Eigen::Vector3f(300, 200, 2000);
+  scene::SceneIndex::Builder builder(0.05);
+  builder.add_mesh(mesh);
+  const scene::SceneIndex index = builder.finish();
+  EXPECT_GT(index.bounds().max.z(), 1999.0);
+  // Along the sliver, halfway up, the index reports the surface.
+  const Eigen::Vector3f mid = 0.5f * (mesh.vertices[stray] + mesh.vertices[stray + 1]);
+  EXPECT_TRUE(index.blocked(mid + Eigen::Vector3f(0, 0, -1), Eigen::Vector3f(0, 0, 1), 0, 2));
+}
+
+TEST(SceneIndex, AVertexBeyondTheIndexRangeIsAnErrorNotUndefinedBehaviour) {
+  scene::TriangleMesh mesh = terrain(4);
+  mesh.vertices[3].z() = 3e38f;
+  scene::SceneIndex::Builder builder(0.05);
+  try {
+    builder.add_mesh(mesh);
+    FAIL() << "a vertex at 3e38 was indexed";
+  } catch (const scene::SceneIndexError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 3 "), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneIndex, BuildStopsWhenCancelled) {
+  const scene::TriangleMesh mesh = terrain(200);
+  scene::SceneIndex::Builder builder(0.02);
+  struct Stop : std::runtime_error {
+    Stop() : std::runtime_error("stop") {}
+  };
+  std::atomic<int> checks{0};
+  EXPECT_THROW(builder.add_mesh(mesh,
+                                [&] {
+                                  if (++checks == 2) throw Stop{};
+                                }),
+               Stop);
 }
 
 TEST(SceneIndex, BuildDoesNotDependOnTheNumberOfThreads) {
