@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -39,6 +40,7 @@
 #include "nodes/common/run_sources.h"
 #include "scene/image_store.h"
 #include "scene/scene.h"
+#include "scene/tile_box_reach.h"
 
 namespace utx::app {
 namespace {
@@ -90,31 +92,93 @@ std::string mesh_file_stamp(const std::filesystem::path& mesh) {
   return std::to_string(size) + ":" + std::to_string(time.time_since_epoch().count());
 }
 
+// One tile mesh, checked: its stamp ("size:mtime"), its bounds in the user's frame, and what is
+// wrong with it (a problem fails the tile, a warning is printed).
+struct MeshCheck {
+  std::string stamp, problem, warning;
+  scene::Box3 bounds;
+};
+
+// The bounds `record` (mesh_check.json's entry of the mesh) holds for a mesh of this stamp.
+std::optional<scene::Box3> recorded_bounds(const nlohmann::json& record, const std::string& stamp) {
+  if (stamp.empty() || !record.is_object() || record.value("stamp", std::string()) != stamp) return std::nullopt;
+  const nlohmann::json b = record.value("bounds", nlohmann::json());
+  if (!b.is_array() || b.size() != 6 || !std::all_of(b.begin(), b.end(), [](const nlohmann::json& x) { return x.is_number(); }))
+    return std::nullopt;
+  scene::Box3 box;
+  box.min = {b[0].get<double>(), b[1].get<double>(), b[2].get<double>()};
+  box.max = {b[3].get<double>(), b[4].get<double>(), b[5].get<double>()};
+  return box;
+}
+
+MeshCheck check_tile_mesh(const scene::Scene& scene, const scene::Tile& tile, const nlohmann::json& previous) {
+  MeshCheck check;
+  check.stamp = mesh_file_stamp(tile.mesh_path);
+  const std::string key = tile.mesh_path.string();
+  const std::optional<scene::Box3> known =
+      previous.is_object() && previous.contains(key) ? recorded_bounds(previous[key], check.stamp) : std::nullopt;
+  // Recorded in the user's frame, checked in the local one (that of the boxes).
+  const auto shifted = [](scene::Box3 box, const Eigen::Vector3d& by) {
+    if (!box.empty()) {
+      box.min += by;
+      box.max += by;
+    }
+    return box;
+  };
+  scene::Box3 local;
+  if (known) {
+    check.bounds = *known;
+    local = shifted(*known, -scene.origin);
+  } else {
+    try {
+      local = scene.load_tile_mesh(tile).bounds();
+    } catch (const std::exception& e) {
+      check.problem = e.what();
+      return check;
+    }
+    check.bounds = shifted(local, scene.origin);
+  }
+  const scene::TileBoxReach reach = scene::tile_box_reach(tile.box, local);
+  std::ostringstream what;
+  what << "mesh '" << key << "' reaches " << reach.beyond << " beyond the tile's box in tiles.json";
+  if (reach.too_far()) {
+    what << ", more than the " << reach.allowed
+         << " a tile's overlap may take (a quarter of the box's longest side): a stray vertex, or the wrong box";
+    check.problem = what.str();
+  } else if (reach.outside()) {
+    check.warning = what.str();
+  }
+  return check;
+}
+
 // Loads every tile mesh before the global stage reads them all: a broken mesh then fails its own
-// tile, with its cause, instead of the global stage and with it every tile. Meshes that loaded in
-// an earlier run and are unchanged since (OUT/global/mesh_check.json) are not read again, so
-// a rerun of a large scene does not load every mesh once more.
+// tile, with its cause, instead of the global stage and with it every tile. So does a mesh reaching
+// far beyond its tile box (scene/tile_box_reach.h), whose stray vertices would stretch every
+// tile's depth ranges and the scene index; one reaching a little beyond is run with a warning.
+// Meshes that loaded in an earlier run and are unchanged since (OUT/global/mesh_check.json, with
+// their bounds, so an edited box is checked again) are not read again, so a rerun of a large
+// scene does not load every mesh once more.
 std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std::filesystem::path& record_file,
                                                 bool write_record) {
   std::ifstream in(record_file);
   const nlohmann::json previous = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  std::vector<std::string> stamps(scene.tiles.size()), problems(scene.tiles.size());
-  tbb::parallel_for(std::size_t{0}, scene.tiles.size(), [&](std::size_t i) {
-    const std::string key = scene.tiles[i].mesh_path.string();
-    stamps[i] = mesh_file_stamp(scene.tiles[i].mesh_path);
-    if (!stamps[i].empty() && previous.is_object() && previous.value(key, std::string()) == stamps[i]) return;
-    try {
-      (void)scene.load_tile_mesh(scene.tiles[i]);
-    } catch (const std::exception& e) {
-      problems[i] = e.what();
-    }
-  });
+  std::vector<MeshCheck> checks(scene.tiles.size());
+  tbb::parallel_for(std::size_t{0}, scene.tiles.size(),
+                    [&](std::size_t i) { checks[i] = check_tile_mesh(scene, scene.tiles[i], previous); });
   std::vector<graph::TileReport> broken;
   std::vector<scene::Tile> usable;
   nlohmann::json checked = nlohmann::json::object();
   for (std::size_t i = 0; i < scene.tiles.size(); ++i) {
-    if (problems[i].empty()) {
-      if (!stamps[i].empty()) checked[scene.tiles[i].mesh_path.string()] = stamps[i];
+    const MeshCheck& c = checks[i];
+    // Every rank checks; the lead alone speaks.
+    if (write_record && !c.warning.empty())
+      std::cerr << "utexgen run: warning: tile '" << scene.tiles[i].id << "': " << c.warning << '\n';
+    if (c.problem.empty()) {
+      if (!c.stamp.empty()) {
+        const scene::Box3& b = c.bounds;
+        checked[scene.tiles[i].mesh_path.string()] = {
+            {"stamp", c.stamp}, {"bounds", {b.min.x(), b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z()}}};
+      }
       usable.push_back(std::move(scene.tiles[i]));
       continue;
     }
@@ -122,12 +186,37 @@ std::vector<graph::TileReport> check_tile_meshes(scene::Scene& scene, const std:
     r.tile = scene.tiles[i].id;
     r.status = graph::TileStatus::Failed;
     r.failed_node = kMeshCheck;
-    r.error = problems[i];
+    r.error = c.problem;
     broken.push_back(std::move(r));
   }
   scene.tiles = std::move(usable);
   if (write_record) core::write_file_atomically(record_file, [&](std::ostream& out) { out << checked.dump(1) << "\n"; });
   return broken;
+}
+
+// Tiles that Bake finished in this run without a single face textured from a photo (a scene whose
+// cameras all look away, poses in another frame): "done" would hide that nothing was textured.
+struct UntexturedTiles {
+  std::vector<std::string> ids;
+  std::size_t baked = 0;  // tiles baked in this run
+};
+UntexturedTiles untextured_tiles(const graph::RunReport& report) {
+  UntexturedTiles found;
+  for (const graph::TileReport& tile : report.tiles) {
+    if (tile.status != graph::TileStatus::Done) continue;
+    for (const graph::NodeRun& node : tile.nodes) {
+      const auto faces = node.stats.find("bake_faces");
+      if (faces == node.stats.end()) continue;
+      ++found.baked;
+      const auto stat = [&](const char* name) {
+        const auto it = node.stats.find(name);
+        return it == node.stats.end() ? 0.0 : it->second;
+      };
+      if (faces->second > 0 && faces->second - stat("bake_filled_faces") - stat("bake_untextured_faces") <= 0)
+        found.ids.push_back(tile.tile);
+    }
+  }
+  return found;
 }
 
 #ifdef UTEXGEN_WITH_MPI
@@ -218,6 +307,11 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
               << "that lists none); nothing was run\n";
     return 2;
   }
+  if (scene->views.empty()) {
+    std::cerr << "utexgen run: scene '" << options.scene << "' has no photos (its camera model lists no images, or "
+              << "none of them is usable); nothing was run\n";
+    return 2;
+  }
   std::vector<std::string> held_out;
   if (options.holdout_fold >= 0 && options.holdout_fold >= options.holdout) {
     std::cerr << "utexgen run: --holdout-fold " << options.holdout_fold << " must be below --holdout " << options.holdout
@@ -283,6 +377,9 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
         kept, options.force);
     const std::vector<std::string>& to_run = plan.to_run;
     const std::vector<std::string>& skipped = plan.skipped;
+    if (lead)
+      for (const std::string& line : kept.damaged())
+        std::cerr << "utexgen run: warning: " << line << "; the tile runs again\n";
 
     auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
     nodes::SceneContext scene_context{scene, images, out / "global", out};
@@ -437,8 +534,16 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
     if (!skipped.empty()) std::cerr << skipped.size() << " tile(s) skipped: unchanged since the last run\n";
     std::cerr << "results: " << (out / "tiles").string() << "\nrun record: " << (out / "run.json").string() << "\n";
     if (options.report && report_written) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
+    const UntexturedTiles untextured = untextured_tiles(report);
+    for (const std::string& id : untextured.ids)
+      std::cerr << "warning: tile " << id << ": no face got a photo (no camera of the tile sees it: check the poses, "
+                << "their frame against the meshes', and the tile's camera list)\n";
     if (report.cancelled || g_interrupted.load()) return 130;
     if (!report_written) return 1;
+    if (untextured.baked > 0 && untextured.ids.size() == untextured.baked) {
+      std::cerr << "utexgen run: no face of the " << untextured.baked << " tile(s) baked got a photo\n";
+      return 1;
+    }
     return report.ok() ? 0 : 1;
   } catch (const OutputFolderError& e) {
     std::signal(SIGINT, SIG_DFL);
