@@ -5,6 +5,8 @@
 #include <string_view>
 #include <type_traits>
 
+#include <nlohmann/json.hpp>
+
 #include "core/atomic_file.h"
 #include "core/hash.h"
 #include "scene/camera_fields.h"
@@ -73,11 +75,48 @@ void add_tile_source_fields(core::Fnv1a64& h, std::uint64_t scene_key, const sce
   add_file_content(h, tile.mesh_path);
 }
 
+namespace {
+
+// The regular files of a tile folder but the key file itself, by name (sorted: the record is the
+// same whatever order the file system lists them in).
+std::map<std::string, std::filesystem::path> kept_files(const std::filesystem::path& dir) {
+  std::map<std::string, std::filesystem::path> files;
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator(dir, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name == kKeyFile || core::is_temporary_name(name) || !it->is_regular_file(ec)) continue;
+    files[name] = it->path();
+  }
+  return files;
+}
+
+}  // namespace
+
 std::optional<std::uint64_t> TileFolderResults::stored_key(const std::string& tile) const {
-  std::ifstream in(tiles_dir_ / tile / kKeyFile);
-  std::string hex;
-  if (!(in >> hex)) return std::nullopt;
-  return core::from_hex(hex);
+  const std::filesystem::path dir = tiles_dir_ / tile;
+  std::ifstream in(dir / kKeyFile);
+  if (!in) return std::nullopt;
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  auto damaged = [&](const std::string& why) -> std::optional<std::uint64_t> {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    damaged_[tile] = why;
+    return std::nullopt;
+  };
+  if (!record.is_object() || !record.contains("key") || !record["key"].is_string() || !record.contains("files") ||
+      !record["files"].is_object())
+    return damaged((dir / kKeyFile).string() + " is not a complete record of the tile's files");
+  for (const auto& [name, file] : record["files"].items()) {
+    const std::filesystem::path path = dir / name;
+    const std::optional<core::FileStamp> stamp = core::stamp_of_file(path);
+    if (!stamp) return damaged(path.string() + " is missing");
+    if (!file.is_object() || file.value("bytes", std::uint64_t{0}) != stamp->size)
+      return damaged(path.string() + " is " + std::to_string(stamp->size) + " bytes, not the " +
+                     std::to_string(file.is_object() ? file.value("bytes", std::uint64_t{0}) : 0) + " written");
+    if (file.value("checksum", std::string()) != core::to_hex(stamp->checksum))
+      return damaged(path.string() + " is not the file written (its checksum differs)");
+  }
+  return core::from_hex(record["key"].get<std::string>());
 }
 
 void TileFolderResults::store_key(const std::string& tile, std::uint64_t key) {
@@ -85,7 +124,21 @@ void TileFolderResults::store_key(const std::string& tile, std::uint64_t key) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);  // a pipeline without Bake writes no folder
   if (ec) throw core::FileWriteError("cannot create the folder '" + dir.string() + "': " + ec.message());
-  core::write_file_atomically(dir / kKeyFile, [&](std::ostream& out) { out << core::to_hex(key) << "\n"; });
+  nlohmann::json files = nlohmann::json::object();
+  for (const auto& [name, path] : kept_files(dir)) {
+    const std::optional<core::FileStamp> stamp = core::stamp_of_file(path);
+    if (!stamp) throw core::FileWriteError("cannot read back '" + path.string() + "' to record it");
+    files[name] = {{"bytes", stamp->size}, {"checksum", core::to_hex(stamp->checksum)}};
+  }
+  const nlohmann::json record = {{"key", core::to_hex(key)}, {"files", std::move(files)}};
+  core::write_file_atomically(dir / kKeyFile, [&](std::ostream& out) { out << record.dump(1) << "\n"; });
+}
+
+std::vector<std::string> TileFolderResults::damaged() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> lines;
+  for (const auto& [tile, why] : damaged_) lines.push_back("tile '" + tile + "': " + why);
+  return lines;
 }
 
 void TileFolderResults::drop_outdated(const std::string& tile, std::optional<std::uint64_t> key) {
