@@ -7,6 +7,7 @@ add_library(utexgen_eval STATIC
   reference_baker.cpp
   report_page.cpp
   result_render.cpp
+  run_record.cpp
   textured_mesh.cpp
   tile_seams.cpp
   truth_eval.cpp

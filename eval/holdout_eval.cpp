@@ -5,6 +5,7 @@
 #include "eval/holdout.h"
 #include "eval/report_page.h"
 #include "eval/result_render.h"
+#include "eval/run_record.h"
 #include "eval/tile_seams.h"
 #include "eval/unseen_faces.h"
 #include "scene/image_store.h"
@@ -48,6 +49,8 @@ json evaluate_holdout(const EvalOptions& options) {
   for (const scene::View& v : scene.views) names.push_back(v.name);
   const std::vector<std::string> held = held_out_views(names, options.holdout, options.holdout_fold);
   if (held.empty()) throw ResultError(options.scene.string() + ": no photo is held out with --holdout " + std::to_string(options.holdout));
+  if (const std::optional<RunRecord> record = read_run_record(options.result))
+    check_held_out_views(options.result, *record, held);
 
   const scene::ImageStore images;
   std::vector<TexturedMesh> meshes;

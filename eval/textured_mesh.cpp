@@ -9,6 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
+#include "eval/run_record.h"
+
 namespace utx::eval {
 
 namespace fs = std::filesystem;
@@ -137,53 +140,40 @@ TexturedMesh load_textured_obj(const fs::path& obj, const scene::ImageStore& ima
   return result;
 }
 
-namespace {
-
-// The tiles `utexgen run` recorded in folder/run.json as done or skipped (its results are those);
-// nullopt when the folder has no run.json (another tool's result).
-std::optional<std::vector<std::string>> recorded_tiles(const fs::path& folder) {
-  const fs::path run_json = folder / "run.json";
-  if (!fs::exists(run_json)) return std::nullopt;
-  std::ifstream in(run_json);
-  const nlohmann::json run = nlohmann::json::parse(in, nullptr, false);
-  if (!run.is_object() || !run.contains("tiles") || !run["tiles"].is_array())
-    throw ResultError(run_json.string() + ": not a run record (expected an object with a \"tiles\" list)");
-  std::vector<std::string> tiles;
-  for (const auto& t : run["tiles"]) {
-    const std::string status = t.value("status", std::string());
-    if (t.value("tile", nlohmann::json()).is_string() && (status == "done" || status == "skipped"))
-      tiles.push_back(t["tile"].get<std::string>());
-  }
-  return tiles;
-}
-
-}  // namespace
-
 std::vector<fs::path> find_obj_files(const fs::path& folder) {
   std::vector<fs::path> found;
   if (!fs::is_directory(folder)) throw ResultError(folder.string() + ": result folder not found");
-  if (const auto tiles = recorded_tiles(folder)) {
+  if (const auto record = read_run_record(folder)) {
     // Only what the run recorded: a leftover of a killed run or an old tile folder is not a result.
-    for (const std::string& id : *tiles) {
+    for (const std::string& id : record->finished_tiles) {
       const fs::path obj = folder / "tiles" / id / (id + ".obj");
       if (!fs::is_regular_file(obj))
         throw ResultError(obj.string() + ": missing, but run.json records tile '" + id + "' as finished");
       found.push_back(obj);
     }
   } else {
-    for (const auto& entry : fs::recursive_directory_iterator(folder))
-      if (entry.is_regular_file() && entry.path().extension() == ".obj") found.push_back(entry.path());
+    // Another tool's folder: its OBJ files, but none in a hidden folder or with a temporary name.
+    for (auto it = fs::recursive_directory_iterator(folder); it != fs::recursive_directory_iterator(); ++it) {
+      const std::string name = it->path().filename().string();
+      if (it->is_directory() && !name.empty() && name[0] == '.') {
+        it.disable_recursion_pending();
+        continue;
+      }
+      if (it->is_regular_file() && it->path().extension() == ".obj" && !core::is_temporary_name(name))
+        found.push_back(it->path());
+    }
   }
   std::sort(found.begin(), found.end());
   return found;
 }
 
 std::vector<std::string> tiles_without_result(const fs::path& folder, const std::vector<std::string>& scene_tiles) {
-  const auto tiles = recorded_tiles(folder);
-  if (!tiles) return {};
+  const auto record = read_run_record(folder);
+  if (!record) return {};
+  const std::vector<std::string>& tiles = record->finished_tiles;
   std::vector<std::string> missing;
   for (const std::string& id : scene_tiles)
-    if (std::find(tiles->begin(), tiles->end(), id) == tiles->end()) missing.push_back(id);
+    if (std::find(tiles.begin(), tiles.end(), id) == tiles.end()) missing.push_back(id);
   return missing;
 }
 

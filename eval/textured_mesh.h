@@ -48,7 +48,9 @@ TexturedMesh load_textured_obj(const std::filesystem::path& obj, const scene::Im
                                const Eigen::Vector3d& origin = Eigen::Vector3d::Zero());
 
 // A folder written by `utexgen run` (it holds run.json): the OBJ of every tile the run recorded
-// as done or skipped (RESULT/tiles/<id>/<id>.obj). Any other folder: every *.obj under it. Sorted.
+// as done or skipped (RESULT/tiles/<id>/<id>.obj); one laid out as a utexgen output without
+// run.json is refused (eval/run_record.h). Any other folder: every *.obj under it but in hidden
+// folders or with temporary names. Sorted.
 std::vector<std::filesystem::path> find_obj_files(const std::filesystem::path& folder);
 
 // The ids of `scene_tiles` without a result recorded in folder/run.json; empty for a folder
