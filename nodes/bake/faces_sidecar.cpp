@@ -65,10 +65,7 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
         {"page_texels", stats.page_texels},
         {"atlas_fill", stats.atlas_fill},
         {"covered_fill", stats.covered_fill},
-        {"texel_ground_m", stats.texel_ground_m},
-        {"chart_seconds", stats.chart_seconds},
-        {"pack_seconds", stats.pack_seconds},
-        {"sample_seconds", stats.sample_seconds}}}};
+        {"texel_ground_m", stats.texel_ground_m}}}};
   core::write_file_atomically(path, [&](std::ostream& out) { out << doc.dump() << '\n'; });
 }
 

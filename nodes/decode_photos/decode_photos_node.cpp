@@ -95,8 +95,16 @@ class DecodePhotosNode : public graph::Node {
       tbb::parallel_for(first, last, [&](std::size_t p) {
         ctx.check_cancelled();
         std::string why;
+        // Texturing reads the colour only: a photo's alpha (a mask, a cut-out) is not honoured,
+        // and saying so is better than a mask silently ignored.
+        const auto note_alpha = [&] {
+          const int channels = held[p]->geometry().channels;
+          if (channels == 2 || channels == 4)
+            note("image '" + photos[p].string() + "' has an alpha channel, which utexgen ignores: every pixel is "
+                 "textured as photographed (remove masked photos or mask by other means)");
+        };
         held[p] = scene::DecodedPhoto::open(copies[p], photos[p], &why);
-        if (held[p]) return;
+        if (held[p]) return note_alpha();
         if (!why.empty()) note(why + "; decoding the photo again");
         // A photo that cannot be decoded is left to the tiles, which report it as they always did.
         try {
@@ -104,6 +112,7 @@ class DecodePhotosNode : public graph::Node {
           if (auto* copy = std::get_if<scene::DecodedPhoto>(&made)) {
             held[p] = std::move(*copy);
             ++written;
+            note_alpha();
           } else if (std::get<scene::DecodedPhoto::NoCopy>(made) == scene::DecodedPhoto::NoCopy::NoRoom) {
             ++left_for_space;
           } else {

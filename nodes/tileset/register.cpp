@@ -49,9 +49,19 @@ class QuadtreeLodTileset : public graph::Node {
       else ctx.warn("tile " + tile.id + " has no " + glb.filename().string() +
                     " (it failed, was never run, or Bake.write_glb is off): left out of the tileset");
     }
-    if (input.tiles.empty())
+    if (input.tiles.empty()) {
+      // A tileset of an earlier run would name contents that are gone: every content a tileset
+      // names exists (docs/tileset.md), so with no tile there is no tileset.
+      std::error_code ec;
+      const bool had_one = std::filesystem::exists(input.out_dir / "tileset.json", ec);
+      std::filesystem::remove_all(input.out_dir, ec);
+      if (ec)
+        throw std::runtime_error("no tile of the scene has a .glb, and the earlier tileset in " + input.out_dir.string() +
+                                 " cannot be removed: " + ec.message());
       throw std::runtime_error("no tile of the scene has a .glb in " + (sc.out_dir / "tiles").string() +
-                               ": nothing to build a tileset from");
+                               ": nothing to build a tileset from" +
+                               (had_one ? " (the earlier run's tileset, which named them, was removed)" : ""));
+    }
     if (sc.scene->georeference) input.root_transform = scene::enu_to_ecef(*sc.scene->georeference);
     tileset::TilesetResult result = tileset::build_tileset(input, options_, ctx);
     if (viewer_) {
