@@ -161,6 +161,25 @@ TEST(DecodePhotos, APhotoThatCannotBeDecodedIsLeftToTheTilesWithAWarning) {
   EXPECT_THROW(r.scene.images->read_rgb(f.path / "photos" / "broken.png"), scene::ImageError);
 }
 
+TEST(DecodePhotos, APhotoWithAnAlphaChannelIsUsedWithAWarningThatTheAlphaIsIgnored) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  write_photo(f.path / "photos" / "rgb.png", 0);
+  std::vector<float> rgba;
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 120; ++x) {
+      for (int c = 0; c < 3; ++c) rgba.push_back(value_at(x, y, c, 1));
+      rgba.push_back(x < 60 ? 0.0f : 1.0f);
+    }
+  scene::write_image(f.path / "photos" / "rgba.png", 120, 90, 4, rgba, scene::Encoding::Srgb8);
+  for (int pass = 0; pass < 2; ++pass) {  // written, then found in order: both say it
+    const Outcome r = run(scene_of(f.path, {"rgb.png", "rgba.png"}));
+    EXPECT_EQ(r.stats.at("copies_used"), 2) << "pass " << pass;
+    ASSERT_EQ(r.warnings.size(), 1u) << "pass " << pass;
+    EXPECT_NE(r.warnings[0].find("rgba.png' has an alpha channel, which utexgen ignores"), std::string::npos) << r.warnings[0];
+  }
+}
+
 TEST(DecodePhotos, NoCopyWouldLeaveLessThanTheFreeSpaceAsked) {
   Folder f;
   std::filesystem::create_directories(f.path / "photos");

@@ -68,7 +68,7 @@ class Distributed : public ::testing::Test {
   }
 
   // The tiles' files, byte for byte, except the timings in faces.json's "stats".
-  static std::map<std::string, std::string> tiles_of(const fs::path& out) { return without_timings(read_tree(out / "tiles")); }
+  static std::map<std::string, std::string> tiles_of(const fs::path& out) { return read_tree(out / "tiles"); }
 
   // The process of rank `rank` of the job writing into `out`, found by its command line and its
   // launcher's environment; 0 when there is none.

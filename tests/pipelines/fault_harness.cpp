@@ -11,7 +11,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
 
 namespace utx::test {
 namespace fs = std::filesystem;
@@ -115,16 +114,6 @@ std::map<std::string, std::string> read_tree(const fs::path& dir) {
   if (!fs::exists(dir)) return files;
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = read_text(e.path());
-  return files;
-}
-
-std::map<std::string, std::string> without_timings(std::map<std::string, std::string> files) {
-  for (auto& [name, content] : files)
-    if (name.size() > 11 && name.compare(name.size() - 11, 11, ".faces.json") == 0) {
-      nlohmann::json j = nlohmann::json::parse(content);
-      j.erase("stats");
-      content = j.dump();
-    }
   return files;
 }
 

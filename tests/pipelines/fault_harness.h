@@ -44,9 +44,6 @@ bool running_as_root();
 
 // Every regular file under `dir`, relative path -> content (for byte-identical comparisons).
 std::map<std::string, std::string> read_tree(const std::filesystem::path& dir);
-// `files` (read_tree) with the timings in each faces.json's "stats" taken out: what must be equal,
-// byte for byte, between two runs of the same inputs.
-std::map<std::string, std::string> without_timings(std::map<std::string, std::string> files);
 // The names whose content differs between `a` and `b`, or that only one of them has: what a
 // failed comparison prints.
 std::string differing_files(const std::map<std::string, std::string>& a, const std::map<std::string, std::string>& b);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <csignal>
@@ -65,11 +66,8 @@ class Faults : public ::testing::Test {
     spawn.log = out.string() + ".log";
     return run_utexgen(spawn);
   }
-  // The tiles' files, byte for byte, except the timings in faces.json's "stats".
-  static std::map<std::string, std::string> tiles_of(const fs::path& out) { return comparable(read_tree(out / "tiles")); }
-  static std::map<std::string, std::string> comparable(std::map<std::string, std::string> files) {
-    return without_timings(std::move(files));
-  }
+  // The tiles' files, byte for byte (timings are in run.json and the records, not in the tiles).
+  static std::map<std::string, std::string> tiles_of(const fs::path& out) { return read_tree(out / "tiles"); }
   static std::vector<std::string> tile_ids() {
     std::vector<std::string> ids;
     const json run = json::parse(read_text(reference() / "run.json"));
@@ -221,8 +219,8 @@ TEST_F(Faults, FileSizeLimitAtEachKindOfWriteFailsCleanlyAndTheRerunRecovers) {
     // Whatever is in tiles/ is a finished tile: complete or absent.
     for (const std::string& id : tile_ids())
       if (fs::exists(out / "tiles" / id / (id + ".obj"))) {
-        auto files = comparable(read_tree(out / "tiles" / id));
-        auto expected = comparable(read_tree(reference() / "tiles" / id));
+        auto files = read_tree(out / "tiles" / id);
+        auto expected = read_tree(reference() / "tiles" / id);
         if (!files.count(".utexgen-key")) expected.erase(".utexgen-key");
         EXPECT_TRUE(files == expected) << kind << " " << id << differing_files(files, expected);
       }
@@ -267,14 +265,53 @@ TEST_F(Faults, DamagedSceneIndexAndDepthMapAreRebuiltWithAWarning) {
   std::string bytes = read_text(vdb);
   bytes[bytes.size() / 2] ^= 0x5a;
   write_text(vdb, bytes);
+  std::string map_bytes = read_text(depth_map);
+  map_bytes[map_bytes.size() / 2] ^= 0x5a;
+  write_text(depth_map, map_bytes);
   const Outcome flipped = run(out, {"--force"});
   EXPECT_EQ(flipped.exit_code, 0) << flipped.log;
   EXPECT_THAT(flipped.log, HasSubstr("does not match its completion record"));
+  EXPECT_THAT(flipped.log, HasSubstr("warning: depth_render: " + depth_map.string() +
+                                     " does not have the checksum its manifest records"));
   // The rebuilt products verify: the next run reuses them without a word.
   const Outcome reused = run(out, {"--force", "--no-report"});
   EXPECT_EQ(reused.exit_code, 0) << reused.log;
   EXPECT_THAT(reused.log, Not(HasSubstr("warning")));
   EXPECT_TRUE(tiles_of(out) == tiles_of(reference()));
+}
+
+// A finished tile is skipped on a rerun only while its files are those its record lists: a
+// deleted OBJ, a truncated page or an edited sidecar makes that tile run again, the others not.
+TEST_F(Faults, DamagedTileResultsAreRepairedOnRerunWithoutForce) {
+  const fs::path out = fresh("damaged_tiles");
+  fs::copy(reference(), out, fs::copy_options::recursive);
+  const std::vector<std::string> ids = tile_ids();
+  ASSERT_GE(ids.size(), 3u);
+  const fs::path obj = out / "tiles" / ids[0] / (ids[0] + ".obj");
+  fs::path page;
+  for (const auto& e : fs::directory_iterator(out / "tiles" / ids[1]))
+    if (e.path().extension() == ".png") page = e.path();
+  ASSERT_FALSE(page.empty());
+  const fs::path sidecar = out / "tiles" / ids[2] / (ids[2] + ".faces.json");
+  fs::remove(obj);
+  fs::resize_file(page, fs::file_size(page) / 2);
+  std::string edited = read_text(sidecar);
+  edited[edited.size() / 2] = edited[edited.size() / 2] == '1' ? '2' : '1';
+  write_text(sidecar, edited);
+
+  const Outcome r = run(out, {"--no-report"});
+  EXPECT_EQ(r.exit_code, 0) << r.log;
+  EXPECT_THAT(r.log, HasSubstr("warning: tile '" + ids[0] + "': " + obj.string() + " is missing; the tile runs again"));
+  EXPECT_THAT(r.log, HasSubstr("warning: tile '" + ids[1] + "': " + page.string() + " is "));
+  EXPECT_THAT(r.log, HasSubstr("warning: tile '" + ids[2] + "': " + sidecar.string() + " is not the file written"));
+  if (ids.size() > 3) EXPECT_THAT(r.log, HasSubstr(std::to_string(ids.size() - 3) + " tile(s) skipped"));
+  const auto tiles = tiles_of(out), undisturbed = tiles_of(reference());
+  EXPECT_TRUE(tiles == undisturbed) << differing_files(tiles, undisturbed);
+  // Repaired: the next run skips every tile without a word.
+  const Outcome again = run(out, {"--no-report"});
+  EXPECT_EQ(again.exit_code, 0) << again.log;
+  EXPECT_THAT(again.log, Not(HasSubstr("warning")));
+  EXPECT_THAT(again.log, HasSubstr(std::to_string(ids.size()) + " tile(s) skipped"));
 }
 
 // --- item 5: one run per output folder ----------------------------------------------------------
@@ -354,9 +391,9 @@ TEST_F(Faults, KillAtSeveralPointsThenRerunLeavesNoLeftoversAndIdenticalTiles) {
     // which expect_clean_recovery checks).
     for (const std::string& id : tile_ids())
       if (fs::exists(out / "tiles" / id / (id + ".obj"))) {
-        auto files = comparable(read_tree(out / "tiles" / id));
+        auto files = read_tree(out / "tiles" / id);
         std::erase_if(files, [](const auto& file) { return is_leftover_name(fs::path(file.first).filename().string()); });
-        auto expected = comparable(read_tree(reference() / "tiles" / id));
+        auto expected = read_tree(reference() / "tiles" / id);
         if (!files.count(".utexgen-key")) expected.erase(".utexgen-key");
         EXPECT_TRUE(files == expected) << point.name << " " << id << differing_files(files, expected);
       }
@@ -459,6 +496,174 @@ TEST_F(Faults, BrokenMeshFailsItsTileOnlyAndLeavesNoResultBehind) {
   EXPECT_EQ(eval.exit_code, 1) << eval.log;
   EXPECT_THAT(eval.log, HasSubstr("eval: warning: 1 tile(s) of the scene have no result"));
   EXPECT_THAT(eval.log, HasSubstr(": " + broken_id));
+}
+
+// A stray vertex far above the rest would stretch the scene index and every depth range: the
+// tile is refused before the global stage, named, and the others finish. One reaching a little
+// beyond its box is an overlap: it runs, with a warning.
+TEST_F(Faults, MeshReachingFarBeyondItsTileBoxFailsThatTileBeforeTheGlobalStage) {
+  const fs::path out = fresh("stray_vertex");
+  const std::vector<std::string> ids = tile_ids();
+  ASSERT_GE(ids.size(), 3u);
+  const std::string far_id = ids.back(), near_id = ids.front(), huge_id = ids[1];
+  json box_of_far, box_of_near, box_of_huge;
+  const fs::path bad_scene = scene_copy("scene_stray", [&](json& t) {
+    for (auto& tile : t["tiles"]) {
+      if (tile["id"] == far_id) {
+        tile["mesh"] = "stray.ply";
+        box_of_far = tile["box"];
+      }
+      if (tile["id"] == near_id) {
+        tile["mesh"] = "reaching.ply";
+        box_of_near = tile["box"];
+      }
+      if (tile["id"] == huge_id) {
+        tile["mesh"] = "huge.ply";
+        box_of_huge = tile["box"];
+      }
+    }
+  });
+  // A quad inside the box and one triangle up to a vertex `up` above the box's top.
+  auto quad_with_peak = [](const json& box, double up) {
+    const double x0 = box["min"][0], y0 = box["min"][1], x1 = box["max"][0], y1 = box["max"][1];
+    const double z = box["min"][2].get<double>() + 0.5, top = box["max"][2].get<double>() + up;
+    std::ostringstream ply;
+    ply.precision(17);
+    ply << "ply\nformat ascii 1.0\nelement vertex 5\nproperty double x\nproperty double y\nproperty double z\n"
+           "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
+        << x0 + 1 << ' ' << y0 + 1 << ' ' << z << '\n' << x1 - 1 << ' ' << y0 + 1 << ' ' << z << '\n'
+        << x1 - 1 << ' ' << y1 - 1 << ' ' << z << '\n' << x0 + 1 << ' ' << y1 - 1 << ' ' << z << '\n'
+        << 0.5 * (x0 + x1) << ' ' << 0.5 * (y0 + y1) << ' ' << top << '\n'
+        << "3 0 1 2\n3 0 2 3\n3 1 2 4\n";
+    return ply.str();
+  };
+  write_text(bad_scene / "stray.ply", quad_with_peak(box_of_far, 100.0));
+  write_text(bad_scene / "reaching.ply", quad_with_peak(box_of_near, 0.5));
+  write_text(bad_scene / "huge.ply", quad_with_peak(box_of_huge, 3e38));  // near the largest float
+  const Outcome r = run_utexgen({{"run", kPipeline.string(), "--scene", bad_scene.string(), "--out", out.string(),
+                                  "--set", "scene_index.resolution=256", "--progress", "none", "--no-report"},
+                                 root() / "stray.log"});
+  EXPECT_EQ(r.exit_code, 1) << r.log;
+  EXPECT_THAT(r.log, HasSubstr("tile " + far_id + " failed in node <mesh check>: mesh '"));
+  EXPECT_THAT(r.log, HasSubstr("stray.ply' reaches 100"));
+  EXPECT_THAT(r.log, HasSubstr("a stray vertex, or the wrong box"));
+  EXPECT_THAT(r.log, HasSubstr("warning: tile '" + near_id + "': mesh '"));
+  EXPECT_THAT(r.log, HasSubstr("reaching.ply' reaches 0.5"));
+  const json record = json::parse(read_text(out / "run.json"));
+  EXPECT_THAT(r.log, HasSubstr("tile " + huge_id + " failed in node <mesh check>: mesh '"));
+  EXPECT_THAT(r.log, HasSubstr("huge.ply' reaches 3e+38"));
+  EXPECT_THAT(r.log, Not(HasSubstr("max_size")));
+  for (const auto& t : record["tiles"])
+    EXPECT_EQ(t["status"], t["tile"] == far_id || t["tile"] == huge_id ? "failed" : "done") << t.dump();
+  // A rerun refuses the tile again; the mesh that loaded is not read again, its recorded bounds
+  // still warn.
+  const Outcome again = run_utexgen({{"run", kPipeline.string(), "--scene", bad_scene.string(), "--out", out.string(),
+                                      "--set", "scene_index.resolution=256", "--progress", "none", "--no-report"},
+                                     root() / "stray_again.log"});
+  EXPECT_EQ(again.exit_code, 1) << again.log;
+  EXPECT_THAT(again.log, HasSubstr("stray.ply' reaches 100"));
+  EXPECT_THAT(again.log, HasSubstr("reaching.ply' reaches 0.5"));
+}
+
+// The tileset names only contents that exist: after a rerun in which every tile failed (and
+// their old results went), the earlier tileset is gone too, not left naming deleted GLBs.
+TEST_F(Faults, RerunInWhichEveryTileFailsLeavesNoTilesetNamingDeletedContents) {
+  const fs::path out = fresh("every_tile_fails");
+  fs::copy(reference(), out, fs::copy_options::recursive);
+  ASSERT_TRUE(fs::exists(out / "3dtiles" / "tileset.json"));
+  const fs::path bad_scene = scene_copy("scene_all_broken", [&](json& t) {
+    for (auto& tile : t["tiles"]) tile["mesh"] = "broken.ply";
+  });
+  write_text(bad_scene / "broken.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n");
+  const Outcome r = run_utexgen({{"run", kPipeline.string(), "--scene", bad_scene.string(), "--out", out.string(), "--progress",
+                                  "none", "--no-report"},
+                                 root() / "every_tile_fails.log"});
+  EXPECT_EQ(r.exit_code, 1) << r.log;
+  EXPECT_THAT(r.log, HasSubstr("nothing to build a tileset from (the earlier run's tileset, which named them, was removed)"));
+  EXPECT_FALSE(fs::exists(out / "3dtiles" / "tileset.json"));
+  for (const std::string& id : tile_ids()) EXPECT_FALSE(fs::exists(out / "tiles" / id / (id + ".glb"))) << id;
+}
+
+// eval scores only what a run recorded: a utexgen output folder without run.json (a run killed
+// before the end, or the record removed) is refused, not scored with its staging folders.
+TEST_F(Faults, EvalRefusesAUtexgenOutputWithoutItsRunRecord) {
+  const fs::path out = fresh("no_run_record");
+  fs::copy(reference(), out, fs::copy_options::recursive);
+  fs::remove(out / "run.json");
+  const Outcome r = run_utexgen({{"eval", "--scene", scene().string(), "--result", out.string()}, root() / "no_record.log"});
+  EXPECT_EQ(r.exit_code, 2) << r.log;
+  EXPECT_THAT(r.log, HasSubstr(out.string() + " is a utexgen output folder without run.json: its run did not finish"));
+  EXPECT_FALSE(fs::exists(out / "eval" / "eval.json"));
+}
+
+// The photos eval holds out must be those the run left out: scoring a run that saw them would
+// score its own input.
+TEST_F(Faults, EvalHoldoutThatDoesNotMatchTheRunsHeldOutPhotosIsRefused) {
+  const Outcome r = run_utexgen({{"eval", "--holdout", "3", "--scene", scene().string(), "--result", reference().string(),
+                                  "--report", (root() / "holdout_mismatch_report").string()},
+                                 root() / "holdout_mismatch.log"});
+  EXPECT_EQ(r.exit_code, 2) << r.log;
+  EXPECT_THAT(r.log, HasSubstr((reference() / "run.json").string() + ": the run held out none, not the photos these --holdout"));
+  EXPECT_THAT(r.log, HasSubstr("; the run saw "));
+  EXPECT_FALSE(fs::exists(root() / "holdout_mismatch_report" / "eval.json"));
+}
+
+// A copy of the scene whose COLMAP images.txt has each image's pose line replaced by `edit`
+// (the fields as read) and its points line kept.
+fs::path scene_with_poses(const fs::path& root_dir, const fs::path& scene_dir, const std::string& name,
+                          const std::function<std::string(std::vector<std::string>)>& edit) {
+  const fs::path copy = root_dir / name;
+  fs::remove_all(copy);
+  fs::copy(scene_dir, copy, fs::copy_options::recursive);
+  std::istringstream in(read_text(copy / "colmap" / "images.txt"));
+  std::string out, line;
+  bool pose_line = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      out += line + "\n";
+      continue;
+    }
+    if (pose_line) {
+      std::istringstream fields(line);
+      std::vector<std::string> f;
+      for (std::string x; fields >> x;) f.push_back(x);
+      const std::string edited = edit(f);
+      if (!edited.empty()) out += edited + "\n" + "\n";
+    }
+    pose_line = !pose_line;
+  }
+  write_text(copy / "colmap" / "images.txt", out);
+  return copy;
+}
+
+// A scene with no photo at all is refused before any work; one whose cameras all look away runs,
+// but says that no face got a photo and does not end as a success.
+TEST_F(Faults, SceneWithoutUsablePhotosIsNotASilentSuccess) {
+  const fs::path empty = scene_with_poses(root(), scene(), "scene_no_photos", [](auto) { return std::string(); });
+  const Outcome none = run_utexgen({{"run", kPipeline.string(), "--scene", empty.string(), "--out", fresh("no_photos").string(),
+                                     "--progress", "none"},
+                                    root() / "no_photos.log"});
+  EXPECT_EQ(none.exit_code, 2) << none.log;
+  EXPECT_THAT(none.log, HasSubstr("has no photos"));
+  EXPECT_THAT(none.log, HasSubstr("nothing was run"));
+
+  // Each camera turned half a turn about its own x axis: same centre, looking up into the sky.
+  // q' = (0, 1, 0, 0) * q, t' = diag(1, -1, -1) t.
+  const fs::path away = scene_with_poses(root(), scene(), "scene_looking_away", [](std::vector<std::string> f) {
+    const double w = std::stod(f[1]), x = std::stod(f[2]), y = std::stod(f[3]), z = std::stod(f[4]);
+    std::ostringstream line;
+    line.precision(17);
+    line << f[0] << ' ' << -x << ' ' << w << ' ' << -z << ' ' << y << ' ' << f[5] << ' ' << -std::stod(f[6]) << ' '
+         << -std::stod(f[7]) << ' ' << f[8] << ' ' << f[9];
+    return line.str();
+  });
+  const fs::path out = fresh("looking_away");
+  const Outcome r = run_utexgen({{"run", kPipeline.string(), "--scene", away.string(), "--out", out.string(), "--set",
+                                  "scene_index.resolution=256", "--progress", "none", "--no-report"},
+                                 root() / "looking_away.log"});
+  EXPECT_EQ(r.exit_code, 1) << r.log;
+  for (const std::string& id : tile_ids()) EXPECT_THAT(r.log, HasSubstr("warning: tile " + id + ": no face got a photo"));
+  EXPECT_THAT(r.log, HasSubstr("no face of the " + std::to_string(tile_ids().size()) + " tile(s) baked got a photo"));
 }
 
 // --- item 8: options --------------------------------------------------------------------------
