@@ -17,6 +17,7 @@ SOURCE_SUFFIXES = (".h", ".hpp", ".cpp", ".cc", ".in")
 PLANTED = [
     ("graph/planted_scene_use.h", '#pragma once\n#include "scene/mesh.h"\n', "graph"),
     ("scene/planted_graph_use.cpp", '#include "../graph/packet.h"\n', "scene-below-index"),
+    ("scene/planted_index_use.cpp", '#include "scene/index/scene_index.h"\n', "scene-below-index"),
     ("scene/index/planted_node_use.cpp", '#include "nodes/common/labeling.h"\n', "scene"),
     ("nodes/ray_refine/planted_bake_use.cpp", '#include "nodes/bake/bake_tile.h"\n', "node-folder"),
     ("nodes/common/planted_eval_use.h", '#pragma once\n#include "eval/compare.h"\n', "nodes-common"),
