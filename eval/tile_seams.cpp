@@ -17,23 +17,6 @@ int CellGrid::cell(double x, double y) const {
   return j * nx + i;
 }
 
-BoxCells::BoxCells(std::vector<scene::Box3> boxes) : boxes_(std::move(boxes)) {}
-
-int BoxCells::cell(double x, double y) const {
-  // Depth inside a box in x and y: the distance to its nearest side, negative outside.
-  int best = -1;
-  double best_depth = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < boxes_.size(); ++i) {
-    const scene::Box3& b = boxes_[i];
-    if (b.empty()) continue;
-    const double dx = std::min(x - b.min.x(), b.max.x() - x), dy = std::min(y - b.min.y(), b.max.y() - y);
-    // Outside, the distance to the box, so that the nearest box wins.
-    const double depth = dx >= 0 && dy >= 0 ? std::min(dx, dy) : -std::hypot(std::min(dx, 0.0), std::min(dy, 0.0));
-    if (depth > best_depth) best_depth = depth, best = static_cast<int>(i);
-  }
-  return best;
-}
-
 namespace {
 
 // Neighbouring points this many pixel footprints apart still lie on one surface: that covers

@@ -18,6 +18,7 @@
 #include "scene/camera.h"
 #include "scene/mesh.h"
 #include "scene/raycaster.h"
+#include "scene/tile_cells.h"
 
 namespace utx::eval {
 
@@ -31,18 +32,8 @@ struct CellGrid {
   int cell(double x, double y) const;
 };
 
-// The cells of any tiling, from its tiles' boxes, which overlap: a point belongs to the tile whose
-// box it lies deepest inside in x and y. Two boxes grown alike from neighbouring cells then meet
-// on the midline of their shared band, which is the cell line. A point outside every box belongs
-// to the nearest one.
-class BoxCells {
- public:
-  explicit BoxCells(std::vector<scene::Box3> boxes);
-  int cell(double x, double y) const;
-
- private:
-  std::vector<scene::Box3> boxes_;
-};
+// The cells of any tiling, from its tiles' boxes (the rule tiles.json's cells are derived by).
+using scene::BoxCells;
 
 // At each pixel centre: the cell of the surface point seen there (-1: nothing), and whether it
 // joins its right (+x) and lower (+y) neighbour's point on one continuous surface. Pixels on either

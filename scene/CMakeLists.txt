@@ -13,6 +13,7 @@ add_library(utexgen_scene_formats STATIC
   png_writer.cpp
   scene_json.cpp
   srgb.cpp
+  tile_cells.cpp
   tile_id.cpp
   tiles_json.cpp
 )

@@ -96,6 +96,7 @@ void move_to_local_frame(Scene& scene) {
   for (Tile& t : scene.tiles) {
     t.box.min -= scene.origin;
     t.box.max -= scene.origin;
+    t.cell = t.cell.shifted(scene.origin.x(), scene.origin.y());
   }
 }
 

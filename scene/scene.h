@@ -10,6 +10,7 @@
 #include "scene/camera.h"
 #include "scene/georeference.h"
 #include "scene/mesh.h"
+#include "scene/tile_cells.h"
 
 namespace utx::scene {
 
@@ -24,6 +25,10 @@ struct Tile {
   std::filesystem::path mesh_path;
   Box3 box;                          // in the scene's local frame (tiles.json's box minus Scene::origin)
   std::vector<std::string> cameras;  // view names assigned to this tile; empty = all
+  // The part of the surface the tile delivers (scene/tile_cells.h), in the local frame like `box`;
+  // tiles.json's, or derived from the boxes. Unbounded (the default): the whole mesh.
+  TileCell cell;
+  TileOverlap overlap = TileOverlap::Independent;  // tiles.json's "overlap"
 };
 
 // Everything in a loaded scene (camera poses, tile boxes, the meshes load_tile_mesh returns) is in

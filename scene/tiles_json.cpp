@@ -1,6 +1,8 @@
 #include "scene/tiles_json.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <set>
@@ -21,6 +23,27 @@ bool read_point(const nlohmann::json& j, Eigen::Vector3d& out) {
     out[k] = j[k].get<double>();
   }
   return out.allFinite();
+}
+
+// A cell corner: [x, y], either null for a side the cell does not bound.
+bool read_cell_corner(const nlohmann::json& j, double unbounded, double& x, double& y) {
+  if (!j.is_array() || j.size() != 2) return false;
+  double* out[2] = {&x, &y};
+  for (int k = 0; k < 2; ++k) {
+    if (j[k].is_null()) {
+      *out[k] = unbounded;
+    } else {
+      if (!j[k].is_number()) return false;
+      *out[k] = j[k].get<double>();
+      if (!std::isfinite(*out[k])) return false;
+    }
+  }
+  return true;
+}
+
+nlohmann::json cell_corner(double x, double y) {
+  auto side = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return nlohmann::json::array({side(x), side(y)});
 }
 
 }  // namespace
@@ -50,7 +73,14 @@ std::vector<Tile> parse_tiles_json(std::string_view text, const std::filesystem:
     return {};
   }
   const std::filesystem::path folder = file.parent_path();
+  TileOverlap overlap = TileOverlap::Independent;
+  if (json.contains("overlap")) {
+    const nlohmann::json& o = json["overlap"];
+    if (o == "copied") overlap = TileOverlap::Copied;
+    else if (o != "independent") problems.push_back(file.string() + ": \"overlap\" must be \"copied\" or \"independent\"");
+  }
   std::vector<Tile> tiles;
+  std::size_t with_cell = 0;
   std::set<std::string> ids;
   const auto& list = json["tiles"];
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -93,6 +123,18 @@ std::vector<Tile> parse_tiles_json(std::string_view text, const std::filesystem:
       problems.push_back(where + ": box min exceeds max");
       ok = false;
     }
+    if (t.contains("cell")) {
+      const nlohmann::json& c = t["cell"];
+      if (!c.is_object() || !c.contains("min") || !c.contains("max") ||
+          !read_cell_corner(c["min"], -TileCell::kUnbounded, tile.cell.min_x, tile.cell.min_y) ||
+          !read_cell_corner(c["max"], TileCell::kUnbounded, tile.cell.max_x, tile.cell.max_y)) {
+        problems.push_back(where + ": \"cell\" must be {\"min\": [x, y], \"max\": [x, y]} with finite numbers or null "
+                           "(unbounded)");
+        ok = false;
+      }
+      ++with_cell;
+    }
+    tile.overlap = overlap;
     if (t.contains("cameras")) {
       if (!t["cameras"].is_array()) {
         problems.push_back(where + ": \"cameras\" must be a list of image names");
@@ -110,6 +152,25 @@ std::vector<Tile> parse_tiles_json(std::string_view text, const std::filesystem:
     }
     if (ok) tiles.push_back(std::move(tile));
   }
+  if (!problems.empty()) return tiles;
+  if (with_cell != 0 && with_cell != tiles.size()) {
+    problems.push_back(file.string() + ": " + std::to_string(with_cell) + " of " + std::to_string(tiles.size()) +
+                       " tiles have a \"cell\"; give one to every tile or to none (then they come from the boxes)");
+    return tiles;
+  }
+  std::vector<Box3> boxes;
+  std::vector<std::string> names;
+  for (const Tile& t : tiles) boxes.push_back(t.box), names.push_back(t.id);
+  if (with_cell == 0) {
+    const std::vector<TileCell> cells = cells_from_boxes(boxes);
+    for (std::size_t i = 0; i < tiles.size(); ++i) tiles[i].cell = cells[i];
+  }
+  std::vector<TileCell> cells;
+  for (const Tile& t : tiles) cells.push_back(t.cell);
+  std::vector<std::string> cell_problems;
+  check_cells(cells, boxes, names, cell_problems);
+  for (const std::string& p : cell_problems)
+    problems.push_back(file.string() + ": " + p + (with_cell == 0 ? " (cells derived from the boxes)" : ""));
   return tiles;
 }
 
@@ -127,15 +188,21 @@ std::vector<Tile> read_tiles_json(const std::filesystem::path& file) {
 void write_tiles_json(const std::vector<Tile>& tiles, const std::filesystem::path& file) {
   const std::filesystem::path folder = file.parent_path();
   nlohmann::json list = nlohmann::json::array();
+  // Cells for every tile or for none (a reader derives them from the boxes).
+  const bool write_cells = std::any_of(tiles.begin(), tiles.end(), [](const Tile& t) { return !t.cell.unbounded(); });
   for (const Tile& t : tiles) {
     nlohmann::json j;
     j["id"] = t.id;
     j["mesh"] = path_for_json(t.mesh_path, folder);
     j["box"] = {{"min", {t.box.min.x(), t.box.min.y(), t.box.min.z()}}, {"max", {t.box.max.x(), t.box.max.y(), t.box.max.z()}}};
+    if (write_cells)
+      j["cell"] = {{"min", cell_corner(t.cell.min_x, t.cell.min_y)}, {"max", cell_corner(t.cell.max_x, t.cell.max_y)}};
     if (!t.cameras.empty()) j["cameras"] = t.cameras;
     list.push_back(std::move(j));
   }
-  const std::string text = nlohmann::json{{"tiles", list}}.dump(2) + "\n";
+  nlohmann::json doc{{"tiles", list}};
+  if (!tiles.empty() && tiles.front().overlap == TileOverlap::Copied) doc["overlap"] = "copied";
+  const std::string text = doc.dump(2) + "\n";
   if (!folder.empty()) std::filesystem::create_directories(folder);
   core::write_file_atomically(file, [&](std::ostream& out) { out << text; });
 }

@@ -9,6 +9,7 @@ utexgen_add_test(utexgen_scene_tests
     image_test.cpp
     png_reader_test.cpp
     strip_cache_test.cpp
+    tile_cells_test.cpp
     mesh_test.cpp
     raycaster_test.cpp
     scene_test.cpp
