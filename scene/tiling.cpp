@@ -32,6 +32,10 @@ std::vector<GridCell> grid_cells(const Box3& bounds, const GridOptions& options)
       c.grown_box.max = Eigen::Vector3d(x1 + options.overlap * sx, y1 + options.overlap * sy, bounds.max.z());
       c.open_max_x = ix < options.nx - 1;
       c.open_max_y = iy < options.ny - 1;
+      if (ix > 0) c.cell.min_x = x0;
+      if (ix < options.nx - 1) c.cell.max_x = x1;
+      if (iy > 0) c.cell.min_y = y0;
+      if (iy < options.ny - 1) c.cell.max_y = y1;
       cells.push_back(c);
     }
   }

@@ -7,6 +7,7 @@
 
 #include "scene/mesh.h"
 #include "scene/scene.h"
+#include "scene/tile_cells.h"
 
 namespace utx::scene {
 
@@ -25,6 +26,8 @@ struct GridCell {
   // Inner cells exclude their upper x/y edge so that, without overlap, a centroid lying exactly
   // on a cell edge belongs to one cell only.
   bool open_max_x = false, open_max_y = false;
+  // The cell itself, the surface the tile delivers: unbounded on the grid's outer sides.
+  TileCell cell;
 };
 
 std::vector<GridCell> grid_cells(const Box3& mesh_bounds, const GridOptions& options);

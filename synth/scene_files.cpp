@@ -20,6 +20,7 @@ void write_scene_files(const fs::path& root, const std::vector<scene::View>& /*v
     tile.id = t.id;
     tile.mesh_path = root / "tiles" / ("tile_" + t.id + ".ply");
     tile.box = t.box;
+    tile.cell = t.cell;  // jittered meshes: the overlap is independent, cut at the cell lines
     records.push_back(tile);
   }
   scene::write_tiles_json(records, root / "tiles.json");

@@ -17,6 +17,13 @@ std::vector<TileMesh> cut_tiles(const scene::TriangleMesh& truth, const TileGrid
       tile.i = i, tile.j = j;
       const double x0 = grid.origin_x + i * grid.tile_size - grow, x1 = grid.origin_x + (i + 1) * grid.tile_size + grow;
       const double y0 = grid.origin_y + j * grid.tile_size - grow, y1 = grid.origin_y + (j + 1) * grid.tile_size + grow;
+      // One expression per line, so neighbouring cells share it exactly.
+      auto line_x = [&](int k) { return grid.origin_x + k * grid.tile_size; };
+      auto line_y = [&](int k) { return grid.origin_y + k * grid.tile_size; };
+      if (i > 0) tile.cell.min_x = line_x(i);
+      if (i < grid.nx - 1) tile.cell.max_x = line_x(i + 1);
+      if (j > 0) tile.cell.min_y = line_y(j);
+      if (j < grid.ny - 1) tile.cell.max_y = line_y(j + 1);
       const std::uint64_t tile_seed = hash_combine(seed, static_cast<std::uint64_t>(j * grid.nx + i));
       std::unordered_map<std::uint32_t, std::uint32_t> remap;
       for (const scene::Face& f : truth.faces) {

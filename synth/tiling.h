@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "scene/mesh.h"
+#include "scene/tile_cells.h"
 #include "synth/world.h"
 
 namespace utx::synth {
@@ -16,6 +17,7 @@ struct TileMesh {
   std::string id;  // "<i>_<j>"
   int i = 0, j = 0;
   scene::Box3 box;  // the grown cell in x/y, the mesh's extent in z
+  scene::TileCell cell;  // the grid cell, unbounded on the grid's outer sides
   scene::TriangleMesh mesh;
 };
 

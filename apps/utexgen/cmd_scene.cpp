@@ -145,6 +145,9 @@ int run_tile(const TileArgs& args) {
       tile.box = part.bounds();
       tile.box.min += origin;
       tile.box.max += origin;
+      // extract_cell copies the faces of the band into both tiles; delivery keeps each in one.
+      tile.cell = cell.cell.shifted(-origin.x(), -origin.y());
+      tile.overlap = scene::TileOverlap::Copied;
       std::string camera_note;
       if (description) {
         const scene::CameraAssignment a = scene::assign_cameras(tile.box, views, assign);

@@ -1,6 +1,7 @@
 # Bake: charts, atlas packing, texel sampling, OBJ/MTL, PNG pages, binary glTF, per-face sidecar.
 utexgen_node_library(utexgen_node_bake
   bake_tile.cpp
+  cell_delivery.cpp
   chart.cpp
   chart_footprint.cpp
   chart_sampler.cpp

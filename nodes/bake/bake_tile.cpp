@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "nodes/common/atlas_packer.h"
+#include "nodes/bake/cell_delivery.h"
 #include "nodes/bake/chart.h"
 #include "nodes/bake/chart_footprint.h"
 #include "nodes/bake/chart_sampler.h"
@@ -186,7 +187,10 @@ const graph::ParamTable<BakeOptions>& bake_option_params() {
           .choice("page_format", &BakeOptions::page_format, {{"png", PageFormat::Png}, {"jpeg", PageFormat::Jpeg}},
                   "how atlas pages are stored: png (lossless) or jpeg (lossy, several times smaller; .jpg files, "
                   "image/jpeg in the .glb)")
-          .integer("jpeg_quality", &BakeOptions::jpeg_quality, 1, 100, "JPEG quality of the pages when page_format is jpeg");
+          .integer("jpeg_quality", &BakeOptions::jpeg_quality, 1, 100, "JPEG quality of the pages when page_format is jpeg")
+          .choice("overlap", &BakeOptions::keep_overlap, {{"drop", false}, {"keep", true}},
+                  "drop: the files hold only the tile's cell (tiles.json), so every face of the scene is delivered by "
+                  "one tile; keep: the whole tile mesh, its overlap with the neighbours included");
   return table;
 }
 
@@ -323,15 +327,32 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   result.covered_fill = atlas.page_texels ? static_cast<double>(covered_texels) / atlas.page_texels : 0.0;
 
   const auto write_start = Clock::now();
-  write_obj(layout, staging.dir());
+  // Only the cell goes into the files; the texels were sampled for the whole mesh, so the pieces
+  // keep exactly the texture they had.
+  scene::TriangleMesh delivered_mesh;
+  TileLayout delivered_layout;
+  const TileLayout* delivered = &layout;
+  if (!options.keep_overlap && tile.tile && !tile.tile->cell.unbounded()) {
+    CellDeliveryCounts counts;
+    delivered_layout = deliver_cell(layout, tile.tile->cell, tile.tile->overlap, delivered_mesh, counts);
+    delivered = &delivered_layout;
+    result.delivered_faces = counts.delivered_faces;
+    result.dropped_faces = counts.dropped_faces;
+    result.cut_faces = counts.cut_faces;
+  } else {
+    result.delivered_faces = mesh.num_faces();
+  }
+  if (result.delivered_faces == 0)
+    warn("Bake: tile " + tile.id + ": no face lies in the tile's cell; its files are empty");
+  write_obj(*delivered, staging.dir());
   files.push_back(tile.id + ".obj");
   files.push_back(tile.id + ".mtl");
   if (options.write_glb) {
     files.push_back(tile.id + ".glb");
-    write_glb(layout, staging.dir(), staging.dir() / files.back());
+    write_glb(*delivered, staging.dir(), staging.dir() / files.back());
   }
   files.push_back(tile.id + ".faces.json");
-  write_faces_sidecar(layout, views, result, {patches.model, face_adjustments(mesh, patches)}, staging.dir() / files.back());
+  write_faces_sidecar(*delivered, views, result, {patches.model, face_adjustments(mesh, patches)}, staging.dir() / files.back());
   staging.commit(files, &is_bake_output, tile.id);
   result.write_seconds += seconds_since(write_start);
 

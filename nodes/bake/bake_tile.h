@@ -25,6 +25,9 @@ struct BakeOptions {
   bool fill_unseen = true;
   PageFormat page_format = PageFormat::Png;
   int jpeg_quality = 90;  // for JPEG pages
+  // Drop: the files hold the tile's cell only (cell_delivery.h), so neighbouring tiles do not
+  // both draw their shared band; keep: the whole mesh, overlap included (for comparison).
+  bool keep_overlap = false;
   // Throws std::invalid_argument explaining the first bad value.
   void check() const;
 };

@@ -16,7 +16,12 @@ struct BakedTile {
   std::filesystem::path faces_json_path;  // the per-face sidecar
   std::vector<std::filesystem::path> page_paths;
 
-  std::size_t faces = 0;
+  std::size_t faces = 0;            // of the tile's mesh, overlap included; the counts below are of these
+  // What the files hold (nodes/bake/cell_delivery.h): the faces in the tile's cell, the pieces of
+  // those crossing its lines included; faces left to a neighbour; faces cut at a cell line.
+  std::size_t delivered_faces = 0;
+  std::size_t dropped_faces = 0;
+  std::size_t cut_faces = 0;
   std::size_t textured_faces = 0;
   std::size_t filled_faces = 0;      // no usable photo; coloured from the textured faces around them
   std::size_t untextured_faces = 0;  // no usable photo and not filled: the grey material

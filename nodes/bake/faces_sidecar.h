@@ -2,7 +2,7 @@
 // <id>.faces.json: which photo textures each face, in the OBJ's (and glTF's) face order, plus the
 // tile's statistics. `utexgen eval` reads it.
 //   {"tile": "<id>", "views": ["<view name>", ...], "face_view": [index into views or -1, ...],
-//    "tile_face": [index of the face in the tile mesh, ...],
+//    "tile_face": [index of the face in the tile mesh (the face it is a piece of, when cut at the cell), ...],
 //    "adjustment_model": "offset" | "gain", "face_adjustment": [r, g, b, r, g, b, ...], "stats": {...}}
 // face_adjustment: per face, the mean of its vertices' colour adjustments in thousandths (integers),
 // linear RGB offsets or natural-log gains as adjustment_model says.

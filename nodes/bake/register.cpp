@@ -15,6 +15,9 @@ class AtlasBake : public graph::Node {
         bake::bake_tile(ctx.in<SceneContext>("scene"), ctx.in<TileInput>("tile"), ctx.in<Labeling>("labeling"),
                         ctx.in<TexturePatches>("patches"), options_, ctx, [&](const std::string& m) { ctx.warn(m); });
     ctx.stat("bake_faces", static_cast<double>(baked.faces));
+    ctx.stat("bake_delivered_faces", static_cast<double>(baked.delivered_faces));
+    ctx.stat("bake_dropped_faces", static_cast<double>(baked.dropped_faces));
+    ctx.stat("bake_cut_faces", static_cast<double>(baked.cut_faces));
     ctx.stat("bake_filled_faces", static_cast<double>(baked.filled_faces));
     ctx.stat("bake_untextured_faces", static_cast<double>(baked.untextured_faces));
     ctx.stat("bake_charts", static_cast<double>(baked.charts));

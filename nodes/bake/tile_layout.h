@@ -39,6 +39,10 @@ struct TileLayout {
   std::vector<std::uint32_t> face_chart;    // per tile face: chart index or kNoChart
   std::vector<std::uint32_t> face_slot;     // per tile face: its position in the chart's face list
   std::vector<MaterialGroup> groups;        // output order
+  // Per face of `mesh`: the tile face it is, or a piece of (cell_delivery.h); empty: the tile's
+  // own faces, each itself.
+  std::vector<std::uint32_t> source_face;
+  std::uint32_t tile_face(std::uint32_t f) const { return source_face.empty() ? f : source_face[f]; }
 
   PageFormat page_format = PageFormat::Png;
 
