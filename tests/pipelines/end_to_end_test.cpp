@@ -24,8 +24,11 @@
 #include <nlohmann/json.hpp>
 #include <OpenImageIO/imageio.h>
 
+#include "scene/mesh.h"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
+namespace scene = utx::scene;
 
 namespace {
 
@@ -381,7 +384,7 @@ TEST_F(TinySurvey, RunWritesATilesetOverExactlyTheRunsFacesAndItsViewer) {
   std::size_t run_faces = 0, tileset_faces = 0;
   for (const auto& tile : run["tiles"]) {
     for (const auto& node : tile["nodes"])
-      if (node["node"] == "bake") run_faces += node["stats"]["bake_faces"].get<std::size_t>();
+      if (node["node"] == "bake") run_faces += node["stats"]["bake_delivered_faces"].get<std::size_t>();
   }
   ASSERT_EQ(uris.size(), run["tiles"].size());
   for (const auto& uri : uris) tileset_faces += glb_faces(out / "3dtiles" / uri);
@@ -402,6 +405,178 @@ TEST_F(TinySurvey, RunWritesATilesetOverExactlyTheRunsFacesAndItsViewer) {
       EXPECT_GT(node["stats"]["tileset_reused"].get<double>(), 0.0);
     }
   EXPECT_TRUE(found);
+}
+
+namespace {
+
+// Cell lines of a tiles.json (x: axis 0, y: axis 1), finite sides only, without repeats.
+std::vector<std::pair<int, double>> cell_lines(const fs::path& tiles_json) {
+  std::vector<std::pair<int, double>> lines;
+  const json tiles = read_json(tiles_json);
+  for (const auto& tile : tiles["tiles"])
+    for (const char* corner : {"min", "max"})
+      for (int axis = 0; axis < 2; ++axis)
+        if (!tile["cell"][corner][axis].is_null()) {
+          const std::pair<int, double> line{axis, tile["cell"][corner][axis].get<double>()};
+          if (std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(line);
+        }
+  return lines;
+}
+
+// Triangles whose x/y bounds reach within `margin` of the point set's strip, for brute force.
+std::vector<std::array<Eigen::Vector3d, 3>> triangles_near(const scene::TriangleMesh& mesh, int axis, double line,
+                                                           double margin) {
+  std::vector<std::array<Eigen::Vector3d, 3>> out;
+  for (const scene::Face& f : mesh.faces) {
+    std::array<Eigen::Vector3d, 3> t{mesh.vertices[f[0]].cast<double>(), mesh.vertices[f[1]].cast<double>(),
+                                     mesh.vertices[f[2]].cast<double>()};
+    const double lo = std::min({t[0][axis], t[1][axis], t[2][axis]}), hi = std::max({t[0][axis], t[1][axis], t[2][axis]});
+    if (hi >= line - margin && lo <= line + margin) out.push_back(t);
+  }
+  return out;
+}
+
+// How many of the triangles a vertical ray through (x, y) crosses (in x/y: the point lies inside
+// the triangle's projection; walls, seen edge-on, are not crossed).
+int vertical_hits(const std::vector<std::array<Eigen::Vector3d, 3>>& triangles, double x, double y) {
+  int hits = 0;
+  for (const auto& t : triangles) {
+    const auto side = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return (b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x());
+    };
+    const double s0 = side(t[0], t[1]), s1 = side(t[1], t[2]), s2 = side(t[2], t[0]);
+    if ((s0 > 0 && s1 > 0 && s2 > 0) || (s0 < 0 && s1 < 0 && s2 < 0)) ++hits;
+  }
+  return hits;
+}
+
+struct BorderRays {
+  std::size_t rays = 0, mismatched = 0, doubled = 0, missing = 0;
+};
+
+// Vertical rays on a dense grid over the strip along every cell line: the delivered tiles together
+// must be crossed as often as the source mesh of the tile whose cell the ray lies in.
+BorderRays cast_border_rays(const fs::path& scene_dir, const fs::path& out) {
+  const json tiles = read_json(scene_dir / "tiles.json");
+  BorderRays result;
+  for (const auto& [axis, line] : cell_lines(scene_dir / "tiles.json")) {
+    const double margin = 1.5, step = 0.0731;  // metres; the step is no divisor of the synth grid
+    std::vector<std::array<Eigen::Vector3d, 3>> delivered;
+    std::vector<std::pair<json, std::vector<std::array<Eigen::Vector3d, 3>>>> sources;
+    double lo_other = INFINITY, hi_other = -INFINITY;
+    for (const auto& tile : tiles["tiles"]) {
+      const std::string id = tile["id"];
+      const auto part = triangles_near(scene::load_mesh(out / "tiles" / id / (id + ".obj")), axis, line, margin);
+      delivered.insert(delivered.end(), part.begin(), part.end());
+      sources.emplace_back(tile["cell"], triangles_near(scene::load_mesh(scene_dir / tile["mesh"].get<std::string>()),
+                                                        axis, line, margin));
+      lo_other = std::min(lo_other, tile["box"]["min"][1 - axis].get<double>());
+      hi_other = std::max(hi_other, tile["box"]["max"][1 - axis].get<double>());
+    }
+    for (double across = line - margin + 0.013; across < line + margin; across += step)
+      for (double along = lo_other + 0.5; along < hi_other - 0.5; along += step) {
+        const double x = axis == 0 ? across : along, y = axis == 0 ? along : across;
+        int expected = -1;
+        for (const auto& [cell, triangles] : sources) {
+          const auto bound = [&](const char* corner, int a, double unbounded) {
+            return cell[corner][a].is_null() ? unbounded : cell[corner][a].get<double>();
+          };
+          if (x >= bound("min", 0, -INFINITY) && x < bound("max", 0, INFINITY) && y >= bound("min", 1, -INFINITY) &&
+              y < bound("max", 1, INFINITY))
+            expected = vertical_hits(triangles, x, y);
+        }
+        if (expected <= 0) continue;  // no source surface here (or a point on no cell)
+        const int got = vertical_hits(delivered, x, y);
+        ++result.rays;
+        result.mismatched += got != expected ? 1 : 0;
+        result.doubled += got > expected ? 1 : 0;
+        result.missing += got < expected ? 1 : 0;
+      }
+  }
+  return result;
+}
+
+}  // namespace
+
+TEST_F(TinySurvey, DeliveredTilesCoverTheBorderStripOnceWhereTheirMeshesDiffer) {
+  // synth jitters every tile's vertices on its own: in the shared band the two meshes differ, and
+  // the tiles are cut at the cell line.
+  for (const std::string overlap : {"drop", "keep"}) {
+    const fs::path out = root() / ("delivery_" + overlap);
+    ASSERT_EQ(utexgen("run " + (kSource / "pipelines" / "ci.json").string() + " --scene " + (root() / "scene").string() +
+                          " --out " + out.string() + " --progress none --no-report --set bake.overlap=" + overlap,
+                      root() / "delivery.log"),
+              0)
+        << read_text(root() / "delivery.log");
+    const BorderRays rays = cast_border_rays(root() / "scene", out);
+    ASSERT_GT(rays.rays, 10000u);
+    if (overlap == "drop") {
+      EXPECT_EQ(rays.mismatched, 0u) << rays.doubled << " rays cross a double layer, " << rays.missing << " a hole, of "
+                                     << rays.rays;
+      const json run = read_json(out / "run.json");
+      std::size_t cut = 0;
+      for (const auto& tile : run["tiles"])
+        for (const auto& node : tile["nodes"])
+          if (node["node"] == "bake") cut += node["stats"]["bake_cut_faces"].get<std::size_t>();
+      EXPECT_GT(cut, 0u);
+    } else {
+      // The measure sees the double layer the overlap leaves.
+      EXPECT_GT(rays.doubled, rays.rays / 10) << rays.rays;
+    }
+  }
+}
+
+TEST_F(TinySurvey, TilesCutByUtexgenTileDeliverEveryFaceOnce) {
+  // `utexgen tile` copies the band's faces into both tiles: each must be delivered by one of them,
+  // whole, and together they must be the mesh that was cut.
+  const fs::path cut = root() / "cut";
+  ASSERT_EQ(utexgen("tile --mesh " + (root() / "scene" / "truth" / "mesh.ply").string() + " --grid 2x2 --overlap 0.05 --scene " +
+                        (root() / "scene" / "scene.json").string() + " --out " + cut.string(),
+                    root() / "cut.log"),
+            0)
+      << read_text(root() / "cut.log");
+  EXPECT_EQ(read_json(cut / "tiles.json")["overlap"], "copied");
+  const fs::path out = root() / "cut_out";
+  ASSERT_EQ(utexgen("run " + (kSource / "pipelines" / "ci.json").string() + " --scene " + cut.string() + " --out " +
+                        out.string() + " --progress none --no-report",
+                    root() / "cut_run.log"),
+            0)
+      << read_text(root() / "cut_run.log");
+  using Key = std::array<float, 9>;  // a face by its corners' positions, smallest corner first
+  const auto key = [](const scene::TriangleMesh& m, const scene::Face& f) {
+    std::array<std::array<float, 3>, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = {m.vertices[f[k]].x(), m.vertices[f[k]].y(), m.vertices[f[k]].z()};
+    const int first = static_cast<int>(std::min_element(c.begin(), c.end()) - c.begin());
+    Key out;
+    for (int k = 0; k < 3; ++k)
+      for (int a = 0; a < 3; ++a) out[3 * k + a] = c[(first + k) % 3][a];
+    return out;
+  };
+  std::map<Key, int> source;
+  const scene::TriangleMesh mesh = scene::load_mesh(root() / "scene" / "truth" / "mesh.ply");
+  for (const auto& f : mesh.faces) ++source[key(mesh, f)];
+  std::map<Key, int> delivered;
+  std::size_t in_overlap = 0;
+  const json tiles = read_json(cut / "tiles.json");
+  for (const auto& tile : tiles["tiles"]) {
+    const std::string id = tile["id"];
+    const scene::TriangleMesh part = scene::load_mesh(cut / tile["mesh"].get<std::string>());
+    const scene::TriangleMesh obj = scene::load_mesh(out / "tiles" / id / (id + ".obj"));
+    in_overlap += part.num_faces();
+    for (const auto& f : obj.faces) ++delivered[key(obj, f)];
+  }
+  ASSERT_GT(in_overlap, mesh.num_faces());  // the tiles do overlap
+  std::size_t twice = 0, never = 0, foreign = 0;
+  for (const auto& [k, n] : source) {
+    const auto it = delivered.find(k);
+    const int got = it == delivered.end() ? 0 : it->second;
+    twice += got > n ? 1 : 0;
+    never += got < n ? 1 : 0;
+  }
+  for (const auto& [k, n] : delivered) foreign += source.count(k) ? 0 : 1;
+  EXPECT_EQ(twice, 0u);
+  EXPECT_EQ(never, 0u);
+  EXPECT_EQ(foreign, 0u);
 }
 
 namespace {
