@@ -1,6 +1,5 @@
 #include "nodes/bake/faces_sidecar.h"
 
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -14,12 +13,16 @@ namespace utx::nodes::bake {
 
 void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View>& views, const BakedTile& stats,
                          const FaceAdjustments& adjustments, const std::filesystem::path& path) {
-  std::size_t tile_faces = layout.mesh->num_faces();
-  if (!layout.source_face.empty())
-    tile_faces = *std::max_element(layout.source_face.begin(), layout.source_face.end()) + std::size_t{1};
-  if (adjustments.per_tile_face.size() < tile_faces || (layout.source_face.empty() && adjustments.per_tile_face.size() != tile_faces))
+  // Delivered faces name their tile face (the adjustments are per tile face); the tile's own faces
+  // are themselves. (A delivery of no face names none.)
+  if (layout.source_face.empty() && layout.mesh->num_faces() != 0 &&
+      adjustments.per_tile_face.size() != layout.mesh->num_faces())
     throw std::invalid_argument(path.string() + ": " + std::to_string(adjustments.per_tile_face.size()) +
-                                " face adjustments for " + std::to_string(tile_faces) + " faces");
+                                " face adjustments for " + std::to_string(layout.mesh->num_faces()) + " faces");
+  for (std::uint32_t f : layout.source_face)
+    if (f >= adjustments.per_tile_face.size())
+      throw std::invalid_argument(path.string() + ": delivered face of tile face " + std::to_string(f) + " beyond the " +
+                                  std::to_string(adjustments.per_tile_face.size()) + " face adjustments");
   // Only the views that texture something, in scene order.
   std::map<std::int32_t, int> view_slot;
   for (const Chart& chart : layout.charts)

@@ -237,8 +237,13 @@ void write_shifted_scene(const fs::path& from, const fs::path& to, const Eigen::
   json tiles = read_json(from / "tiles.json");
   bool binary = true;
   for (auto& tile : tiles["tiles"]) {
-    for (const char* corner : {"min", "max"})
+    for (const char* corner : {"min", "max"}) {
       for (int a = 0; a < 3; ++a) tile["box"][corner][a] = tile["box"][corner][a].get<double>() + offset[a];
+      // The cells move with the boxes (a null side stays unbounded).
+      for (int a = 0; a < 2; ++a)
+        if (tile.contains("cell") && !tile["cell"][corner][a].is_null())
+          tile["cell"][corner][a] = tile["cell"][corner][a].get<double>() + offset[a];
+    }
     // Synth writes binary little-endian PLY: float x y z, then faces as uchar count + int indices.
     const std::string bytes = read_text(from / tile["mesh"].get<std::string>());
     const std::string end = "end_header\n";
