@@ -14,6 +14,7 @@ add_library(utexgen_scene_formats STATIC
   scene_json.cpp
   srgb.cpp
   tile_box_reach.cpp
+  tile_cells.cpp
   tile_id.cpp
   tiles_json.cpp
 )

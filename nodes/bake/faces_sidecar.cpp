@@ -13,9 +13,16 @@ namespace utx::nodes::bake {
 
 void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View>& views, const BakedTile& stats,
                          const FaceAdjustments& adjustments, const std::filesystem::path& path) {
-  if (adjustments.per_tile_face.size() != layout.mesh->num_faces())
+  // Delivered faces name their tile face (the adjustments are per tile face); the tile's own faces
+  // are themselves. (A delivery of no face names none.)
+  if (layout.source_face.empty() && layout.mesh->num_faces() != 0 &&
+      adjustments.per_tile_face.size() != layout.mesh->num_faces())
     throw std::invalid_argument(path.string() + ": " + std::to_string(adjustments.per_tile_face.size()) +
                                 " face adjustments for " + std::to_string(layout.mesh->num_faces()) + " faces");
+  for (std::uint32_t f : layout.source_face)
+    if (f >= adjustments.per_tile_face.size())
+      throw std::invalid_argument(path.string() + ": delivered face of tile face " + std::to_string(f) + " beyond the " +
+                                  std::to_string(adjustments.per_tile_face.size()) + " face adjustments");
   // Only the views that texture something, in scene order.
   std::map<std::int32_t, int> view_slot;
   for (const Chart& chart : layout.charts)
@@ -37,8 +44,8 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
       const bool photo = c != kNoChart && layout.charts[c].view >= 0;
       if (c != kNoChart && !photo) filled_faces.push_back(static_cast<std::uint32_t>(face_view.size()));
       face_view.push_back(photo ? view_slot.at(layout.charts[c].view) : -1);
-      tile_face.push_back(f);
-      const Eigen::Vector3f& a = adjustments.per_tile_face[f];
+      tile_face.push_back(layout.tile_face(f));
+      const Eigen::Vector3f& a = adjustments.per_tile_face[layout.tile_face(f)];
       for (int channel = 0; channel < 3; ++channel)
         face_adjustment.push_back(static_cast<int>(std::lround(1000.0f * a[channel])));
     }
@@ -54,6 +61,9 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
       {"face_adjustment", face_adjustment},
       {"stats",
        {{"faces", stats.faces},
+        {"delivered_faces", stats.delivered_faces},
+        {"dropped_faces", stats.dropped_faces},
+        {"cut_faces", stats.cut_faces},
         {"textured_faces", stats.textured_faces},
         {"filled_faces", stats.filled_faces},
         {"untextured_faces", stats.untextured_faces},
