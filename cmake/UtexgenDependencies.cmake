@@ -15,6 +15,8 @@ find_package(Eigen3 3.4 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)          # Tileset reads the tiles' .glb back; tests read every .glb
 find_package(meshoptimizer CONFIG REQUIRED)     # Tileset's levels of detail
+find_package(Boost 1.74 CONFIG REQUIRED)        # Boost.Beast (header-only): the server of `utexgen view`
+find_package(Threads REQUIRED)
 
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)
 # Debian's OIIO target names /usr/include/opencv4, absent without OpenCV's dev files; OIIO's

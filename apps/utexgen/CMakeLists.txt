@@ -12,7 +12,7 @@ add_executable(utexgen
   cmd_scene.cpp grid_arg.cpp
   cmd_graph.cpp
   cmd_eval.cpp
-  cmd_view.cpp static_server.cpp
+  cmd_view.cpp static_server.cpp served_file.cpp
   # --- end command sources ---
 )
 target_include_directories(utexgen PRIVATE ${PROJECT_SOURCE_DIR})
@@ -24,5 +24,8 @@ target_link_libraries(utexgen PRIVATE CLI11::CLI11 utexgen_nodes
   utexgen_scene
   utexgen_eval
   utexgen_distributed
+  Boost::headers Threads::Threads
   # --- end command libraries ---
 )
+# Boost.Beast and Asio are heavy headers: the server's source compiles alone, not in a unity batch.
+set_source_files_properties(static_server.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

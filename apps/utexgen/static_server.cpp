@@ -1,69 +1,270 @@
 #include "apps/utexgen/static_server.h"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
-#include <cstring>
-#include <fstream>
+#include <chrono>
+#include <functional>
+#include <iostream>
 #include <map>
-#include <sstream>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
+#include <utility>
 #include <vector>
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+
+#include "apps/utexgen/served_file.h"
 
 namespace utx::app {
 namespace {
 
-constexpr int kMaxConnections = 64;
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
 
-void send_all(int fd, const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::send(fd, data, size, MSG_NOSIGNAL);
-    if (n <= 0) {
-      if (n < 0 && errno == EINTR) continue;
-      return;  // the client went away
-    }
-    data += n;
-    size -= static_cast<std::size_t>(n);
+// A request's header must be complete this long after its connection opened or the previous
+// response went out: a browser sends it at once; a silent or trickling client is dropped.
+constexpr auto kRequestDeadline = std::chrono::seconds(10);
+// A client that takes nothing of a response for this long is dropped.
+constexpr auto kWriteStallLimit = std::chrono::seconds(30);
+// Connections held at once (each a socket and, while a file goes out, its descriptor); further
+// ones wait in the listen queue until one closes.
+constexpr std::size_t kMaxConnections = 256;
+constexpr std::uint32_t kHeaderLimit = 16 * 1024;
+constexpr auto kStopPoll = std::chrono::milliseconds(50);
+// The pause before accepting again when the process has no file descriptor left.
+constexpr auto kAcceptRetry = std::chrono::milliseconds(100);
+constexpr unsigned kMaxThreads = 4;
+
+// Whether a Host header names this server: 127.0.0.1 or localhost with the bound port (or
+// without one when it is 80). Anything else is a name that merely resolved here.
+bool is_own_host(std::string_view host, std::uint16_t port) {
+  const std::string suffix = ":" + std::to_string(port);
+  if (host.size() > suffix.size() && host.substr(host.size() - suffix.size()) == suffix)
+    host.remove_suffix(suffix.size());
+  else if (port != 80)
+    return false;
+  if (host == "127.0.0.1") return true;
+  const std::string_view localhost = "localhost";
+  return host.size() == localhost.size() &&
+         std::equal(host.begin(), host.end(), localhost.begin(),
+                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+}
+
+bool out_of_descriptors(const beast::error_code& ec) {
+  return ec.category() == boost::system::system_category() &&
+         (ec.value() == EMFILE || ec.value() == ENFILE || ec.value() == ENOBUFS || ec.value() == ENOMEM);
+}
+
+std::string_view std_view(beast::string_view s) { return {s.data(), s.size()}; }
+
+class Listener : public std::enable_shared_from_this<Listener> {
+ public:
+  Listener(net::io_context& io, std::filesystem::path root, std::uint16_t port)
+      : io_(io), acceptor_(net::make_strand(io)), retry_(acceptor_.get_executor()), root_(std::move(root)) {
+    const tcp::endpoint endpoint(net::ip::address_v4::loopback(), port);
+    acceptor_.open(endpoint.protocol());
+    acceptor_.set_option(net::socket_base::reuse_address(true));
+    acceptor_.bind(endpoint);
+    acceptor_.listen(net::socket_base::max_listen_connections);
+    port_ = acceptor_.local_endpoint().port();
   }
-}
 
-void respond(int fd, int code, const char* reason, const std::string& type, const std::string& body, bool head) {
-  std::ostringstream h;
-  h << "HTTP/1.1 " << code << " " << reason << "\r\nContent-Type: " << type << "\r\nContent-Length: " << body.size()
-    << "\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n";
-  const std::string header = h.str();
-  send_all(fd, header.data(), header.size());
-  if (!head) send_all(fd, body.data(), body.size());
-}
+  const std::filesystem::path& root() const { return root_; }
+  std::uint16_t port() const { return port_; }
+  auto executor() { return acceptor_.get_executor(); }
 
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-// The request target's path, percent-decoded; empty when malformed.
-std::string decoded_path(const std::string& target) {
-  const std::string raw = target.substr(0, target.find_first_of("?#"));
-  std::string out;
-  for (std::size_t i = 0; i < raw.size(); ++i) {
-    if (raw[i] != '%') {
-      out += raw[i];
-      continue;
-    }
-    if (i + 2 >= raw.size() || hex_digit(raw[i + 1]) < 0 || hex_digit(raw[i + 2]) < 0) return {};
-    const char c = static_cast<char>(hex_digit(raw[i + 1]) * 16 + hex_digit(raw[i + 2]));
-    if (c == '\0') return {};
-    out += c;
-    i += 2;
+  void accept() {
+    acceptor_.async_accept(net::make_strand(io_), beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
   }
-  return out;
+
+  void session_ended() {
+    bool resume = false;
+    {
+      std::lock_guard lock(mutex_);
+      --open_;
+      resume = std::exchange(paused_, false) && !stopping_;
+    }
+    if (resume) net::post(acceptor_.get_executor(), [self = shared_from_this()] { self->accept(); });
+  }
+
+  // After this no session asks for more accepting (the io_context is about to stop).
+  void stop() {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+
+ private:
+  void on_accept(beast::error_code ec, tcp::socket socket);
+
+  net::io_context& io_;
+  tcp::acceptor acceptor_;
+  net::steady_timer retry_;
+  std::filesystem::path root_;
+  std::uint16_t port_ = 0;
+  std::mutex mutex_;
+  std::size_t open_ = 0;
+  bool paused_ = false;
+  bool stopping_ = false;
+};
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(tcp::socket&& socket, std::shared_ptr<Listener> listener)
+      : stream_(std::move(socket)), listener_(std::move(listener)) {}
+  ~Session() { listener_->session_ended(); }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  void start() {
+    net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read_request(); });
+  }
+
+ private:
+  void read_request() {
+    parser_.emplace();
+    parser_->header_limit(kHeaderLimit);
+    stream_.expires_after(kRequestDeadline);
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  }
+
+  void on_read(beast::error_code ec) {
+    if (ec == http::error::end_of_stream) return close_after_sending();
+    if (ec) {
+      // A malformed request gets its answer; a timeout or a vanished client ends the session.
+      static const auto& http_errors = make_error_code(http::error::bad_target).category();
+      if (ec.category() == http_errors) send_text(400, "malformed request: " + ec.message(), 11, false, false);
+      return;
+    }
+    answer(parser_->get());
+  }
+
+  void answer(const http::request<http::empty_body>& request) {
+    const bool keep_alive = request.keep_alive();
+    const unsigned version = request.version();
+    const bool head = request.method() == http::verb::head;
+    if (request.method() != http::verb::get && !head)
+      return send_text(405, "GET or HEAD only", version, keep_alive, false);
+    if (request.count(http::field::host) != 1)
+      return send_text(400, "the request needs one Host header", version, keep_alive, head);
+    if (!is_own_host(std_view(request[http::field::host]), listener_->port()))
+      return send_text(421, "this server answers to 127.0.0.1:" + std::to_string(listener_->port()) +
+                                " and localhost:" + std::to_string(listener_->port()) + " only",
+                       version, keep_alive, head);
+    ServedFile file = open_served_file(listener_->root(), std_view(request.target()));
+    if (file.status != 200) return send_text(file.status, file.message, version, keep_alive, head);
+    const std::string type = content_type(file.path);
+    if (head) {
+      http::response<http::empty_body> response{http::status::ok, version};
+      set_common_fields(response, type, keep_alive);
+      response.content_length(file.size);
+      return send(std::move(response));
+    }
+    http::response<http::file_body> response{http::status::ok, version};
+    set_common_fields(response, type, keep_alive);
+    beast::file_posix opened;
+    opened.native_handle(file.release());
+    beast::error_code ec;
+    response.body().reset(std::move(opened), ec);
+    if (ec) return send_text(500, "cannot read the file: " + ec.message(), version, keep_alive, head);
+    response.prepare_payload();
+    send(std::move(response));
+  }
+
+  template <class Response>
+  static void set_common_fields(Response& response, const std::string& type, bool keep_alive) {
+    response.set(http::field::content_type, type);
+    response.set(http::field::cache_control, "no-cache");
+    response.keep_alive(keep_alive);
+  }
+
+  void send_text(int status, const std::string& text, unsigned version, bool keep_alive, bool head) {
+    http::response<http::string_body> response{static_cast<http::status>(status), version};
+    set_common_fields(response, "text/plain; charset=utf-8", keep_alive);
+    if (status == 405) response.set(http::field::allow, "GET, HEAD");
+    response.body() = text + "\n";
+    response.prepare_payload();
+    if (head) response.body().clear();  // the length stays that of the body a GET would get
+    send(std::move(response));
+  }
+
+  template <class Body>
+  void send(http::response<Body>&& response) {
+    auto message = std::make_shared<http::response<Body>>(std::move(response));
+    write_next(message, std::make_shared<http::response_serializer<Body>>(*message));
+  }
+
+  // One chunk at a time, each with its own stall limit: a large file to a slow but reading client
+  // goes through, a client that stops reading is dropped.
+  template <class Body>
+  void write_next(std::shared_ptr<http::response<Body>> message, std::shared_ptr<http::response_serializer<Body>> serializer) {
+    stream_.expires_after(kWriteStallLimit);
+    http::response_serializer<Body>& chunks = *serializer;
+    http::async_write_some(stream_, chunks,
+                           [self = shared_from_this(), message = std::move(message),
+                            serializer = std::move(serializer)](beast::error_code ec, std::size_t) mutable {
+                             if (ec) return;  // the client went away or stalled
+                             if (!serializer->is_done()) return self->write_next(std::move(message), std::move(serializer));
+                             if (!message->keep_alive()) return self->close_after_sending();
+                             self->read_request();
+                           });
+  }
+
+  void close_after_sending() {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::optional<http::request_parser<http::empty_body>> parser_;
+  std::shared_ptr<Listener> listener_;
+};
+
+void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
+  if (ec == net::error::operation_aborted) return;
+  if (ec) {
+    if (!out_of_descriptors(ec)) return accept();  // e.g. a connection reset before it was accepted
+    retry_.expires_after(kAcceptRetry);
+    retry_.async_wait([self = shared_from_this()](beast::error_code wait_ec) {
+      if (!wait_ec) self->accept();
+    });
+    return;
+  }
+  bool more = false;
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return;
+    ++open_;
+    more = open_ < kMaxConnections;
+    paused_ = !more;
+  }
+  std::make_shared<Session>(std::move(socket), shared_from_this())->start();
+  if (more) accept();
+}
+
+void run_until_stopped(net::io_context& io) {
+  for (;;) {
+    try {
+      io.run();
+      return;
+    } catch (const std::exception& e) {
+      std::cerr << "utexgen view: " << e.what() << "\n";
+    }
+  }
 }
 
 }  // namespace
@@ -78,85 +279,46 @@ std::string content_type(const std::filesystem::path& file) {
   return it == types.end() ? "application/octet-stream" : it->second;
 }
 
-StaticServer::StaticServer(std::filesystem::path root, std::uint16_t port) : root_(std::move(root)) {
-  listener_ = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (listener_ < 0) throw std::runtime_error(std::string("cannot open a socket: ") + std::strerror(errno));
-  const int yes = 1;
-  ::setsockopt(listener_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  address.sin_port = htons(port);
-  if (::bind(listener_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 || ::listen(listener_, 16) != 0) {
-    const std::string why = std::strerror(errno);
-    ::close(listener_);
-    throw std::runtime_error("cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + why);
+struct StaticServer::State {
+  net::io_context io;
+  std::shared_ptr<Listener> listener;
+};
+
+StaticServer::StaticServer(const std::filesystem::path& root, std::uint16_t port) : state_(std::make_unique<State>()) {
+  std::error_code ec;
+  std::filesystem::path canonical_root = std::filesystem::canonical(root, ec);
+  if (ec || !std::filesystem::is_directory(canonical_root, ec))
+    throw std::runtime_error("cannot serve '" + root.string() + "': not a folder");
+  try {
+    state_->listener = std::make_shared<Listener>(state_->io, std::move(canonical_root), port);
+  } catch (const boost::system::system_error& e) {
+    throw std::runtime_error("cannot listen on 127.0.0.1:" + std::to_string(port) + ": " + e.code().message());
   }
-  socklen_t length = sizeof address;
-  ::getsockname(listener_, reinterpret_cast<sockaddr*>(&address), &length);
-  port_ = ntohs(address.sin_port);
 }
 
-StaticServer::~StaticServer() {
-  if (listener_ >= 0) ::close(listener_);
-}
+StaticServer::~StaticServer() = default;
+
+std::uint16_t StaticServer::port() const { return state_->listener->port(); }
 
 void StaticServer::serve(const std::atomic<bool>& stop) {
-  // One thread per connection: browsers open connections ahead of time and may send nothing on
-  // them, which must not hold up the requests on the others.
-  std::vector<std::thread> connections;
-  std::atomic<int> open{0};
-  while (!stop.load()) {
-    pollfd p{listener_, POLLIN, 0};
-    const int ready = ::poll(&p, 1, 200);
-    if (ready <= 0) continue;
-    const int client = ::accept(listener_, nullptr, nullptr);
-    if (client < 0) continue;
-    if (open.load() >= kMaxConnections) {
-      ::close(client);
-      continue;
+  State& s = *state_;
+  net::post(s.listener->executor(), [listener = s.listener] { listener->accept(); });
+  net::steady_timer watch(s.io);
+  std::function<void(beast::error_code)> look = [&](beast::error_code) {
+    if (stop.load()) {
+      s.listener->stop();
+      s.io.stop();  // the connections still open are dropped with the io_context
+      return;
     }
-    timeval timeout{5, 0};
-    ::setsockopt(client, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    ++open;
-    connections.emplace_back([this, client, &open] {
-      handle(client);
-      ::close(client);
-      --open;
-    });
-  }
-  for (auto& t : connections) t.join();
-}
-
-void StaticServer::handle(int client) const {
-  std::string request;
-  char buffer[4096];
-  while (request.find("\r\n\r\n") == std::string::npos && request.size() < 65536) {
-    const ssize_t n = ::recv(client, buffer, sizeof buffer, 0);
-    if (n <= 0) return;
-    request.append(buffer, static_cast<std::size_t>(n));
-  }
-  std::istringstream line(request.substr(0, request.find("\r\n")));
-  std::string method, target, version;
-  line >> method >> target >> version;
-  const bool head = method == "HEAD";
-  if (method != "GET" && !head) return respond(client, 405, "Method Not Allowed", "text/plain", "GET or HEAD only\n", false);
-  const std::string path = decoded_path(target);
-  if (path.empty() || path[0] != '/') return respond(client, 400, "Bad Request", "text/plain", "bad request target\n", head);
-  std::filesystem::path relative = std::filesystem::path(path.substr(1)).lexically_normal();
-  if (relative.empty() || relative == ".") relative = "viewer/index.html";
-  for (const auto& part : relative)
-    if (part == "..") return respond(client, 403, "Forbidden", "text/plain", "outside the served folder\n", head);
-  std::filesystem::path file = root_ / relative;
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) file /= "index.html";
-  if (!std::filesystem::is_regular_file(file, ec))
-    return respond(client, 404, "Not Found", "text/plain", relative.generic_string() + ": not found\n", head);
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream body;
-  body << in.rdbuf();
-  if (!in && !in.eof()) return respond(client, 500, "Internal Server Error", "text/plain", "cannot read the file\n", head);
-  respond(client, 200, "OK", content_type(file), body.str(), head);
+    watch.expires_after(kStopPoll);
+    watch.async_wait(look);
+  };
+  look({});
+  const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, kMaxThreads);
+  std::vector<std::thread> helpers;
+  for (unsigned i = 1; i < threads; ++i) helpers.emplace_back([&s] { run_until_stopped(s.io); });
+  run_until_stopped(s.io);
+  for (auto& t : helpers) t.join();
 }
 
 }  // namespace utx::app
