@@ -1,6 +1,7 @@
 #include "apps/utexgen/static_server.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -39,6 +40,8 @@ using tcp = net::ip::tcp;
 constexpr auto kRequestDeadline = std::chrono::seconds(10);
 // A client that takes nothing of a response for this long is dropped.
 constexpr auto kWriteStallLimit = std::chrono::seconds(30);
+// How long a closing connection's further input is read and dropped.
+constexpr auto kLingerLimit = std::chrono::seconds(2);
 // Connections held at once (each a socket and, while a file goes out, its descriptor); further
 // ones wait in the listen queue until one closes.
 constexpr std::size_t kMaxConnections = 256;
@@ -223,15 +226,27 @@ class Session : public std::enable_shared_from_this<Session> {
                            });
   }
 
+  // Closing with unread input would reset the connection, and a reset can destroy the response
+  // before the client has read it: so the sending side is shut first and what still arrives is
+  // read and dropped until the client closes (or the linger limit passes).
   void close_after_sending() {
     beast::error_code ignored;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    stream_.expires_after(kLingerLimit);
+    drain();
+  }
+
+  void drain() {
+    stream_.async_read_some(net::buffer(drained_), [self = shared_from_this()](beast::error_code ec, std::size_t) {
+      if (!ec) self->drain();
+    });
   }
 
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_;
   std::optional<http::request_parser<http::empty_body>> parser_;
   std::shared_ptr<Listener> listener_;
+  std::array<char, 4096> drained_;
 };
 
 void Listener::on_accept(beast::error_code ec, tcp::socket socket) {

@@ -10,6 +10,12 @@ utexgen_add_test(utexgen_fault_tests SOURCES faults_test.cpp fault_harness.cpp L
 target_compile_definitions(utexgen_fault_tests PRIVATE UTEXGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(utexgen_fault_tests utexgen)
 set_tests_properties(utexgen_fault_tests PROPERTIES TIMEOUT 900)
+# `utexgen view`'s server over loopback sockets: hostile targets and hosts, links, slow clients,
+# many connections, a large file, Ctrl-C under load.
+utexgen_add_test(utexgen_view_server_tests SOURCES view_server_test.cpp view_process.cpp loopback_http.cpp fault_harness.cpp
+                 LIBS Threads::Threads)
+add_dependencies(utexgen_view_server_tests utexgen)
+set_tests_properties(utexgen_view_server_tests PROPERTIES TIMEOUT 600)
 add_test(NAME utexgen_errors_doc_current
          COMMAND ${CMAKE_COMMAND} -DTESTS=${CMAKE_CURRENT_SOURCE_DIR}/faults_test.cpp -DDOC=${PROJECT_SOURCE_DIR}/docs/errors.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/errors_doc_test.cmake)
