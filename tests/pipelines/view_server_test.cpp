@@ -273,19 +273,31 @@ TEST_F(ViewServer, RefusesMalformedRequests) {
 }
 
 TEST_F(ViewServer, AnswersAHundredThousandSequentialRequests) {
-  const std::string request = get("/3dtiles/tileset.json");
+  // 4,000 connections one after another, each with 25 requests sent at once (HTTP/1.1 pipelining:
+  // the server answers them in order): many connections opened and closed, and many requests,
+  // without waiting for a round trip per request.
+  constexpr int kConnections = 4000;
+  constexpr int kRequestsPerConnection = 25;
+  std::string batch;
+  for (int i = 0; i < kRequestsPerConnection; ++i)
+    batch += request_text("/3dtiles/tileset.json", server_->host(), i + 1 < kRequestsPerConnection);
+  const long address_space_before_kib = server_->status_field("VmSize");
   int answered = 0;
-  for (int i = 0; i < 100000; ++i) {
-    const Reply reply = exchange(server_->port(), request);
-    if (!reply.complete || reply.status != 200 || reply.body != tileset_json()) {
-      ADD_FAILURE() << "request " << i << " not answered (status " << reply.status << ")";
-      break;
+  for (int c = 0; c < kConnections && answered == c * kRequestsPerConnection; ++c) {
+    Connection connection(server_->port());
+    if (!connection.send(batch)) break;
+    for (int i = 0; i < kRequestsPerConnection; ++i) {
+      const Reply reply = read_reply(connection);
+      if (!reply.complete || reply.status != 200 || reply.body != tileset_json()) break;
+      ++answered;
     }
-    ++answered;
   }
-  EXPECT_EQ(answered, 100000);
-  // A bounded set of threads, however many connections came and went.
+  EXPECT_EQ(answered, kConnections * kRequestsPerConnection);
+  // A bounded set of threads and no address space kept per connection (a thread per connection
+  // never joined keeps its stack mapped: gigabytes after a few thousand), however many came and went.
   EXPECT_LE(server_->status_field("Threads"), 16);
+  const long address_space_growth_kib = server_->status_field("VmSize") - address_space_before_kib;
+  EXPECT_LT(address_space_growth_kib, 1L << 20) << "the address space grew by " << address_space_growth_kib << " kB";
 }
 
 TEST_F(ViewServer, KeepsAnsweringBesideTwoHundredSlowClients) {
