@@ -88,8 +88,6 @@ ServedFile::~ServedFile() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-int ServedFile::release() { return std::exchange(fd_, -1); }
-
 ServedFile open_served_file(const std::filesystem::path& canonical_root, std::string_view target) {
   ServedFile served;
   const auto fail = [&served](int status, std::string message) {

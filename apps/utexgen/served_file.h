@@ -37,8 +37,7 @@ class ServedFile {
   std::string message;
   std::filesystem::path path;  // with every link resolved
   std::uint64_t size = 0;
-  // The descriptor, given up by the caller that takes it over (-1 once released).
-  int release();
+  int fd() const { return fd_; }  // -1 unless open
 
  private:
   friend ServedFile open_served_file(const std::filesystem::path&, std::string_view);

@@ -1,5 +1,7 @@
 #include "apps/utexgen/static_server.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -24,6 +26,7 @@
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/optional.hpp>
 
 #include "apps/utexgen/served_file.h"
 
@@ -72,6 +75,47 @@ bool out_of_descriptors(const beast::error_code& ec) {
 }
 
 std::string_view std_view(beast::string_view s) { return {s.data(), s.size()}; }
+
+// A Beast body that sends an open file in chunks as the socket takes them: one buffer per response
+// being sent, whatever the file's size. (Beast's own file_body reads 4 KiB at a time, each chunk
+// a round of the event loop.)
+struct FileChunksBody {
+  static constexpr std::size_t kChunk = 64 * 1024;
+  using value_type = ServedFile;
+  static std::uint64_t size(const value_type& file) { return file.size; }
+
+  class writer {
+   public:
+    using const_buffers_type = net::const_buffer;
+    template <bool is_request, class Fields>
+    writer(const http::header<is_request, Fields>&, const value_type& file) : file_(file) {}
+    void init(beast::error_code& ec) { ec = {}; }
+    boost::optional<std::pair<const_buffers_type, bool>> get(beast::error_code& ec) {
+      ec = {};
+      const std::uint64_t left = file_.size - offset_;
+      if (left == 0) return boost::none;
+      const std::size_t amount = static_cast<std::size_t>(std::min<std::uint64_t>(left, kChunk));
+      ssize_t n;
+      do n = ::pread(file_.fd(), buffer_.data(), amount, static_cast<off_t>(offset_));
+      while (n < 0 && errno == EINTR);
+      if (n < 0) {
+        ec.assign(errno, boost::system::system_category());
+        return boost::none;
+      }
+      if (n == 0) {  // the file was cut short while being sent
+        ec = http::error::short_read;
+        return boost::none;
+      }
+      offset_ += static_cast<std::uint64_t>(n);
+      return std::make_pair(net::const_buffer(buffer_.data(), static_cast<std::size_t>(n)), offset_ < file_.size);
+    }
+
+   private:
+    const value_type& file_;
+    std::uint64_t offset_ = 0;
+    std::vector<char> buffer_ = std::vector<char>(kChunk);
+  };
+};
 
 class Listener : public std::enable_shared_from_this<Listener> {
  public:
@@ -176,13 +220,9 @@ class Session : public std::enable_shared_from_this<Session> {
       response.content_length(file.size);
       return send(std::move(response));
     }
-    http::response<http::file_body> response{http::status::ok, version};
+    http::response<FileChunksBody> response{http::status::ok, version};
     set_common_fields(response, type, keep_alive);
-    beast::file_posix opened;
-    opened.native_handle(file.release());
-    beast::error_code ec;
-    response.body().reset(std::move(opened), ec);
-    if (ec) return send_text(500, "cannot read the file: " + ec.message(), version, keep_alive, head);
+    response.body() = std::move(file);
     response.prepare_payload();
     send(std::move(response));
   }
