@@ -273,11 +273,11 @@ TEST_F(ViewServer, RefusesMalformedRequests) {
 }
 
 TEST_F(ViewServer, AnswersAHundredThousandSequentialRequests) {
-  // 4,000 connections one after another, each with 25 requests sent at once (HTTP/1.1 pipelining:
+  // 1,000 connections one after another, each with 100 requests sent at once (HTTP/1.1 pipelining:
   // the server answers them in order): many connections opened and closed, and many requests,
   // without waiting for a round trip per request.
-  constexpr int kConnections = 4000;
-  constexpr int kRequestsPerConnection = 25;
+  constexpr int kConnections = 1000;
+  constexpr int kRequestsPerConnection = 100;
   std::string batch;
   for (int i = 0; i < kRequestsPerConnection; ++i)
     batch += request_text("/3dtiles/tileset.json", server_->host(), i + 1 < kRequestsPerConnection);
