@@ -1,20 +1,26 @@
-# The scene's file formats: meshes (PLY, OBJ), COLMAP models, scene.json, tiles.json, cameras, and
+# The scene's file formats: meshes (PLY, OBJ), COLMAP models, NVM, Bundler, ODM's coords.txt,
+# scene.json, tiles.json, cameras, and
 # the PNG reader of DecodePhotos. No image or ray-tracing library (libdeflate only inflates), so
 # the fuzz targets (fuzz/) build and link only this part.
 add_library(utexgen_scene_formats STATIC
+  bundler.cpp
   camera.cpp
   colmap.cpp
   mesh.cpp
   mesh_cleanup.cpp
+  nvm.cpp
   obj_reader.cpp
+  odm_coords.cpp
   ply_reader.cpp
   ply_writer.cpp
   png_reader.cpp
   png_writer.cpp
   scene_json.cpp
   srgb.cpp
+  text_lines.cpp
   tile_id.cpp
   tiles_json.cpp
+  utm.cpp
 )
 utexgen_include_view(utexgen_scene_formats PUBLIC core scene)
 target_link_libraries(utexgen_scene_formats
@@ -34,7 +40,10 @@ add_library(utexgen_scene STATIC
   raycaster.cpp
   georeference.cpp
   local_origin.cpp
+  camera_exports.cpp
+  odm_project.cpp
   scene.cpp
+  scene_source.cpp
   texrecon_cam.cpp
   tiling.cpp
 )

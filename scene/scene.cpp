@@ -4,11 +4,10 @@
 
 #include <tbb/parallel_for.h>
 
-#include "scene/colmap.h"
 #include "scene/image_store.h"
 #include "scene/local_origin.h"
 #include "scene/scene_json.h"
-#include "scene/texrecon_cam.h"
+#include "scene/scene_source.h"
 #include "scene/tiles_json.h"
 
 namespace utx::scene {
@@ -42,10 +41,23 @@ std::vector<std::size_t> Scene::tile_views(const Tile& tile) const {
 
 namespace {
 
-std::filesystem::path scene_file_of(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return path / "scene.json";
-  return path;
+// A mesh without a tiles file (an OpenDroneMap project's) as one tile named after the file, its
+// box the mesh's bounds in the user's frame.
+Tile whole_mesh_tile(const std::filesystem::path& mesh_path, std::vector<std::string>& problems) {
+  Tile tile;
+  tile.id = mesh_path.stem().string();
+  tile.mesh_path = mesh_path;
+  try {
+    TriangleMesh mesh = load_mesh(mesh_path);
+    const Eigen::Vector3d origin = choose_local_origin(mesh.bounds());
+    if (!origin.isZero(0)) mesh = load_mesh(mesh_path, origin);
+    tile.box = mesh.bounds();
+    tile.box.min += origin;
+    tile.box.max += origin;
+  } catch (const MeshError& e) {
+    problems.push_back(e.what());
+  }
+  return tile;
 }
 
 // Opens every image header (in parallel: thousands of photos on a network disk) and checks its
@@ -101,27 +113,26 @@ void move_to_local_frame(Scene& scene) {
 
 }  // namespace
 
-Scene load_scene(const std::filesystem::path& path) {
-  const std::filesystem::path file = scene_file_of(path);
+Scene load_scene(const std::filesystem::path& path) { return load_scene(path, SceneSourceOptions{}); }
+
+Scene load_scene(const std::filesystem::path& path, const SceneSourceOptions& options) {
   std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw SceneError("scene '" + file.string() + "': file does not exist");
-  const SceneDescription d = read_scene_json(file);
+  if (!std::filesystem::exists(path, ec)) throw SceneError("scene '" + path.string() + "': file does not exist");
+  const SceneDescription d = describe_scene_source(path, options);
+  const std::filesystem::path file =
+      std::filesystem::is_directory(path, ec) && std::filesystem::is_regular_file(path / "scene.json", ec) ? path / "scene.json" : path;
 
   Scene scene;
-  scene.root = file.parent_path();
+  scene.root = std::filesystem::is_directory(path, ec) && file == path ? path : file.parent_path();
   scene.georeference = d.georeference;
   std::vector<std::string> problems;
-  if (d.camera_format == CameraFormat::Colmap) {
-    scene.views = read_colmap_model(d.cameras, d.images, problems);
-  } else {
-    scene.views = read_cam_folder(d.cameras, problems);
-    if (!d.images.empty())
-      for (View& v : scene.views) v.image_path = d.images / v.name;
-  }
+  scene.views = read_views(d, problems);
   check_images(scene.views, problems);
   if (d.tiles) {
     scene.tiles = read_tiles_json(*d.tiles, problems);
     check_tiles(scene, *d.tiles, problems);
+  } else if (d.whole_mesh) {
+    scene.tiles.push_back(whole_mesh_tile(*d.whole_mesh, problems));
   }
   if (!problems.empty()) {
     std::string message = "scene '" + file.string() + "' has " + std::to_string(problems.size()) + " problem(s):";

@@ -50,9 +50,14 @@ class SceneError : public std::runtime_error {
   using std::runtime_error::runtime_error;  // message names file, line or item, and the problem
 };
 
-// `path` is a scene.json or a folder holding one. Checks that every image exists and has the size
-// of its camera; throws SceneError listing every problem found. Chooses the local origin from the
-// tile boxes (the camera centres when there are no tiles) and moves cameras and boxes into it.
+struct SceneSourceOptions;
+
+// `path` is a scene.json or a folder holding one, or any other source `describe_scene_source`
+// takes (scene/scene_source.h: COLMAP, .cam, .nvm, Bundler .out, OpenDroneMap project). Checks that
+// every image exists and has the size of its camera; throws SceneError listing every problem
+// found. Chooses the local origin from the tile boxes (the camera centres when there are no tiles)
+// and moves cameras and boxes into it.
 Scene load_scene(const std::filesystem::path& path);
+Scene load_scene(const std::filesystem::path& path, const SceneSourceOptions& options);
 
 }  // namespace utx::scene

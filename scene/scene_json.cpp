@@ -19,6 +19,17 @@ std::string path_for_json(const std::filesystem::path& path, const std::filesyst
   return absolute_path.lexically_normal().generic_string();
 }
 
+const char* to_string(CameraFormat format) {
+  switch (format) {
+    case CameraFormat::Colmap: return "colmap";
+    case CameraFormat::Cam: return "cam";
+    case CameraFormat::Nvm: return "nvm";
+    case CameraFormat::Bundler: return "bundler";
+    case CameraFormat::Odm: return "odm";
+  }
+  return "?";
+}
+
 SceneDescription read_scene_json(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw SceneError("scene '" + file.string() + "': cannot open");
@@ -41,18 +52,30 @@ SceneDescription parse_scene_json(std::string_view text, const std::filesystem::
   if (!json.is_object()) {
     throw SceneError("scene '" + file.string() + "': top level must be an object");
   }
+  constexpr const char* kFormats = "\"colmap\", \"cam\", \"nvm\", \"bundler\" or \"odm\"";
   const auto cameras = json.find("cameras");
   if (cameras == json.end() || !cameras->is_object()) {
-    fail("\"cameras\" must be an object {\"format\": \"colmap\"|\"cam\", \"path\": ...}");
+    fail(std::string("\"cameras\" must be an object {\"format\": ") + kFormats + ", \"path\": ...}");
   } else {
     const auto format = cameras->find("format");
     const auto path = cameras->find("path");
-    if (format == cameras->end() || !format->is_string()) fail("\"cameras.format\" must be \"colmap\" or \"cam\"");
-    else if (*format == "colmap") d.camera_format = CameraFormat::Colmap;
-    else if (*format == "cam") d.camera_format = CameraFormat::Cam;
-    else fail("\"cameras.format\" is '" + format->get<std::string>() + "', expected \"colmap\" or \"cam\"");
+    bool known = false;
+    if (format != cameras->end() && format->is_string())
+      for (CameraFormat f : {CameraFormat::Colmap, CameraFormat::Cam, CameraFormat::Nvm, CameraFormat::Bundler, CameraFormat::Odm})
+        if (*format == to_string(f)) {
+          d.camera_format = f;
+          known = true;
+        }
+    if (format == cameras->end() || !format->is_string()) fail(std::string("\"cameras.format\" must be ") + kFormats);
+    else if (!known) fail("\"cameras.format\" is '" + format->get<std::string>() + "', expected " + kFormats);
     if (path == cameras->end() || !path->is_string()) fail("\"cameras.path\" must be a string");
     else d.cameras = folder / path->get<std::string>();
+    const auto list = cameras->find("list");
+    if (list != cameras->end()) {
+      if (!list->is_string()) fail("\"cameras.list\" must be a string (the Bundler image list)");
+      else if (d.camera_format != CameraFormat::Bundler) fail("\"cameras.list\" is only for \"format\": \"bundler\"");
+      else d.bundler_list = folder / list->get<std::string>();
+    }
   }
   const auto images = json.find("images");
   if (images != json.end()) {
@@ -98,8 +121,9 @@ SceneDescription parse_scene_json(std::string_view text, const std::filesystem::
 void write_scene_json(const SceneDescription& d, const std::filesystem::path& file) {
   const std::filesystem::path folder = file.parent_path();
   nlohmann::json json;
-  json["cameras"] = {{"format", d.camera_format == CameraFormat::Colmap ? "colmap" : "cam"},
-                     {"path", path_for_json(d.cameras, folder)}};
+  json["cameras"] = {{"format", to_string(d.camera_format)}, {"path", path_for_json(d.cameras, folder)}};
+  if (d.camera_format == CameraFormat::Bundler && !d.bundler_list.empty())
+    json["cameras"]["list"] = path_for_json(d.bundler_list, folder);
   if (!d.images.empty()) json["images"] = path_for_json(d.images, folder);
   if (d.tiles) json["tiles"] = path_for_json(*d.tiles, folder);
   if (d.georeference)

@@ -2,8 +2,10 @@
 // The native scene description, scene.json:
 //   {"cameras": {"format": "colmap", "path": "colmap"}, "images": "images", "tiles": "tiles.json",
 //    "georeference": {"lat": 50.82, "lon": -0.14, "height": 12.0}}
-// "format" is "colmap" (text or binary model folder) or "cam" (MVS-Texturing folder of images and
-// .cam files; "images" may then be omitted). "tiles" is optional. Paths are relative to the file.
+// "format" is "colmap" (text or binary model folder), "cam" (MVS-Texturing folder of images and
+// .cam files), "nvm" (a VisualSFM .nvm file), "bundler" (a bundle.out; "list" names its image list,
+// by default <stem>.list.txt or list.txt beside it) or "odm" (an OpenDroneMap project folder).
+// "images" is required for "colmap" only. "tiles" is optional. Paths are relative to the file.
 
 #include <filesystem>
 #include <optional>
@@ -15,14 +17,21 @@
 
 namespace utx::scene {
 
-enum class CameraFormat { Colmap, Cam };
+enum class CameraFormat { Colmap, Cam, Nvm, Bundler, Odm };
+
+const char* to_string(CameraFormat format);  // scene.json's name: "colmap", "cam", "nvm", "bundler", "odm"
 
 struct SceneDescription {
   CameraFormat camera_format = CameraFormat::Colmap;
   std::filesystem::path cameras;               // resolved against the file's folder
+  std::filesystem::path bundler_list;          // "bundler" only; empty: found beside the bundle file
   std::filesystem::path images;                // resolved; empty for "cam" without "images"
   std::optional<std::filesystem::path> tiles;  // resolved
   std::optional<Georeference> georeference;    // origin of the local ENU frame, when given
+  // A mesh to texture as one tile when there is no tiles file (an OpenDroneMap project given
+  // directly); never written to scene.json.
+  std::optional<std::filesystem::path> whole_mesh;
+  std::vector<std::string> notes;  // for the user (how a georeference was derived); never written
 };
 
 // Throws SceneError naming the file and the key.

@@ -215,7 +215,7 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
   }
   if (scene->tiles.empty()) {
     std::cerr << "utexgen run: scene '" << options.scene << "' has no tiles (its scene.json names no tiles.json, or "
-              << "that lists none); nothing was run\n";
+              << "that lists none; `utexgen tile` cuts a mesh into tiles); nothing was run\n";
     return 2;
   }
   std::vector<std::string> held_out;
@@ -484,7 +484,9 @@ void add_run_command(CLI::App& app, CommandStatus& status) {
   auto options = std::make_shared<RunOptions>();
   CLI::App* run = app.add_subcommand("run", "Texture every tile of a scene with a pipeline");
   run->add_option("pipeline", options->pipeline, "Pipeline JSON file (default: the built-in utexgen.json)");
-  run->add_option("--scene", options->scene, "scene.json, or a folder holding one")->required();
+  run->add_option("--scene", options->scene,
+                  "scene.json or its folder, a .nvm or Bundler .out file, or an OpenDroneMap project folder")
+      ->required();
   run->add_option("--out", options->out, "Output folder")->required();
   run->add_option("--set", options->overrides, "Override a parameter: NODE.PARAM=VALUE (repeatable)");
   run->add_option("--threads", options->threads, "Worker threads (default: all cores)")->check(whole_number(1, 4096));

@@ -16,12 +16,11 @@
 #include "apps/utexgen/commands.h"
 #include "apps/utexgen/option_checks.h"
 #include "apps/utexgen/grid_arg.h"
-#include "scene/colmap.h"
 #include "scene/local_origin.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
 #include "scene/scene_json.h"
-#include "scene/texrecon_cam.h"
+#include "scene/scene_source.h"
 #include "scene/tiles_json.h"
 #include "scene/tiling.h"
 
@@ -31,44 +30,15 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TileArgs {
-  std::string mesh, grid, scene, images, out;
+  std::string mesh, grid, scene, images, bundler_list, out;
   double overlap = 0.01;
   double max_gsd_ratio = 3.0;
   std::vector<double> georeference;  // lat, lon, height; empty: the --scene's own, if any
 };
 
-// --scene may name a scene.json, a folder holding one, a COLMAP model folder or a .cam folder.
-scene::SceneDescription describe_camera_source(const fs::path& path, const std::string& images_override) {
-  if (fs::is_regular_file(path) || fs::exists(path / "scene.json")) {
-    scene::SceneDescription d = scene::read_scene_json(fs::is_regular_file(path) ? path : path / "scene.json");
-    if (!images_override.empty()) d.images = images_override;
-    d.tiles.reset();
-    return d;
-  }
-  scene::SceneDescription d;
-  if (scene::is_colmap_model_dir(path)) {
-    d.camera_format = scene::CameraFormat::Colmap;
-    d.cameras = path;
-    // A COLMAP project usually keeps the model in sparse/0 or a sibling of images/.
-    d.images = !images_override.empty() ? fs::path(images_override) : path.parent_path() / "images";
-    return d;
-  }
-  if (fs::is_directory(path)) {
-    d.camera_format = scene::CameraFormat::Cam;
-    d.cameras = path;
-    if (!images_override.empty()) d.images = images_override;
-    return d;
-  }
-  throw scene::SceneError("scene '" + path.string() + "': neither a scene.json, a COLMAP model folder nor a .cam folder");
-}
-
 std::vector<scene::View> load_views(const scene::SceneDescription& d) {
   std::vector<std::string> problems;
-  std::vector<scene::View> views = d.camera_format == scene::CameraFormat::Colmap
-                                       ? scene::read_colmap_model(d.cameras, d.images, problems)
-                                       : scene::read_cam_folder(d.cameras, problems);
-  if (d.camera_format == scene::CameraFormat::Cam && !d.images.empty())
-    for (scene::View& v : views) v.image_path = d.images / v.name;
+  std::vector<scene::View> views = scene::read_views(d, problems);
   if (!problems.empty()) {
     std::string message = "cameras '" + d.cameras.string() + "' have " + std::to_string(problems.size()) + " problem(s):";
     for (const std::string& p : problems) message += "\n  " + p;
@@ -111,21 +81,31 @@ int run_tile(const TileArgs& args) {
   std::vector<scene::View> views;
   // Far from 0 (UTM, ECEF) the cut works in a local frame, and the tiles are written in double.
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::string mesh_path = args.mesh;
   try {
-    mesh = scene::load_mesh(args.mesh, &report);
-    origin = scene::choose_local_origin(mesh.bounds());
-    if (!origin.isZero(0)) mesh = scene::load_mesh(args.mesh, origin, &report);
     if (!args.scene.empty()) {
-      description = describe_camera_source(args.scene, args.images);
+      description = scene::describe_scene_source(args.scene, {args.images, args.bundler_list});
+      description->tiles.reset();
+      if (mesh_path.empty() && description->whole_mesh) mesh_path = description->whole_mesh->string();
+      description->whole_mesh.reset();
       if (!args.georeference.empty())
         description->georeference = scene::Georeference{args.georeference[0], args.georeference[1], args.georeference[2]};
-      views = load_views(*description);
+      else
+        for (const std::string& note : description->notes) std::cout << "tile: note: " << note << '\n';
     }
+    if (mesh_path.empty()) {
+      std::cerr << "tile: --mesh is required (only an OpenDroneMap project as --scene brings its own mesh)\n";
+      return 2;
+    }
+    mesh = scene::load_mesh(mesh_path, &report);
+    origin = scene::choose_local_origin(mesh.bounds());
+    if (!origin.isZero(0)) mesh = scene::load_mesh(mesh_path, origin, &report);
+    if (description) views = load_views(*description);
   } catch (const std::exception& e) {
     std::cerr << "tile: " << e.what() << '\n';
     return 2;
   }
-  for (const std::string& w : report.warnings()) std::cerr << "tile: warning: " << args.mesh << ": " << w << '\n';
+  for (const std::string& w : report.warnings()) std::cerr << "tile: warning: " << mesh_path << ": " << w << '\n';
 
   try {
     const fs::path out(args.out);
@@ -244,11 +224,16 @@ int run_info(const std::string& scene_path, bool skip_meshes) {
 void add_scene_commands(CLI::App& app, CommandStatus& status) {
   auto tile = std::make_shared<TileArgs>();
   CLI::App* cmd = app.add_subcommand("tile", "Cut one mesh into a grid of overlapping tiles and assign cameras to each");
-  cmd->add_option("--mesh", tile->mesh, "the mesh to cut (PLY or OBJ)")->required();
+  cmd->add_option("--mesh", tile->mesh, "the mesh to cut (PLY or OBJ; default: an OpenDroneMap --scene's own)");
   cmd->add_option("--grid", tile->grid, "tiles in x and y, e.g. 4x3")->required();
   cmd->add_option("--overlap", tile->overlap, "overlap as a fraction of the tile size")->check(real_number(0, 0.5))->capture_default_str();
-  cmd->add_option("--scene", tile->scene, "scene.json, its folder, a COLMAP model folder or a .cam folder");
-  cmd->add_option("--images", tile->images, "photo folder (default: <COLMAP model>/../images)");
+  cmd->add_option("--scene", tile->scene,
+                  "scene.json, its folder, a COLMAP model folder, a .cam folder, a .nvm or Bundler .out file, or an "
+                  "OpenDroneMap project folder");
+  cmd->add_option("--images", tile->images,
+                  "photo folder (default: <COLMAP model>/../images; beside the .nvm file or the Bundler list)");
+  cmd->add_option("--bundler-list", tile->bundler_list,
+                  "a Bundler .out's image list (default: <name>.list.txt or list.txt beside it)");
   cmd->add_option("--max-gsd-ratio", tile->max_gsd_ratio,
                   "drop cameras whose ground sampling distance at a tile exceeds this multiple of the best one")
       ->check(real_number(1, 1e6))
@@ -264,7 +249,10 @@ void add_scene_commands(CLI::App& app, CommandStatus& status) {
   auto scene_path = std::make_shared<std::string>();
   auto skip_meshes = std::make_shared<bool>(false);
   CLI::App* info = app.add_subcommand("info", "Summarise a scene: views, camera models, tiles, problems");
-  info->add_option("--scene", *scene_path, "scene.json or the folder holding it")->required();
+  info->add_option("--scene", *scene_path,
+                   "scene.json or its folder, a COLMAP model or .cam folder, a .nvm or Bundler .out file, or an "
+                   "OpenDroneMap project folder")
+      ->required();
   info->add_flag("--no-meshes", *skip_meshes, "do not load the tile meshes (faster)");
   info->callback([scene_path, skip_meshes, &status] { status.exit_code = run_info(*scene_path, *skip_meshes); });
 }
