@@ -128,7 +128,14 @@ std::vector<View> read_bundler_model(const std::filesystem::path& bundle_file, c
 std::filesystem::path find_bundler_list(const std::filesystem::path& bundle_file) {
   std::error_code ec;
   const std::filesystem::path folder = bundle_file.parent_path();
-  for (const std::filesystem::path& candidate : {folder / (bundle_file.stem().string() + ".list.txt"), folder / "list.txt"})
+  const std::string stem = bundle_file.stem().string();
+  std::vector<std::filesystem::path> candidates = {folder / (stem + ".list.txt")};
+  // COLMAP names the pair <prefix>.bundle.out and <prefix>.list.txt.
+  constexpr std::string_view kBundle = ".bundle";
+  if (stem.size() > kBundle.size() && stem.ends_with(kBundle))
+    candidates.push_back(folder / (stem.substr(0, stem.size() - kBundle.size()) + ".list.txt"));
+  candidates.push_back(folder / "list.txt");
+  for (const std::filesystem::path& candidate : candidates)
     if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
   return {};
 }

@@ -22,8 +22,9 @@ std::vector<View> read_nvm_model(const std::filesystem::path& nvm_file, const st
 std::vector<View> read_bundler_model(const std::filesystem::path& bundle_file, const std::filesystem::path& list_file,
                                      const std::filesystem::path& images_dir, std::vector<std::string>& problems);
 
-// The list file Bundler and COLMAP put beside `bundle_file`: `<stem>.list.txt` (COLMAP's
-// bundle.list.txt), then `list.txt` (Bundler's). Empty when neither exists.
+// The list file Bundler and COLMAP put beside `bundle_file`: `<stem>.list.txt`, then for
+// `<prefix>.bundle.out` `<prefix>.list.txt` (COLMAP's pair), then `list.txt` (Bundler's). Empty
+// when none exists.
 std::filesystem::path find_bundler_list(const std::filesystem::path& bundle_file);
 
 }  // namespace utx::scene

@@ -24,7 +24,7 @@ std::vector<NvmCamera> parse_nvm(std::string_view text, const std::string& file,
   if (header.size() > 1) {
     // "NVM_V3 FixedK fx cx fy cy" shares one calibration whose principal point convention is
     // not documented well enough to take it over exactly.
-    problems.push_back(at(lines.line_number()) + ": header options " + quote_line(line.substr(6)) +
+    problems.push_back(at(lines.line_number()) + ": header options " + quote_line(line.substr(line.find_first_not_of(" \t", line.find("NVM_V3") + 6))) +
                        " are not supported (only a plain 'NVM_V3' header: per-camera focal length, principal point at the "
                        "image centre)");
     return {};

@@ -2,6 +2,7 @@
 utexgen_add_test(utexgen_scene_tests
   SOURCES
     atomic_file_test.cpp
+    camera_exports_test.cpp
     camera_test.cpp
     colmap_test.cpp
     decoded_photo_test.cpp
@@ -14,6 +15,7 @@ utexgen_add_test(utexgen_scene_tests
     scene_test.cpp
     tiling_test.cpp
   LIBS utexgen_scene utexgen_scene_index PkgConfig::libdeflate OpenImageIO::OpenImageIO)
+target_compile_definitions(utexgen_scene_tests PRIVATE UTEXGEN_SCENE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Runs the `utexgen` binary (tile, info) as a user would.
 utexgen_add_test(utexgen_scene_cli_tests
