@@ -232,6 +232,31 @@ def png_seeds():
     write("fuzz_png", "bad_crc.png", png_bytes(4, 4, 8, 2, rows(4, 4, 3), [2], crc_damage=True))
 
 
+def sfm_export_seeds():
+    """NVM and Bundler as COLMAP exports them (tests/scene/data/sfm_exports), cut to a few
+    cameras, with points, and broken ones; ODM's coords.txt."""
+    exports = os.path.join(ROOT, "tests", "scene", "data", "sfm_exports")
+    with open(os.path.join(exports, "brighton.nvm")) as f:
+        lines = f.read().split("\n")
+    cameras = lines[3:6]
+    nvm = "NVM_V3\n\n3\n" + "\n".join(cameras) + "\n\n2\n1 2 3 255 0 0 2 0 5 10.5 20.5 1 7 30 40\n4 5 6 0 255 0 1 2 0 1 1\n\n0\n"
+    write("fuzz_nvm", "colmap_export.nvm", nvm)
+    write("fuzz_nvm", "odm_layout.nvm", "NVM_V3\n\n1\nimages/a.JPG.tif 700 1 0 0 0 1 2 3 0 0\n\n0\n0\n\n0")
+    write("fuzz_nvm", "radial.nvm", "NVM_V3\n\n1\na.jpg 700 1 0 0 0 1 2 3 0.05 0\n")
+    write("fuzz_nvm", "truncated.nvm", "NVM_V3\n\n3\n" + cameras[0] + "\n")
+    with open(os.path.join(exports, "radial.bundle.out")) as f:
+        bundle_lines = f.read().split("\n")
+    with open(os.path.join(exports, "radial.list.txt")) as f:
+        names = f.read().split("\n")[:3]
+    bundle = "# Bundle file v0.3\n3 1\n" + "\n".join(bundle_lines[2:12]) + "\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n"
+    bundle += "1 2 3\n255 0 0\n2 0 5 10.5 -20.5 1 7 30 40\n"
+    write("fuzz_bundler", "colmap_export.txt", bundle + "--- list ---\n" + names[0] + "\n" + names[1] + " 0 590.9\n" + names[2] + "\n")
+    write("fuzz_bundler", "list_mismatch.txt", bundle + "--- list ---\n" + names[0] + "\n")
+    write("fuzz_odm_coords", "coords.txt", "WGS84 UTM 30N\n699000 5633000\n")
+    write("fuzz_odm_coords", "south.txt", "WGS84 UTM 56S\n250000 6100000\n-35.2 150.2 10\n")
+    write("fuzz_odm_coords", "bad.txt", "WGS84 UTM 0X\n1e400 -3\n")
+
+
 if __name__ == "__main__":
     pipeline_seeds()
     json_seeds()
@@ -240,3 +265,4 @@ if __name__ == "__main__":
     ply_seeds()
     obj_seeds()
     png_seeds()
+    sfm_export_seeds()

@@ -24,10 +24,10 @@ const char* to_string(CameraFormat format);  // scene.json's name: "colmap", "ca
 struct SceneDescription {
   CameraFormat camera_format = CameraFormat::Colmap;
   std::filesystem::path cameras;               // resolved against the file's folder
-  std::filesystem::path bundler_list;          // "bundler" only; empty: found beside the bundle file
   std::filesystem::path images;                // resolved; empty for "cam" without "images"
   std::optional<std::filesystem::path> tiles;  // resolved
   std::optional<Georeference> georeference;    // origin of the local ENU frame, when given
+  std::filesystem::path bundler_list;          // "bundler" only; empty: found beside the bundle file
   // A mesh to texture as one tile when there is no tiles file (an OpenDroneMap project given
   // directly); never written to scene.json.
   std::optional<std::filesystem::path> whole_mesh;

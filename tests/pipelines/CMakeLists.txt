@@ -4,6 +4,12 @@ target_compile_definitions(utexgen_end_to_end_tests PRIVATE UTEXGEN_SOURCE_DIR="
 add_dependencies(utexgen_end_to_end_tests utexgen)
 set_tests_properties(utexgen_end_to_end_tests PROPERTIES TIMEOUT 900)
 
+# The same survey from COLMAP, NVM, Bundler and an OpenDroneMap project: the same photo per face.
+utexgen_add_test(utexgen_camera_format_tests SOURCES camera_formats_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(utexgen_camera_format_tests PRIVATE UTEXGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(utexgen_camera_format_tests utexgen)
+set_tests_properties(utexgen_camera_format_tests PROPERTIES TIMEOUT 900)
+
 # Faults a long run meets (file-size limits, read-only and locked folders, kill -9, damaged
 # caches), through the utexgen binary on the tiny synthetic survey.
 utexgen_add_test(utexgen_fault_tests SOURCES faults_test.cpp fault_harness.cpp LIBS nlohmann_json::nlohmann_json)

@@ -170,7 +170,7 @@ TEST(LoadSceneErrors, EveryProblemIsReportedAtOnce) {
 TEST(LoadSceneErrors, BadJsonFilesNameTheKey) {
   TempDir dir;
   write_valid_scene(dir);
-  dir.write("scene.json", R"({"cameras": {"format": "bundler", "path": "colmap"}, "images": "images"})");
+  dir.write("scene.json", R"({"cameras": {"format": "meshroom", "path": "colmap"}, "images": "images"})");
   try {
     load_scene(dir.path());
     FAIL();
