@@ -69,13 +69,27 @@ void make_odm_project(const fs::path& project) {
   std::ofstream(project / "odm_georeferencing/coords.txt") << "WGS84 UTM 30N\n699000 5633000\n";
 }
 
+double agreement(const std::map<std::size_t, std::string>& a, const std::map<std::size_t, std::string>& b) {
+  std::size_t same = 0;
+  for (const auto& [face, photo] : a) {
+    const auto other = b.find(face);
+    same += other != b.end() && other->second == photo;
+  }
+  return a.empty() ? 0.0 : static_cast<double>(same) / static_cast<double>(a.size());
+}
+
 class CameraFormats : public ::testing::Test {
  protected:
   static fs::path root() { return fs::temp_directory_path() / ("utexgen_formats_" + std::to_string(::getpid())); }
   static void SetUpTestSuite() {
     fs::remove_all(root());
     fs::create_directories(root());
-    make_odm_project(root() / "odm");
+    make_odm_project(root() / "odm_project");
+    // NVM and Bundler hold one focal length per camera, COLMAP writes the mean of fx and fy; the
+    // reference is the COLMAP model with that focal length, what the exports can express.
+    fs::create_directories(root() / "colmap_one_focal");
+    fs::copy_file(kBrighton / "model_txt" / "images.txt", root() / "colmap_one_focal" / "images.txt");
+    std::ofstream(root() / "colmap_one_focal" / "cameras.txt") << "1 PINHOLE 1000 562 590.90422909897018 590.90422909897018 500 281\n";
   }
   static void TearDownTestSuite() { fs::remove_all(root()); }
 
@@ -93,23 +107,18 @@ class CameraFormats : public ::testing::Test {
   }
 };
 
-double agreement(const std::map<std::size_t, std::string>& a, const std::map<std::size_t, std::string>& b) {
-  std::size_t same = 0;
-  for (const auto& [face, photo] : a) {
-    const auto other = b.find(face);
-    same += other != b.end() && other->second == photo;
-  }
-  return a.empty() ? 0.0 : static_cast<double>(same) / static_cast<double>(a.size());
-}
-
 TEST_F(CameraFormats, NvmBundlerAndOdmSourcesTextureLikeTheColmapModel) {
   const std::string images = " --images " + (kBrighton / "images").string();
-  const auto colmap = texture("colmap", "--mesh " + kMesh.string() + " --scene " + (kBrighton / "model_txt").string() + images);
+  const auto colmap =
+      texture("colmap", "--mesh " + kMesh.string() + " --scene " + (root() / "colmap_one_focal").string() + images);
   ASSERT_GT(colmap.size(), 1000u);
+  // For the record: against the model as COLMAP made it (fx and fy 0.05 px apart), not asserted.
+  const auto original = texture("colmap_fx_fy", "--mesh " + kMesh.string() + " --scene " + (kBrighton / "model_txt").string() + images);
+  std::cout << "one focal length: same photo as with fx != fy on " << agreement(original, colmap) * 100 << " % of faces\n";
   const std::map<std::string, std::string> sources = {
       {"nvm", "--mesh " + kMesh.string() + " --scene " + (kExports / "brighton.nvm").string() + images},
       {"bundler", "--mesh " + kMesh.string() + " --scene " + (kExports / "brighton.bundle.out").string() + images},
-      {"odm", "--scene " + (root() / "odm").string()},  // its own mesh and photos
+      {"odm", "--scene " + (root() / "odm_project").string()},  // its own mesh and photos
   };
   for (const auto& [name, args] : sources) {
     SCOPED_TRACE(name);
@@ -128,16 +137,20 @@ TEST_F(CameraFormats, NvmBundlerAndOdmSourcesTextureLikeTheColmapModel) {
 }
 
 TEST_F(CameraFormats, InfoAndRunTakeTheSourcesDirectly) {
-  EXPECT_EQ(utexgen("info --no-meshes --scene " + (root() / "odm").string(), root() / "info_odm.log"), 0)
+  EXPECT_EQ(utexgen("info --no-meshes --scene " + (root() / "odm_project").string(), root() / "info_odm.log"), 0)
       << read_text(root() / "info_odm.log");
   EXPECT_NE(read_text(root() / "info_odm.log").find("odm_mesh: all cameras"), std::string::npos) << read_text(root() / "info_odm.log");
   // Without --images an NVM's photos are looked for beside it; the fixture has none.
   EXPECT_EQ(utexgen("info --scene " + (kExports / "brighton.nvm").string(), root() / "info_nvm.log"), 2);
   EXPECT_NE(read_text(root() / "info_nvm.log").find("brighton.nvm:4: photo of camera 'DJI_0025.JPG'"), std::string::npos)
       << read_text(root() / "info_nvm.log");
-  // A camera file alone has no tiles to run.
-  EXPECT_EQ(utexgen("run --scene " + (kExports / "brighton.bundle.out").string() + " --out " + (root() / "no_tiles").string(),
-                    root() / "run_bundler.log"),
+  // A camera file alone has no tiles to run (its photos beside its list file).
+  const fs::path alone = root() / "bundler_alone";
+  fs::create_directories(alone);
+  fs::copy_file(kExports / "brighton.bundle.out", alone / "bundle.out");
+  fs::copy_file(kExports / "brighton.list.txt", alone / "list.txt");
+  for (const auto& entry : fs::directory_iterator(kBrighton / "images")) fs::create_symlink(entry.path(), alone / entry.path().filename());
+  EXPECT_EQ(utexgen("run --scene " + (alone / "bundle.out").string() + " --out " + (root() / "no_tiles").string(), root() / "run_bundler.log"),
             2);
   EXPECT_NE(read_text(root() / "run_bundler.log").find("has no tiles"), std::string::npos) << read_text(root() / "run_bundler.log");
 }
