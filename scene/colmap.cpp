@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 
 namespace utx::scene {
 namespace {
@@ -136,6 +137,15 @@ void read_cameras_text(std::istream& in, const std::string& file, std::map<std::
   }
 }
 
+// NAME is the last field of an image line and runs to its end: COLMAP writes a name as it is, spaces
+// included. Only the white space around it is dropped (a CR of a file written on Windows).
+std::string name_at_end(std::istream& words) {
+  std::string rest;
+  std::getline(words >> std::ws, rest);
+  const auto last = rest.find_last_not_of(" \t\r");
+  return last == std::string::npos ? std::string() : rest.substr(0, last + 1);
+}
+
 void read_images_text(std::istream& in, const std::string& file, std::vector<ImageRecord>& images,
                       std::vector<std::string>& problems) {
   std::string line, points;
@@ -150,8 +160,8 @@ void read_images_text(std::istream& in, const std::string& file, std::vector<Ima
     long long image_id = -1, camera_id = -1;
     double qw, qx, qy, qz, tx, ty, tz;
     ImageRecord record;
-    if (!(words >> image_id >> qw >> qx >> qy >> qz >> tx >> ty >> tz >> camera_id >> record.name) || camera_id < 0 ||
-        camera_id > UINT32_MAX) {
+    if (words >> image_id >> qw >> qx >> qy >> qz >> tx >> ty >> tz >> camera_id) record.name = name_at_end(words);
+    if (!words || record.name.empty() || camera_id < 0 || camera_id > UINT32_MAX) {
       problems.push_back(where + ": expected 'IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME', got '" + line + "'");
       continue;
     }
@@ -361,8 +371,13 @@ bool is_colmap_model_dir(const std::filesystem::path& dir) {
 std::vector<View> read_colmap_model(const std::filesystem::path& model_dir, const std::filesystem::path& images_dir,
                                     std::vector<std::string>& problems) {
   const auto has_pair = [&](const char* extension) {
-    return std::filesystem::exists(model_dir / ("cameras" + std::string(extension))) &&
-           std::filesystem::exists(model_dir / ("images" + std::string(extension)));
+    // A path that cannot be examined counts as present: its check below says why.
+    const auto present = [&](const char* stem) {
+      std::error_code ec;
+      const auto status = std::filesystem::symlink_status(model_dir / (stem + std::string(extension)), ec);
+      return status.type() != std::filesystem::file_type::not_found;
+    };
+    return present("cameras") && present("images");
   };
   const bool text = has_pair(".txt");
   if (!text && !has_pair(".bin")) {
@@ -373,6 +388,13 @@ std::vector<View> read_colmap_model(const std::filesystem::path& model_dir, cons
   const std::string extension = text ? ".txt" : ".bin";
   const std::filesystem::path cameras_file = model_dir / ("cameras" + extension);
   const std::filesystem::path images_file = model_dir / ("images" + extension);
+  bool readable = true;
+  for (const std::filesystem::path& file : {cameras_file, images_file})
+    if (const std::string problem = core::input_file_problem(file); !problem.empty()) {
+      problems.push_back(file.string() + ": " + problem);
+      readable = false;
+    }
+  if (!readable) return {};
   std::ifstream cameras(cameras_file, std::ios::binary);
   std::ifstream images(images_file, std::ios::binary);
   if (!cameras) problems.push_back(cameras_file.string() + ": cannot open");

@@ -14,6 +14,7 @@
 #include <OpenImageIO/typedesc.h>
 #include <OpenImageIO/ustring.h>
 
+#include "core/input_file.h"
 #include "scene/srgb8_to_linear.h"
 #include "scene/strip_cache.h"
 
@@ -121,7 +122,7 @@ struct ImageStore::Impl {
     cache->destroy_thread_info(thread_info);
     if (!ok) {
       std::string why = cache->geterror();
-      if (!std::filesystem::exists(path)) why = "file does not exist";
+      if (const std::string problem = core::input_file_problem(path); !problem.empty()) why = problem;
       throw ImageError("image '" + path.string() + "': cannot read (" + why + ")");
     }
     return s;
@@ -129,7 +130,10 @@ struct ImageStore::Impl {
 };
 
 ImageInfo probe_image(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw ImageError("image '" + path.string() + "': file does not exist");
+  // Before OpenImageIO opens it: its format probe waits for ever on a FIFO, reads a device without
+  // end and calls a folder an empty file.
+  if (const std::string problem = core::input_file_problem(path); !problem.empty())
+    throw ImageError("image '" + path.string() + "': " + problem);
   auto input = OIIO::ImageInput::open(path.string());
   if (!input) throw ImageError("image '" + path.string() + "': cannot read (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& s = input->spec();

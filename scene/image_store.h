@@ -113,7 +113,8 @@ class ImageStore {
 };
 
 // Reads only the header of an image file (no cache involved): size, channels, bit depth.
-// Throws ImageError naming the file when it is missing or unreadable.
+// Throws ImageError naming the file when it is missing, unreadable or not a regular file (a FIFO,
+// a device, a folder, a looping link: refused before the image library opens it).
 ImageInfo probe_image(const std::filesystem::path& path);
 
 }  // namespace utx::scene

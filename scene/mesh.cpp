@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/input_file.h"
 #include "scene/mesh_readers.h"
 
 namespace utx::scene {
@@ -61,7 +62,8 @@ TriangleMesh load_mesh(const std::filesystem::path& path, MeshReport* report) {
 TriangleMesh load_mesh(const std::filesystem::path& path, const Eigen::Vector3d& origin, MeshReport* report) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (!std::filesystem::exists(path)) throw MeshError("mesh '" + path.string() + "': file does not exist");
+  if (const std::string problem = core::input_file_problem(path); !problem.empty())
+    throw MeshError("mesh '" + path.string() + "': " + problem);
   TriangleMesh mesh;
   if (ext == ".ply") mesh = read_ply(path, origin);
   else if (ext == ".obj") mesh = read_obj(path, origin);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/input_file.h"
 #include "scene/srgb.h"
 #include "scene/mesh_readers.h"
 
@@ -25,9 +26,22 @@ bool parse_double(const std::string& token, double& out) {
   return !token.empty() && end == token.c_str() + token.size();
 }
 
+// How much of the file's end is looked at for bytes no text holds before the file is read.
+constexpr std::size_t kObjTailBytes = 4096;
+
 }  // namespace
 
+// OBJ declares no counts to check the file's size against; what it has of PLY's check is that it is
+// text: a file whose end is binary (an OBJ with zeros appended, or no OBJ at all) is refused before
+// it is read line by line.
 TriangleMesh read_obj(const std::filesystem::path& path, const Eigen::Vector3d& origin) {
+  if (const std::string problem = core::input_file_problem(path); !problem.empty())
+    throw MeshError("mesh '" + path.string() + "': " + problem);
+  if (const auto at = core::binary_byte_near_end(path, kObjTailBytes)) {
+    std::error_code ec;
+    throw MeshError("mesh '" + path.string() + "': byte " + std::to_string(*at) + " of the file's " +
+                    std::to_string(std::filesystem::file_size(path, ec)) + " is not text: an OBJ file is text");
+  }
   std::ifstream in(path);
   if (!in) throw MeshError("mesh '" + path.string() + "': cannot open the file");
   return parse_obj(in, path.string(), origin);

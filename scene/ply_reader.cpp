@@ -1,7 +1,8 @@
 // A PLY reader of our own rather than OpenMesh's: OpenMesh builds a half-edge structure while
 // loading and drops faces that would make it non-manifold (we must keep and count them), and it
 // cannot say which element of a broken file is wrong. This reader loads the file into memory in
-// one read and decodes ASCII, binary little- and big-endian.
+// one read, once its header says the file is what it claims, and decodes ASCII, binary little- and
+// big-endian. Whatever follows the declared elements is refused (docs/scene-format.md).
 
 #include <algorithm>
 #include <bit>
@@ -18,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/input_file.h"
 #include "scene/srgb.h"
 #include "scene/mesh_readers.h"
 
@@ -103,6 +105,8 @@ class BinaryCursor {
     return true;
   }
 
+  std::size_t position() const { return pos_; }
+
  private:
   const char* data_;
   std::size_t size_;
@@ -146,6 +150,8 @@ class AsciiCursor {
       ++line_;
     }
   }
+  std::size_t position() const { return pos_; }
+  std::size_t line() const { return line_; }
 
  private:
   const char* data_;
@@ -154,18 +160,6 @@ class AsciiCursor {
   std::size_t pos_ = 0;
 };
 
-std::string read_whole_file(const std::filesystem::path& path, const MeshFileError& err) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) err.fail("cannot open the file");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) err.fail("cannot read the file");
-  in.seekg(0);
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (size > 0 && !in.read(bytes.data(), size)) err.fail("cannot read the file");
-  return bytes;
-}
-
 struct Header {
   Format format = Format::Ascii;
   std::vector<Element> elements;
@@ -173,7 +167,20 @@ struct Header {
   std::size_t body_first_line = 0;
 };
 
-Header parse_header(std::string_view bytes, const MeshFileError& err) {
+// A header is a few hundred bytes; this bound keeps a file that never ends its header (or is not a
+// PLY file past its first line) from being scanned, or read, whole.
+constexpr std::size_t kMaxHeaderBytes = std::size_t{1} << 20;
+
+// What may follow the last declared element of a binary file: the newline or padding some writers
+// add. More means the header's counts do not describe the data, and the rest would be dropped.
+constexpr std::size_t kBinaryTrailingTolerance = 64;
+
+// How much of an ASCII file's end is looked at for binary bytes before the file is read.
+constexpr std::size_t kPlyTextTailBytes = 4096;
+
+// `bytes` is the file, or its first kMaxHeaderBytes when the file is `file_size` bytes long.
+Header parse_header(std::string_view bytes_given, std::uintmax_t file_size, const MeshFileError& err) {
+  const std::string_view bytes = bytes_given.substr(0, kMaxHeaderBytes);
   Header header;
   std::size_t pos = 0, line_number = 0;
   bool saw_format = false;
@@ -190,7 +197,12 @@ Header parse_header(std::string_view bytes, const MeshFileError& err) {
   std::string line;
   if (!next_line(line) || line != "ply") err.fail("not a PLY file (first line is not 'ply')");
   while (true) {
-    if (!next_line(line)) err.fail("header has no 'end_header' line");
+    if (!next_line(line)) {
+      if (file_size > bytes.size())
+        err.fail("header has no 'end_header' line in its first " + std::to_string(kMaxHeaderBytes) +
+                 " bytes (a PLY header is at most that long)");
+      err.fail("header has no 'end_header' line");
+    }
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
@@ -265,6 +277,66 @@ void check_counts_fit_file(const Header& header, std::size_t file_size, const Me
   }
 }
 
+// The most bytes one binary item of `e` can take: a list holds at most what its count type can say,
+// and no more than the reader's limit on a list's length.
+constexpr double kMaxListLength = 1e6;
+
+std::uintmax_t max_binary_item_bytes(const Element& e) {
+  std::uintmax_t bytes = 0;
+  for (const Property& p : e.properties) {
+    if (!p.is_list) {
+      bytes += scalar_size(p.type);
+      continue;
+    }
+    double longest = kMaxListLength;
+    switch (p.count_type) {
+      case Scalar::Int8: longest = 127; break;
+      case Scalar::UInt8: longest = 255; break;
+      case Scalar::Int16: longest = 32767; break;
+      case Scalar::UInt16: longest = 65535; break;
+      default: break;
+    }
+    bytes += scalar_size(p.count_type) + static_cast<std::uintmax_t>(longest) * scalar_size(p.type);
+  }
+  return bytes;
+}
+
+// A binary file far larger than its header lets it be is refused before its body is read: the
+// header cannot describe what is there (a mesh with gigabytes of something else appended).
+void check_binary_file_not_larger_than_declared(const Header& header, std::uintmax_t file_size, const MeshFileError& err) {
+  if (header.format == Format::Ascii) return;
+  constexpr std::uintmax_t kUnbounded = std::numeric_limits<std::uintmax_t>::max();
+  std::uintmax_t most = 0;
+  for (const Element& e : header.elements) {
+    const std::uintmax_t per_item = max_binary_item_bytes(e);
+    if (per_item != 0 && e.count > (kUnbounded - most) / per_item) return;  // no bound worth checking
+    most += e.count * per_item;
+  }
+  const std::uintmax_t body = file_size - header.body_offset;
+  if (body > most + kBinaryTrailingTolerance)
+    err.fail("the file is " + std::to_string(file_size) + " bytes, but the elements its header declares take at most " +
+             std::to_string(most) + " bytes after the header; the other " + std::to_string(body - most) +
+             " bytes are not described by the header");
+}
+
+// What follows the last declared element: a few bytes in a binary file, white space in an ASCII one.
+void check_nothing_follows(std::string_view body, std::size_t used, std::size_t last_line, const Header& header,
+                           const MeshFileError& err) {
+  const std::size_t left = body.size() - std::min(used, body.size());
+  if (header.format != Format::Ascii) {
+    if (left > kBinaryTrailingTolerance)
+      err.fail(std::to_string(left) + " bytes follow the last element the header declares (at most " +
+               std::to_string(kBinaryTrailingTolerance) + " may); the header's element counts do not describe the file");
+    return;
+  }
+  const std::size_t junk = body.find_first_not_of(" \t\r\n\f\v", used);
+  if (junk == std::string_view::npos) return;
+  const std::size_t line = last_line + static_cast<std::size_t>(std::count(body.begin() + static_cast<std::ptrdiff_t>(used),
+                                                                           body.begin() + static_cast<std::ptrdiff_t>(junk), '\n'));
+  err.fail("line " + std::to_string(line) + ": data after the last element the header declares; the header's element "
+           "counts do not describe the file");
+}
+
 int find_property(const Element& e, const char* name) {
   for (std::size_t i = 0; i < e.properties.size(); ++i)
     if (e.properties[i].name == name) return static_cast<int>(i);
@@ -289,15 +361,40 @@ float colour_channel(double value, Scalar type) {
 
 }  // namespace
 
+// The header is read first, at most kMaxHeaderBytes of it. Then, before the body is read, an ASCII
+// file looks at its end for bytes no text holds (a text file with zeros appended) and a binary one
+// compares its size with what its header declares.
 TriangleMesh read_ply(const std::filesystem::path& path, const Eigen::Vector3d& origin) {
   const MeshFileError err(path.string());
-  return parse_ply(read_whole_file(path, err), path.string(), origin);
+  if (const std::string problem = core::input_file_problem(path); !problem.empty()) err.fail(problem);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) err.fail("cannot open the file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  if (end < 0) err.fail("cannot read the file");
+  const auto size = static_cast<std::uintmax_t>(end);
+  std::string bytes(static_cast<std::size_t>(std::min<std::uintmax_t>(size, kMaxHeaderBytes)), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) err.fail("cannot read the file");
+  const Header header = parse_header(bytes, size, err);
+  check_counts_fit_file(header, size, err);
+  check_binary_file_not_larger_than_declared(header, size, err);
+  if (header.format == Format::Ascii)
+    if (const auto at = core::binary_byte_near_end(path, kPlyTextTailBytes))
+      err.fail("the header says 'format ascii', but byte " + std::to_string(*at) + " of the file's " + std::to_string(size) +
+               " is not text: the file does not end as an ASCII PLY file does");
+  const std::size_t header_part = bytes.size();
+  bytes.resize(static_cast<std::size_t>(size));
+  if (size > header_part && !in.read(bytes.data() + header_part, static_cast<std::streamsize>(size - header_part)))
+    err.fail("cannot read the file");
+  return parse_ply(bytes, path.string(), origin);
 }
 
 TriangleMesh parse_ply(std::string_view bytes, const std::string& name, const Eigen::Vector3d& origin) {
   const MeshFileError err(name);
-  const Header header = parse_header(bytes, err);
+  const Header header = parse_header(bytes, bytes.size(), err);
   check_counts_fit_file(header, bytes.size(), err);
+  check_binary_file_not_larger_than_declared(header, bytes.size(), err);
 
   const Element* vertex_element = nullptr;
   const Element* face_element = nullptr;
@@ -394,6 +491,8 @@ TriangleMesh parse_ply(std::string_view bytes, const std::string& name, const Ei
       if (ascii) text.end_element();
     }
   }
+  const std::string_view body = bytes.substr(header.body_offset);
+  check_nothing_follows(body, ascii ? text.position() : binary.position(), text.line(), header, err);
   return mesh;
 }
 

@@ -4,6 +4,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/input_file.h"
 #include "scene/colmap.h"
 #include "scene/image_store.h"
 #include "scene/local_origin.h"
@@ -73,9 +74,8 @@ void check_tiles(const Scene& scene, const std::filesystem::path& tiles_file, st
   for (std::size_t i = 0; i < scene.views.size(); ++i) names.emplace(scene.views[i].name, i);
   for (const Tile& t : scene.tiles) {
     const std::string where = tiles_file.string() + " (tile '" + t.id + "')";
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(t.mesh_path, ec))
-      problems.push_back(where + ": mesh file '" + t.mesh_path.string() + "' does not exist");
+    if (const std::string problem = core::input_file_problem(t.mesh_path); !problem.empty())
+      problems.push_back(where + ": mesh file '" + t.mesh_path.string() + "' " + problem);
     for (const std::string& c : t.cameras)
       if (!names.count(c)) problems.push_back(where + ": names unknown camera '" + c + "'");
   }
@@ -103,8 +103,6 @@ void move_to_local_frame(Scene& scene) {
 
 Scene load_scene(const std::filesystem::path& path) {
   const std::filesystem::path file = scene_file_of(path);
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) throw SceneError("scene '" + file.string() + "': file does not exist");
   const SceneDescription d = read_scene_json(file);
 
   Scene scene;

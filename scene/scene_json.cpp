@@ -1,11 +1,10 @@
 #include "scene/scene_json.h"
 
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 #include "scene/scene.h"
 
 namespace utx::scene {
@@ -20,11 +19,10 @@ std::string path_for_json(const std::filesystem::path& path, const std::filesyst
 }
 
 SceneDescription read_scene_json(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError("scene '" + file.string() + "': cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene_json(text.str(), file);
+  std::string text;
+  if (const std::string problem = core::read_input_file(file, kSceneJsonMaxBytes, text); !problem.empty())
+    throw SceneError("scene '" + file.string() + "': " + problem);
+  return parse_scene_json(text, file);
 }
 
 SceneDescription parse_scene_json(std::string_view text, const std::filesystem::path& file) {

@@ -5,6 +5,7 @@
 // "format" is "colmap" (text or binary model folder) or "cam" (MVS-Texturing folder of images and
 // .cam files; "images" may then be omitted). "tiles" is optional. Paths are relative to the file.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -25,7 +26,12 @@ struct SceneDescription {
   std::optional<Georeference> georeference;    // origin of the local ENU frame, when given
 };
 
-// Throws SceneError naming the file and the key.
+// A scene.json holds a few lines. The limit is the pipeline files' (graph/json_limits.h): it only
+// keeps a wrong path (a mesh, a photo archive) from being read whole.
+inline constexpr std::uintmax_t kSceneJsonMaxBytes = 16u << 20;
+
+// Throws SceneError naming the file and the key, or what the file is when it is not a regular file
+// of at most kSceneJsonMaxBytes.
 SceneDescription read_scene_json(const std::filesystem::path& file);
 // The same on the file's content (tests, fuzzing); `file` names it and locates relative paths.
 SceneDescription parse_scene_json(std::string_view text, const std::filesystem::path& file);

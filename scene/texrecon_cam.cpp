@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 #include "scene/image_store.h"
 
 namespace utx::scene {
@@ -56,6 +57,10 @@ std::vector<View> read_cam_folder(const std::filesystem::path& dir, std::vector<
   std::vector<View> views;
   for (const std::filesystem::path& image : images) {
     const std::filesystem::path cam_file = std::filesystem::path(image).replace_extension(".cam");
+    if (const std::string problem = core::input_file_problem(cam_file); !problem.empty()) {
+      problems.push_back(cam_file.string() + ": " + problem);
+      continue;
+    }
     std::ifstream cam_in(cam_file);
     std::string line1, line2;
     if (!cam_in || !std::getline(cam_in, line1)) {

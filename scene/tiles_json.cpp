@@ -1,13 +1,12 @@
 #include "scene/tiles_json.h"
 
 #include <cctype>
-#include <fstream>
-#include <sstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 #include "scene/scene_json.h"
 #include "scene/tile_id.h"
 
@@ -26,14 +25,12 @@ bool read_point(const nlohmann::json& j, Eigen::Vector3d& out) {
 }  // namespace
 
 std::vector<Tile> read_tiles_json(const std::filesystem::path& file, std::vector<std::string>& problems) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    problems.push_back(file.string() + ": cannot open the tiles file");
+  std::string text;
+  if (const std::string problem = core::read_input_file(file, kTilesJsonMaxBytes, text); !problem.empty()) {
+    problems.push_back(file.string() + ": the tiles file " + problem);
     return {};
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_tiles_json(text.str(), file, problems);
+  return parse_tiles_json(text, file, problems);
 }
 
 std::vector<Tile> parse_tiles_json(std::string_view text, const std::filesystem::path& file,

@@ -3,6 +3,7 @@
 //                         "box": {"min": [x, y, z], "max": [x, y, z]}, "cameras": ["img.png", ...]}]}
 // "cameras" is optional (absent = all views); paths are relative to the file; other keys are ignored.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -12,8 +13,14 @@
 
 namespace utx::scene {
 
+// Room for a million tiles of about a kilobyte each, or a hundred thousand that each name some
+// three hundred photos; the limit keeps a wrong path (a mesh, a photo archive) from being read
+// whole, and the parser's memory, a few times the text, within what such a scene's machine has.
+inline constexpr std::uintmax_t kTilesJsonMaxBytes = std::uintmax_t{1} << 30;
+
 // Mesh paths come back absolute-or-relative-to-cwd (joined with the file's folder). Throws
-// SceneError naming the file and the tile for every problem.
+// SceneError naming the file and the tile for every problem; a file that is not a regular file
+// of at most kTilesJsonMaxBytes is refused before it is read.
 std::vector<Tile> read_tiles_json(const std::filesystem::path& file);
 std::vector<Tile> read_tiles_json(const std::filesystem::path& file, std::vector<std::string>& problems);
 // The same on the file's content (tests, fuzzing); `file` names it and locates the meshes.

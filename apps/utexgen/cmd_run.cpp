@@ -428,7 +428,15 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
       report.tiles.push_back(std::move(r));
     }
 
-    const bool report_written = writer.finish(report, options.report);
+    bool report_written = false;
+    try {
+      report_written = writer.finish(report, options.report);
+    } catch (const std::exception&) {
+      // The run's own failure comes first (a full disk fails the tileset, then run.json): it is
+      // what the user has to act on, and run.json, which would have held it, is not there.
+      std::cerr << report.summary();
+      throw;
+    }
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     for (const auto& node : report.global_nodes)

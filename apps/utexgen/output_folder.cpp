@@ -45,6 +45,12 @@ void create_output_folders(const std::vector<fs::path>& folders) {
     const auto status = fs::status(folder, ec);
     if (fs::exists(status) && !fs::is_directory(status))
       throw OutputFolderError(2, "'" + folder.string() + "' is a file, not a folder (--out names the output folder)");
+    // A link to nothing would be reported by create_directories as "File exists".
+    if (!fs::exists(status) && fs::is_symlink(fs::symlink_status(folder, ec))) {
+      const fs::path target = fs::read_symlink(folder, ec);
+      throw OutputFolderError(2, "'" + folder.string() + "' is a symbolic link to '" + target.string() +
+                                     "', which does not exist (create that folder, or name another --out)");
+    }
     fs::create_directories(folder, ec);
     if (ec) throw OutputFolderError(1, "cannot create the folder '" + folder.string() + "': " + ec.message());
   }
@@ -53,8 +59,21 @@ void create_output_folders(const std::vector<fs::path>& folders) {
 OutputLock::OutputLock(const fs::path& out) : file_(out / kLockFileName) {
   create_output_folders({out});
   for (int attempt = 0; attempt < 16; ++attempt) {
-    fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw OutputFolderError(1, "cannot write in the output folder '" + out.string() + "': " + lock_errno_text(errno));
+    // Non-blocking: a FIFO in the lock's place must not stop the run here.
+    fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NONBLOCK, 0644);
+    const int open_error = errno;
+    struct stat found {};
+    const bool examined = fd_ >= 0 ? ::fstat(fd_, &found) == 0 : ::lstat(file_.c_str(), &found) == 0;
+    if (examined && !S_ISREG(found.st_mode)) {
+      // The folder is writable; something other than a file has taken the lock's place.
+      if (fd_ >= 0) ::close(fd_);
+      fd_ = -1;
+      throw OutputFolderError(2, "the lock file '" + file_.string() + "' is " +
+                                     (S_ISDIR(found.st_mode) ? "a folder" : "not a regular file") +
+                                     " (utexgen keeps its lock there; remove it, or use another --out)");
+    }
+    if (fd_ < 0)
+      throw OutputFolderError(1, "cannot write in the output folder '" + out.string() + "': " + lock_errno_text(open_error));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
       const std::string holder = read_holder(fd_);

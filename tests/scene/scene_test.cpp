@@ -157,7 +157,7 @@ TEST(LoadSceneErrors, EveryProblemIsReportedAtOnce) {
     FAIL() << "expected SceneError";
   } catch (const SceneError& e) {
     const std::string m = e.what();
-    EXPECT_THAT(m, HasSubstr("a.png': file does not exist"));
+    EXPECT_THAT(m, HasSubstr("a.png': does not exist"));
     EXPECT_THAT(m, HasSubstr("b.png' is 20x24 but its camera says 32x24"));
     EXPECT_THAT(m, HasSubstr("c.png"));
     EXPECT_THAT(m, HasSubstr("cameras.txt:2 (camera 2): focal length must be positive"));
