@@ -178,16 +178,28 @@ constexpr std::size_t kBinaryTrailingTolerance = 64;
 // How much of an ASCII file's end is looked at for binary bytes before the file is read.
 constexpr std::size_t kPlyTextTailBytes = 4096;
 
+// A header line as quoted in a message: a line of a file that is no PLY file can be a megabyte long.
+std::string shown(std::string_view text) {
+  constexpr std::size_t kShown = 80;
+  if (text.size() <= kShown) return std::string(text);
+  return std::string(text.substr(0, kShown)) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
 // `bytes` is the file, or its first kMaxHeaderBytes when the file is `file_size` bytes long.
 Header parse_header(std::string_view bytes_given, std::uintmax_t file_size, const MeshFileError& err) {
   const std::string_view bytes = bytes_given.substr(0, kMaxHeaderBytes);
   Header header;
   std::size_t pos = 0, line_number = 0;
   bool saw_format = false;
+  const auto fail_unended = [&] {
+    err.fail("header has no 'end_header' line in its first " + std::to_string(kMaxHeaderBytes) +
+             " bytes (a PLY header is at most that long)");
+  };
   auto next_line = [&](std::string& line) {
     if (pos >= bytes.size()) return false;
     std::size_t end = pos;
     while (end < bytes.size() && bytes[end] != '\n') ++end;
+    if (end == bytes.size() && file_size > bytes.size()) fail_unended();  // the line goes on past the bound
     line.assign(bytes.substr(pos, end - pos));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     pos = end < bytes.size() ? end + 1 : end;
@@ -198,9 +210,7 @@ Header parse_header(std::string_view bytes_given, std::uintmax_t file_size, cons
   if (!next_line(line) || line != "ply") err.fail("not a PLY file (first line is not 'ply')");
   while (true) {
     if (!next_line(line)) {
-      if (file_size > bytes.size())
-        err.fail("header has no 'end_header' line in its first " + std::to_string(kMaxHeaderBytes) +
-                 " bytes (a PLY header is at most that long)");
+      if (file_size > bytes.size()) fail_unended();
       err.fail("header has no 'end_header' line");
     }
     std::istringstream words(line);
@@ -224,7 +234,7 @@ Header parse_header(std::string_view bytes_given, std::uintmax_t file_size, cons
       const char* count_end = count_text.data() + count_text.size();
       const auto [parsed_end, parse_error] = std::from_chars(count_text.data(), count_end, e.count);
       if (e.name.empty() || count_text.empty() || parse_error != std::errc{} || parsed_end != count_end)
-        err.fail(where() + ": malformed element line '" + line + "' (expected 'element NAME COUNT')");
+        err.fail(where() + ": malformed element line '" + shown(line) + "' (expected 'element NAME COUNT')");
       header.elements.push_back(std::move(e));
     } else if (keyword == "property") {
       if (header.elements.empty()) err.fail(where() + ": property before any element");
@@ -236,14 +246,14 @@ Header parse_header(std::string_view bytes_given, std::uintmax_t file_size, cons
         words >> count_type >> item_type >> p.name;
         p.is_list = true;
         if (!scalar_from_name(count_type, p.count_type) || !scalar_from_name(item_type, p.type) || p.name.empty())
-          err.fail(where() + ": malformed list property '" + line + "'");
+          err.fail(where() + ": malformed list property '" + shown(line) + "'");
       } else {
         words >> p.name;
-        if (!scalar_from_name(type, p.type) || p.name.empty()) err.fail(where() + ": malformed property '" + line + "'");
+        if (!scalar_from_name(type, p.type) || p.name.empty()) err.fail(where() + ": malformed property '" + shown(line) + "'");
       }
       header.elements.back().properties.push_back(p);
     } else {
-      err.fail(where() + ": unknown keyword '" + keyword + "'");
+      err.fail(where() + ": unknown keyword '" + shown(keyword) + "'");
     }
   }
   if (!saw_format) err.fail("header has no 'format' line");

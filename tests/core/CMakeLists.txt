@@ -1,1 +1,1 @@
-utexgen_add_test(utexgen_core_tests SOURCES allocator_tuning_test.cpp hash_test.cpp LIBS utexgen_core)
+utexgen_add_test(utexgen_core_tests SOURCES allocator_tuning_test.cpp hash_test.cpp input_file_test.cpp LIBS utexgen_core)

@@ -10,8 +10,10 @@ utexgen_add_test(utexgen_scene_tests
     png_reader_test.cpp
     strip_cache_test.cpp
     mesh_test.cpp
+    mesh_input_test.cpp
     raycaster_test.cpp
     scene_test.cpp
+    scene_input_test.cpp
     tiling_test.cpp
   LIBS utexgen_scene utexgen_scene_index PkgConfig::libdeflate OpenImageIO::OpenImageIO)
 
