@@ -127,6 +127,29 @@ TEST_F(Faults, OutNamingARegularFileIsAnError) {
   EXPECT_EQ(read_text(file), "x");
 }
 
+TEST_F(Faults, OutNamingADanglingSymbolicLinkIsAnError) {
+  const fs::path link = root() / "dangling_out";
+  fs::remove_all(link);
+  fs::create_symlink(root() / "no_such_folder", link);
+  const Outcome r = run(link);
+  EXPECT_EQ(r.exit_code, 2) << r.log;
+  EXPECT_THAT(r.log, HasSubstr("'" + link.string() + "' is a symbolic link to '" + (root() / "no_such_folder").string() +
+                               "', which does not exist"));
+  EXPECT_THAT(r.log, Not(HasSubstr("File exists")));
+  EXPECT_FALSE(fs::exists(root() / "no_such_folder"));
+}
+
+TEST_F(Faults, LockFileThatIsAFolderIsNamed) {
+  const fs::path out = fresh("lock_is_a_folder");
+  fs::create_directories(out / ".utexgen.lock");
+  const Outcome r = run(out);
+  EXPECT_EQ(r.exit_code, 2) << r.log;
+  EXPECT_THAT(r.log, HasSubstr("the lock file '" + (out / ".utexgen.lock").string() + "' is a folder"));
+  EXPECT_THAT(r.log, HasSubstr("nothing was run"));
+  EXPECT_THAT(r.log, Not(HasSubstr("cannot write in the output folder")));
+  EXPECT_FALSE(fs::exists(out / "tiles"));
+}
+
 TEST_F(Faults, OutputFolderThatCannotBeWrittenIsAnError) {
   if (!running_as_root() && ::access("/", W_OK) == 0) GTEST_SKIP() << "permissions are not enforced for this user";
   const fs::path locked = root() / "locked";
@@ -242,6 +265,21 @@ TEST_F(Faults, FullDiskWhileDepthMapsAreWrittenEndsWithAMessage) {
   EXPECT_EQ(r.exit_code, 1) << r.log;
   EXPECT_THAT(r.log, HasSubstr("No space left on device"));
   EXPECT_THAT(r.log, HasSubstr("global/depth"));
+}
+
+TEST_F(Faults, FullDiskDuringTheTilesetPrintsItsErrorBeforeTheRunRecordsOne) {
+  // Every tile unchanged, the tileset to rebuild: its first file fails, then run.json does.
+  const fs::path out = fresh("tileset_full");
+  fs::copy(reference(), out, fs::copy_options::recursive);
+  fs::remove_all(out / "3dtiles");
+  Spawn limited;
+  limited.file_size_limit = 1024;  // above the lock and the mesh check record, below a tile model and run.json
+  const Outcome r = run(out, {"--no-report"}, limited);
+  EXPECT_EQ(r.exit_code, 1) << r.log;
+  EXPECT_THAT(r.log, HasSubstr("run failed: after-tiles node 'tileset' failed: cannot write '" + (out / "3dtiles").string()));
+  EXPECT_THAT(r.log, HasSubstr("utexgen run: cannot write '" + (out / "run.json").string() + "': File too large"));
+  EXPECT_LT(r.log.find("node 'tileset' failed"), r.log.find("cannot write '" + (out / "run.json").string()));
+  EXPECT_EQ(leftovers(out), std::vector<std::string>{});
 }
 
 // --- item 2: a damaged cache is rebuilt with a warning ------------------------------------------
@@ -509,6 +547,48 @@ TEST_F(Faults, MessagesNameTheRealCause) {
   EXPECT_EQ(report.exit_code, 1) << report.log;
   EXPECT_THAT(report.log, HasSubstr("the report could not be written"));
   EXPECT_TRUE(tiles_of(blocked) == tiles_of(reference()));
+}
+
+// --- issue 36, item 10: input that is not what it claims ----------------------------------------
+
+TEST_F(Faults, SceneInputThatIsNotARegularFileIsRefusedAtLoad) {
+  // Photos: a FIFO (OpenImageIO's probe waited on it for ever), the zero device (read without end),
+  // a folder ("Empty file"), a looping link (a raw filesystem error, exit 1). All in one list.
+  const fs::path bad = scene_copy("scene_not_files", [](json&) {});
+  const fs::path images = bad / "images";
+  std::vector<fs::path> photos;
+  for (const auto& e : fs::directory_iterator(images)) photos.push_back(e.path());
+  std::sort(photos.begin(), photos.end());
+  ASSERT_GE(photos.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) fs::remove(photos[i]);
+  ASSERT_EQ(::mkfifo(photos[0].c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", photos[1]);
+  fs::create_directories(photos[2]);
+  fs::create_symlink(photos[3], photos[3]);
+  const fs::path out = fresh("not_files");
+  const Outcome r = run_utexgen({{"run", kPipeline.string(), "--scene", bad.string(), "--out", out.string()}, root() / "not_files.log"});
+  EXPECT_EQ(r.exit_code, 2) << r.log;
+  EXPECT_THAT(r.log, HasSubstr("has 4 problem(s)"));
+  EXPECT_THAT(r.log, HasSubstr("image '" + photos[0].string() + "': is a FIFO (named pipe), not a regular file"));
+  EXPECT_THAT(r.log, HasSubstr("image '" + photos[1].string() + "': is a character device, not a regular file"));
+  EXPECT_THAT(r.log, HasSubstr("image '" + photos[2].string() + "': is a folder, not a file"));
+  EXPECT_THAT(r.log, HasSubstr("image '" + photos[3].string() + "': is a symbolic link that loops"));
+  EXPECT_THAT(r.log, HasSubstr("nothing was run"));
+  EXPECT_FALSE(fs::exists(out));
+
+  // scene.json that is the zero device (it took gigabytes in seconds), tiles.json far too large.
+  const fs::path zero_scene = scene_copy("scene_zero", [](json&) {});
+  fs::remove(zero_scene / "scene.json");
+  fs::create_symlink("/dev/zero", zero_scene / "scene.json");
+  const Outcome zero = run_utexgen({{"run", kPipeline.string(), "--scene", zero_scene.string(), "--out", out.string()}, root() / "zero.log"});
+  EXPECT_EQ(zero.exit_code, 2) << zero.log;
+  EXPECT_THAT(zero.log, HasSubstr("scene '" + (zero_scene / "scene.json").string() + "': is a character device, not a regular file"));
+  const fs::path huge_tiles = scene_copy("scene_huge_tiles", [](json&) {});
+  fs::resize_file(huge_tiles / "tiles.json", (std::uintmax_t{1} << 30) + 1);  // sparse
+  const Outcome huge = run_utexgen({{"run", kPipeline.string(), "--scene", huge_tiles.string(), "--out", out.string()}, root() / "huge_tiles.log"});
+  EXPECT_EQ(huge.exit_code, 2) << huge.log;
+  EXPECT_THAT(huge.log, HasSubstr("tiles.json: the tiles file is 1073741825 bytes, more than the limit of 1073741824 bytes"));
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
