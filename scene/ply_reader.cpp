@@ -199,7 +199,10 @@ Header parse_header(std::string_view bytes_given, std::uintmax_t file_size, cons
     if (pos >= bytes.size()) return false;
     std::size_t end = pos;
     while (end < bytes.size() && bytes[end] != '\n') ++end;
-    if (end == bytes.size() && file_size > bytes.size()) fail_unended();  // the line goes on past the bound
+    if (end == bytes.size() && file_size > bytes.size()) {  // the line goes on past the bound
+      if (line_number == 0) err.fail("not a PLY file (first line is not 'ply')");
+      fail_unended();
+    }
     line.assign(bytes.substr(pos, end - pos));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     pos = end < bytes.size() ? end + 1 : end;

@@ -86,7 +86,7 @@ TEST(MeshInput, BinaryPlyFarLargerThanItsHeaderDeclaresIsRefusedBeforeItIsRead) 
 
 TEST(MeshInput, AsciiPlyWithDataAfterTheDeclaredElementsIsRefused) {
   EXPECT_EQ(parse_error(kAsciiTriangle + "\n\n  \r\n"), "");  // white space after the last element is fine
-  // A fourth vertex line and a second face: the header's counts say less than the file holds.
+  // A second face: the header's counts say less than the file holds, and the face would be lost.
   EXPECT_THAT(parse_error(kAsciiTriangle + "\n3 0 2 1\n"),
               HasSubstr("mesh 'm.ply': line 15: data after the last element the header declares"));
 }
@@ -111,6 +111,10 @@ TEST(MeshInput, HeaderWithoutEndIsRefusedWithinItsFirstMebibyte) {
   const fs::path path = dir.write("endless.ply", "ply\nformat binary_little_endian 1.0\n");
   fs::resize_file(path, std::uintmax_t{2} << 30);
   EXPECT_THAT(load_error(path), HasSubstr("endless.ply': header has no 'end_header' line in its first 1048576 bytes"));
+  // Two gigabytes of zeros are no PLY file at all.
+  const fs::path zeros = dir.write("zeros.ply", "");
+  fs::resize_file(zeros, std::uintmax_t{2} << 30);
+  EXPECT_THAT(load_error(zeros), HasSubstr("zeros.ply': not a PLY file (first line is not 'ply')"));
   // A short file without end_header keeps its message.
   EXPECT_THAT(parse_error("ply\nformat ascii 1.0\n"), HasSubstr("header has no 'end_header' line"));
 }
