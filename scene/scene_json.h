@@ -7,6 +7,7 @@
 // by default <stem>.list.txt or list.txt beside it) or "odm" (an OpenDroneMap project folder).
 // "images" is required for "colmap" only. "tiles" is optional. Paths are relative to the file.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -34,7 +35,12 @@ struct SceneDescription {
   std::vector<std::string> notes;  // for the user (how a georeference was derived); never written
 };
 
-// Throws SceneError naming the file and the key.
+// A scene.json holds a few lines. The limit is the pipeline files' (graph/json_limits.h): it only
+// keeps a wrong path (a mesh, a photo archive) from being read whole.
+inline constexpr std::uintmax_t kSceneJsonMaxBytes = 16u << 20;
+
+// Throws SceneError naming the file and the key, or what the file is when it is not a regular file
+// of at most kSceneJsonMaxBytes.
 SceneDescription read_scene_json(const std::filesystem::path& file);
 // The same on the file's content (tests, fuzzing); `file` names it and locates relative paths.
 SceneDescription parse_scene_json(std::string_view text, const std::filesystem::path& file);

@@ -20,7 +20,13 @@ std::string lowercase_extension(const std::filesystem::path& path) {
 
 SceneDescription describe_scene_source(const std::filesystem::path& path, const SceneSourceOptions& options) {
   std::error_code ec;
-  const bool is_file = std::filesystem::is_regular_file(path, ec);
+  // Anything but a folder is a file here, a FIFO or a device included: scene.json's reader names
+  // what it is instead of its being taken for a folder of cameras.
+  const auto entry_exists = [&](const std::filesystem::path& p) {
+    return std::filesystem::symlink_status(p, ec).type() != std::filesystem::file_type::not_found &&
+           std::filesystem::symlink_status(p, ec).type() != std::filesystem::file_type::none;
+  };
+  const bool is_file = entry_exists(path) && !std::filesystem::is_directory(path, ec);
   const std::string ext = lowercase_extension(path);
   SceneDescription d;
   if (is_file && ext == ".nvm") {
@@ -29,7 +35,7 @@ SceneDescription describe_scene_source(const std::filesystem::path& path, const 
   } else if (is_file && ext == ".out") {
     d.camera_format = CameraFormat::Bundler;
     d.cameras = path;
-  } else if (is_file || std::filesystem::is_regular_file(path / "scene.json", ec)) {
+  } else if (is_file || entry_exists(path / "scene.json")) {
     d = read_scene_json(is_file ? path : path / "scene.json");
   } else if (is_odm_project(path)) {
     d.camera_format = CameraFormat::Odm;

@@ -12,8 +12,10 @@ utexgen_add_test(utexgen_scene_tests
     strip_cache_test.cpp
     tile_cells_test.cpp
     mesh_test.cpp
+    mesh_input_test.cpp
     raycaster_test.cpp
     scene_test.cpp
+    scene_input_test.cpp
     tiling_test.cpp
   LIBS utexgen_scene utexgen_scene_index PkgConfig::libdeflate OpenImageIO::OpenImageIO)
 target_compile_definitions(utexgen_scene_tests PRIVATE UTEXGEN_SCENE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/data")
