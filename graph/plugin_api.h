@@ -11,8 +11,7 @@ namespace utx::graph {
 
 // Bump whenever a type crossing the plugin boundary changes layout (NodeDescriptor, Registry,
 // Packet, NodeContext, Params, ...): plugins built against another version must not be called.
-// 2: Packet carries whether take() may move its value. 3: node types registered apart from their
-// implementations (NodeType, NodeImpl, Registry::add_type / add_impl); Params may log reads.
+// What each version changed: docs/architecture.md, Plugins.
 inline constexpr int kPluginAbiVersion = 4;
 
 // Layout frozen forever: abi_version stays the first member so any version can be read.

@@ -118,7 +118,7 @@ Scene load_scene(const std::filesystem::path& path) { return load_scene(path, Sc
 
 Scene load_scene(const std::filesystem::path& path, const SceneSourceOptions& options) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw SceneError("scene '" + path.string() + "': file does not exist");
+  if (!std::filesystem::exists(path, ec)) throw SceneError("scene '" + path.string() + "': does not exist");
   const SceneDescription d = describe_scene_source(path, options);
   const std::filesystem::path file =
       std::filesystem::is_directory(path, ec) && std::filesystem::is_regular_file(path / "scene.json", ec) ? path / "scene.json" : path;

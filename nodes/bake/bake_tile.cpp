@@ -342,12 +342,15 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   } else {
     result.delivered_faces = mesh.num_faces();
   }
-  if (result.delivered_faces == 0)
-    warn("Bake: tile " + tile.id + ": no face lies in the tile's cell; its files are empty");
+  // glTF has no empty mesh (a mesh holds at least one primitive), so a tile that delivers nothing
+  // has no GLB; the tileset leaves it out as it does a tile without one.
+  const bool empty_delivery = result.delivered_faces == 0;
+  if (empty_delivery)
+    warn("Bake: tile " + tile.id + ": no face lies in the tile's cell; its OBJ is empty and it has no GLB");
   write_obj(*delivered, staging.dir());
   files.push_back(tile.id + ".obj");
   files.push_back(tile.id + ".mtl");
-  if (options.write_glb) {
+  if (options.write_glb && !empty_delivery) {
     files.push_back(tile.id + ".glb");
     write_glb(*delivered, staging.dir(), staging.dir() / files.back());
   }
@@ -359,7 +362,7 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
   const std::filesystem::path dir = tile.output_dir;
   result.obj_path = dir / (tile.id + ".obj");
   result.mtl_path = dir / (tile.id + ".mtl");
-  if (options.write_glb) result.glb_path = dir / (tile.id + ".glb");
+  if (options.write_glb && !empty_delivery) result.glb_path = dir / (tile.id + ".glb");
   result.faces_json_path = dir / (tile.id + ".faces.json");
   for (std::size_t p = 0; p < layout.pages.size(); ++p) result.page_paths.push_back(dir / layout.page_file(static_cast<int>(p)));
   result.total_seconds = seconds_since(start);

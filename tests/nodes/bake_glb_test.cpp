@@ -45,7 +45,7 @@ struct BakedPlane {
 };
 
 BakedPlane bake_plane(const std::string& name, const std::vector<std::pair<std::string, nlohmann::json>>& params,
-                      std::filesystem::path root = {}) {
+                      std::filesystem::path root = {}, const scene::Tile* scene_tile = nullptr) {
   if (root.empty()) root = bake_test::fresh_dir(name);
   auto sc = std::make_shared<scene::Scene>();
   for (int v = 0; v < 2; ++v) {
@@ -65,6 +65,7 @@ BakedPlane bake_plane(const std::string& name, const std::vector<std::pair<std::
   });
   nodes::TileInput tile;
   tile.id = "g";
+  tile.tile = scene_tile;
   tile.mesh = mesh;
   tile.output_dir = root / "tiles" / "g";
   graph::Registry registry;
@@ -124,6 +125,22 @@ TEST(BakeGlb, JpegPagesAreWrittenEmbeddedAsImageJpegAndNamedByTheMtl) {
   const BakedPlane again = bake_plane("glb_jpeg", {{"page_format", "png"}}, baked.root);
   for (const auto& page : result.page_paths) EXPECT_FALSE(std::filesystem::exists(page)) << page;
   for (const auto& page : again.result.page_paths) EXPECT_EQ(page.extension(), ".png");
+}
+
+// A tile whose cell holds none of its faces (all of them are its neighbours' to deliver) writes
+// no GLB: glTF has no valid empty mesh. Its OBJ is empty and a warning names the tile.
+TEST(BakeGlb, ATileThatDeliversNoFaceWritesNoGlb) {
+  scene::Tile far_cell;
+  far_cell.id = "g";
+  far_cell.box.extend(Eigen::Vector3d(-1, -0.6, -1));
+  far_cell.box.extend(Eigen::Vector3d(1, 0.6, 1));
+  far_cell.cell = scene::TileCell{5, 5, 6, 6};
+  far_cell.overlap = scene::TileOverlap::Copied;
+  const BakedPlane baked = bake_plane("bake_glb_empty_cell", {}, {}, &far_cell);
+  EXPECT_EQ(baked.result.delivered_faces, 0u);
+  EXPECT_TRUE(baked.result.glb_path.empty());
+  EXPECT_FALSE(std::filesystem::exists(baked.root / "tiles" / "g" / "g.glb"));
+  EXPECT_TRUE(std::filesystem::exists(baked.root / "tiles" / "g" / "g.obj"));
 }
 
 TEST(BakeGlb, ParsesBackAndMatchesTheObj) {
