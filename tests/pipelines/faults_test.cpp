@@ -271,7 +271,7 @@ TEST_F(Faults, FullDiskDuringTheTilesetPrintsItsErrorBeforeTheRunRecordsOne) {
   fs::copy(reference(), out, fs::copy_options::recursive);
   fs::remove_all(out / "3dtiles");
   Spawn limited;
-  limited.file_size_limit = 1024;  // above the lock and the mesh check record, below a tile model and run.json
+  limited.file_size_limit = 3072;  // above the lock and the mesh check record, below a tileset level and run.json
   const Outcome r = run(out, {"--no-report"}, limited);
   EXPECT_EQ(r.exit_code, 1) << r.log;
   EXPECT_THAT(r.log, HasSubstr("run failed: after-tiles node 'tileset' failed: cannot write '" + (out / "3dtiles").string()));
