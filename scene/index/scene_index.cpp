@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <mutex>
 #include <fstream>
 #include <functional>
@@ -102,6 +103,21 @@ void voxelise_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const
   const double n_len = n.norm();
   const bool has_plane = n_len > 0;
   const Eigen::Vector3d unit_n = has_plane ? Eigen::Vector3d(n / n_len) : Eigen::Vector3d::Zero();
+  // Most triangles of a mesh span a few voxels: testing each of their box's voxels costs less than
+  // setting up the columns.
+  constexpr std::int64_t kSmallBox = 64;
+  const Eigen::Array<std::int64_t, 3, 1> extent = (last - first).array().cast<std::int64_t>() + 1;
+  if (extent.prod() <= kSmallBox) {
+    for (int k = first.z(); k <= last.z(); ++k)
+      for (int j = first.y(); j <= last.y(); ++j)
+        for (int i = first.x(); i <= last.x(); ++i) {
+          const Eigen::Vector3d centre(i + 0.5, j + 0.5, k + 0.5);
+          const double plane = unit_n.dot(centre - a);
+          if (plane * plane > kHalfDiagonalSq) continue;
+          if (squared_distance_to_triangle(centre, a, b, c) <= kHalfDiagonalSq) acc.setValueOn(Coord(i, j, k));
+        }
+    return;
+  }
   int w = 0;
   if (has_plane) {
     unit_n.cwiseAbs().maxCoeff(&w);
