@@ -50,7 +50,7 @@ enum class Durability { Synced, Unsynced };
 void write_file_atomically(const std::filesystem::path& target, const std::function<void(std::ostream&)>& write,
                            Durability durability = Durability::Synced);
 
-// The same, also checksumming the bytes on their way (FNV-1a goes at about 0.4 GB/s, so only where
+// The same, also checksumming the bytes on their way (FNV-1a goes a byte at a time, so only where
 // the stamp is kept as a completion record), and returning their stamp.
 FileStamp write_file_atomically_stamped(const std::filesystem::path& target,
                                         const std::function<void(std::ostream&)>& write);

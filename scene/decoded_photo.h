@@ -80,7 +80,7 @@ class DecodedPhoto {
 
 // The checksum of a strip of samples: 64-bit, word by word in four lanes. Not core::Fnv1a64, the
 // tree's hash for keys and manifests: strips are checked on every read, and FNV-1a goes a byte at
-// a time, 30 times slower (docs/results.md).
+// a time (docs/results.md has the two speeds).
 std::uint64_t strip_checksum(const std::uint8_t* data, std::size_t bytes);
 
 }  // namespace utx::scene

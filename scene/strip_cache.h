@@ -5,9 +5,8 @@
 // Why not OpenImageIO's ImageCache for these files: OIIO 2.4 reads an untiled file's virtual tile
 // through ImageInput::read_scanlines with an explicit data type, which stages every strip in a
 // freshly allocated 64 MiB buffer before copying it out. glibc serves that buffer by mmap, so each
-// 4 KiB the decoder writes is a page fault: 245 per 1280 x 256 strip, about 640,000 in a medium
-// run. Decoding with read_native_scanlines straight into the strip that is kept avoids the faults
-// and the copy. OIIO headers stay in strip_cache.cpp.
+// page the decoder writes is a page fault (docs/results.md counts them on medium). Decoding with
+// read_native_scanlines straight into the strip that is kept avoids the faults and the copy. OIIO headers stay in strip_cache.cpp.
 
 #include <cstddef>
 #include <filesystem>

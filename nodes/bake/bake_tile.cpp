@@ -285,8 +285,8 @@ BakedTile bake_tile(const SceneContext& scene, const TileInput& tile, const Labe
     page_charts[static_cast<std::size_t>(layout.charts[c].page)].push_back(c);
   std::vector<std::size_t> covered(layout.charts.size(), 0);
   std::vector<std::string> files;
-  // PNG pages: zlib's fastest level with one row filter encode about three times faster than
-  // libpng's adaptive filtering at level 3, for files a few per cent larger (docs/results.md).
+  // PNG pages: zlib's fastest level with one row filter encode much faster than libpng's adaptive
+  // filtering at level 3, for files only a little larger (docs/results.md, Bake).
   scene::Srgb8Compression page_compression;
   page_compression.jpeg_quality = options.jpeg_quality;
   page_compression.png_level = 1;

@@ -35,7 +35,7 @@ void write_faces_sidecar(const TileLayout& layout, const std::vector<scene::View
   std::vector<int> face_view;
   std::vector<std::uint32_t> tile_face;
   std::vector<std::uint32_t> filled_faces;  // output positions of the faces filled without a photo
-  std::vector<int> face_adjustment;  // in thousandths: 1.1 MB of JSON for a medium tile's 80k faces
+  std::vector<int> face_adjustment;  // in thousandths: integers keep the JSON of a large tile small
   face_view.reserve(layout.mesh->num_faces());
   tile_face.reserve(layout.mesh->num_faces());
   for (const MaterialGroup& group : layout.groups)

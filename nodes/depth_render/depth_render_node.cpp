@@ -29,7 +29,7 @@
 namespace utx::nodes {
 namespace {
 
-constexpr int kVersion = 2;  // 2: depth from the 1/z gradient (may differ in the last bit; none did on synth medium)
+constexpr int kVersion = 2;  // 2: depth from the 1/z gradient (may differ from version 1 in the last bit)
 
 // Taken by both implementations: the type's shared parameters.
 struct DepthRenderOptions {
