@@ -17,29 +17,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/pipelines/utexgen_command.h"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-const fs::path kBinary = fs::path(UTEXGEN_BINARY_DIR) / "bin" / "utexgen";
 const fs::path kSource = fs::path(UTEXGEN_SOURCE_DIR);
 const fs::path kBrighton = kSource / "data" / "brighton_beach_1000";
 const fs::path kExports = kSource / "tests" / "scene" / "data" / "sfm_exports";
 const fs::path kMesh = kBrighton / "mesh_sparse_fixedf_delaunay25d_enu.ply";
 
-int utexgen(const std::string& args, const fs::path& log) {
-  const std::string command = kBinary.string() + " " + args + " >" + log.string() + " 2>&1";
-  const int rc = std::system(command.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-json read_json(const fs::path& file) { return json::parse(read_text(file)); }
+using utx::test::read_json;
+using utx::test::read_text;
+using utx::test::utexgen;
 
 // Per face of the tile mesh, the file name of the photo that textures it ("" for none). ODM's
 // NVM names photos with their folder; the file name is what identifies the photo.

@@ -22,6 +22,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "tests/pipelines/utexgen_command.h"
 #include <OpenImageIO/imageio.h>
 
 #include "scene/mesh.h"
@@ -32,21 +34,12 @@ namespace scene = utx::scene;
 
 namespace {
 
-const fs::path kBinary = fs::path(UTEXGEN_BINARY_DIR) / "bin" / "utexgen";
+const fs::path& kBinary = utx::test::utexgen_path();
 const fs::path kSource = fs::path(UTEXGEN_SOURCE_DIR);
 
-int utexgen(const std::string& args, const fs::path& log) {
-  const std::string command = kBinary.string() + " " + args + " >" + log.string() + " 2>&1";
-  const int rc = std::system(command.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-json read_json(const fs::path& file) { return json::parse(read_text(file)); }
+using utx::test::read_json;
+using utx::test::read_text;
+using utx::test::utexgen;
 
 // One folder per test binary run, shared by the tests below (synth once, run twice).
 class TinySurvey : public ::testing::Test {
