@@ -90,13 +90,23 @@ std::uint8_t srgb8_from_linear(float linear) {
 
 namespace {
 
+// Maps of codes (write_code_map): no colour space, tiled and compressed.
+constexpr int kCodeMapTile = 64;
+
 void write_typed(const std::filesystem::path& path, int width, int height, int channels, OIIO::TypeDesc type,
-                 const void* data, Encoding encoding, const Srgb8Compression& compression = {}) {
+                 const void* data, Encoding encoding, const Srgb8Compression& compression = {},
+                 bool code_map = false) {
   auto out = OIIO::ImageOutput::create(path.string());  // format from the target's extension
   if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
   OIIO::ImageSpec spec(width, height, channels, type);
-  if (encoding != Encoding::LinearFloat) spec.attribute("oiio:ColorSpace", "sRGB");
+  if (encoding != Encoding::LinearFloat && !code_map) spec.attribute("oiio:ColorSpace", "sRGB");
   const std::string format = out->format_name();
+  if (code_map) {
+    if (format != "tiff") fail(path, "a map of codes is written as TIFF (.tif), not " + format);
+    // OIIO's TIFF writer adds the horizontal predictor to deflate for integer samples.
+    spec.attribute("compression", "zip");
+    spec.tile_width = spec.tile_height = kCodeMapTile;
+  }
   // Stated rather than left to the library default, so photos written here have a known quality.
   if (format == "jpeg") spec.attribute("Compression", "jpeg:" + std::to_string(std::clamp(compression.jpeg_quality, 1, 100)));
   // Level 3 instead of zlib's 6 by default: much faster for files a few per cent larger. Bake's
@@ -175,6 +185,11 @@ void write_image(const std::filesystem::path& path, int width, int height, int c
     words[i] = static_cast<std::uint16_t>((is_alpha(i) ? v : linear_to_srgb(v)) * 65535.0f + 0.5f);
   }
   write_typed(path, width, height, channels, OIIO::TypeDesc::UINT16, words.data(), encoding);
+}
+
+void write_code_map(const std::filesystem::path& path, int width, int height, const std::vector<std::uint16_t>& codes) {
+  checked_count(path, width, height, 1, codes.size());
+  write_typed(path, width, height, 1, OIIO::TypeDesc::UINT16, codes.data(), Encoding::Srgb16, {}, /*code_map=*/true);
 }
 
 void write_srgb8_image(const std::filesystem::path& path, int width, int height, int channels,

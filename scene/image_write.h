@@ -20,6 +20,12 @@ enum class Encoding {
 void write_image(const std::filesystem::path& path, int width, int height, int channels,
                  const std::vector<float>& pixels, Encoding encoding);
 
+// A one-channel map of 16-bit codes stored as given, no curve (depth maps: nodes/common/depth_codes.h):
+// TIFF in 64x64 tiles, each deflated after the horizontal predictor, so a window reads only the
+// tiles it covers. Read back through ImageStore::read_channel as code / 65535. Throws ImageError
+// naming the file on failure; no partial file remains.
+void write_code_map(const std::filesystem::path& path, int width, int height, const std::vector<std::uint16_t>& codes);
+
 // The 8-bit sRGB code of a linear value in [0, 1] (clamped), exactly as `write_image` encodes it,
 // so large images can be held already encoded (one byte per channel instead of four).
 std::uint8_t srgb8_from_linear(float linear);

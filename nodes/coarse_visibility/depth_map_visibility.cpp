@@ -70,7 +70,8 @@ class DepthMapVisibility : public graph::Node {
       const scene::PixelRect rect = depth_window(projected, info.width, info.height);
       if (rect.empty()) return;
       const scene::ImageRegion region = depth.read(out.view, rect);
-      const DepthMapWindow map{&region, info.width, info.height, zone, static_cast<float>(same_surface_ * zone)};
+      const DepthMapWindow map{&region, info.width, info.height, zone, static_cast<float>(same_surface_ * zone),
+                               info.codes.max_error()};
       std::size_t passed = 0;
       for (std::size_t b = 0; b < blocks.size(); ++b) {
         if (seen[b]) {
@@ -115,7 +116,9 @@ void register_depth_map_visibility(graph::Registry& registry) {
   d.type = "CoarseVisibility";
   d.impl = "depth_map";
   d.default_impl = true;
-  d.version = 2;  // 2: vertex sets against the interpolated map surface instead of the deepest sample
+  // 2: vertex sets against the interpolated map surface instead of the deepest sample; 3: margins
+  // widened by the error of the stored depths.
+  d.version = 3;
   d.doc =
       "Per face and view: in front, inside the photo, facing the camera within the angle limit, then "
       "the global depth map: clearly in front -> Visible, clearly behind -> rejected, inside the zone "

@@ -39,8 +39,8 @@ DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex&
       ++in_front;
     } else {
       const float face = tri.valid() ? tri.depth_at(Eigen::Vector2d(x + 0.5, y + 0.5)) : centroid_depth;
-      if (on_or_in_front(face, stored, map.same_surface)) ++in_front;
-      else if (face > stored + map.zone) ++behind;
+      if (on_or_in_front(face, stored, map.same_surface + map.stored_error)) ++in_front;
+      else if (face > stored + map.zone + map.stored_error) ++behind;
       else return DepthVerdict::Undecided;  // inside the zone: neither all in front nor all behind
     }
     if (in_front > 0 && behind > 0) return DepthVerdict::Undecided;  // a silhouette
@@ -52,16 +52,22 @@ bool vertex_depth_visible(const ProjectedVertex& v, const DepthMapWindow& map) {
   const Surrounding around(v.q, map.width, map.height);
   const double fx = std::clamp(v.q.x() - 0.5 - around.x0, 0.0, 1.0);
   const double fy = std::clamp(v.q.y() - 0.5 - around.y0, 0.0, 1.0);
+  double nearest_sample = std::numeric_limits<double>::infinity();
   auto inverse_depth = [&](int x, int y) {
     const float stored = map.depth(x, y);
-    return std::isfinite(stored) ? 1.0 / stored : 0.0;  // nothing rendered: infinitely far
+    if (!std::isfinite(stored)) return 0.0;  // nothing rendered: infinitely far
+    nearest_sample = std::min(nearest_sample, double(stored));
+    return 1.0 / stored;
   };
   const double interpolated =
       (1 - fy) * ((1 - fx) * inverse_depth(around.x0, around.y0) + fx * inverse_depth(around.x1, around.y0)) +
       fy * ((1 - fx) * inverse_depth(around.x0, around.y1) + fx * inverse_depth(around.x1, around.y1));
   if (!(interpolated > 0)) return true;
   const double surface = 1.0 / interpolated;
-  return v.z <= surface + map.zone + 1e-6 * surface;
+  // An error e in each sample moves the surface interpolated in 1/depth by at most (to first order)
+  // e * surface / (nearest sample): its derivative in each sample is weight * (surface / sample)^2.
+  const double error = map.stored_error * surface / nearest_sample;
+  return v.z <= surface + map.zone + error + 1e-6 * surface;
 }
 
 scene::PixelRect depth_window(const std::vector<ProjectedVertex>& projected, int width, int height) {

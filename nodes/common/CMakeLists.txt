@@ -2,6 +2,7 @@
 # Includes only core/, graph/, scene/ and itself.
 add_library(utexgen_node_common STATIC
   atlas_packer.cpp
+  depth_codes.cpp
   depth_maps.cpp
   edge_uses.cpp
   page_background.cpp

@@ -1,5 +1,7 @@
 #include "nodes/common/depth_maps.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -10,7 +12,13 @@ scene::ImageRegion DepthMaps::read(std::uint32_t view, scene::PixelRect rect) co
     throw std::out_of_range("DepthMaps: view " + std::to_string(view) + " out of range (" +
                             std::to_string(views.size()) + " depth maps)");
   if (images == nullptr) throw std::logic_error("DepthMaps: no image store to read depth maps through");
-  return images->read_channel(views[view].path, rect);
+  const DepthMapInfo& info = views[view];
+  const scene::ImageRegion stored = images->read_channel(info.path, rect);
+  // The store hands 16-bit samples over normalised to [0, 1]; the code is exactly recovered.
+  std::vector<float> depth(stored.data().size());
+  for (std::size_t i = 0; i < depth.size(); ++i)
+    depth[i] = info.codes.decode(static_cast<std::uint16_t>(std::lround(std::clamp(stored.data()[i], 0.0f, 1.0f) * 65535.0f)));
+  return scene::ImageRegion(stored.rect(), 1, std::move(depth));
 }
 
 scene::ImageRegion DepthMaps::read(std::uint32_t view) const {

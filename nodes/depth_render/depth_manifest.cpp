@@ -24,7 +24,7 @@ void write_depth_manifest(const std::filesystem::path& manifest, const std::stri
   nlohmann::json j;
   j["fingerprint"] = fingerprint;
   j["resolution"] = maps.resolution;
-  j["convention"] = "camera-z depth, +inf = no surface";
+  j["convention"] = "16-bit codes: camera-z depth = nearest + step * code, code 65535 = no surface";
   const bool any = maps.max_depth >= maps.min_depth;
   j["min_depth"] = any ? nlohmann::json(maps.min_depth) : nlohmann::json();
   j["max_depth"] = any ? nlohmann::json(maps.max_depth) : nlohmann::json();
@@ -40,7 +40,9 @@ void write_depth_manifest(const std::filesystem::path& manifest, const std::stri
                      {"checksum", core::to_hex(stamps[i].checksum)},
                      {"width", v.width},
                      {"height", v.height},
-                     {"scale", {v.scale.x(), v.scale.y()}}});
+                     {"scale", {v.scale.x(), v.scale.y()}},
+                     {"nearest", v.codes.nearest},
+                     {"step", v.codes.step}});
   }
   j["views"] = std::move(views);
   core::write_file_atomically(manifest, [&](std::ostream& out) { out << j.dump(1) << '\n'; });
@@ -69,7 +71,10 @@ std::optional<DepthMaps> read_depth_manifest(const std::filesystem::path& manife
       info.width = v.at("width").get<int>();
       info.height = v.at("height").get<int>();
       info.scale = Eigen::Vector2d(v.at("scale").at(0).get<double>(), v.at("scale").at(1).get<double>());
-      if (!v.contains("bytes") || !v.contains("checksum")) return std::nullopt;  // an older manifest: stale
+      // An older manifest: stale.
+      if (!v.contains("bytes") || !v.contains("checksum") || !v.contains("nearest")) return std::nullopt;
+      info.codes.nearest = v.at("nearest").get<double>();
+      info.codes.step = v.at("step").get<double>();
       recorded_bytes.push_back(v.at("bytes").get<std::uint64_t>());
       recorded_checksums.push_back(v.at("checksum").get<std::string>());
       maps.views.push_back(std::move(info));

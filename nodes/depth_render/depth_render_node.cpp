@@ -29,7 +29,7 @@
 namespace utx::nodes {
 namespace {
 
-constexpr int kVersion = 2;  // 2: depth from the 1/z gradient (may differ from version 1 in the last bit)
+constexpr int kVersion = 3;  // 2: depth from the 1/z gradient; 3: 16-bit codes in deflated TIFF, not float EXR
 
 // Taken by both implementations: the type's shared parameters.
 struct DepthRenderOptions {
@@ -182,17 +182,22 @@ class DepthRenderNode : public graph::Node {
     batch.views.resize(last - first);
     for (std::size_t v = first; v < last; ++v) {
       DepthBuffer& buffer = buffers[v - first];
+      float nearest = std::numeric_limits<float>::infinity(), farthest = 0;
       for (float d : buffer.depth)
         if (std::isfinite(d)) {
-          batch.min_depth = std::min(batch.min_depth, d);
-          batch.max_depth = std::max(batch.max_depth, d);
+          nearest = std::min(nearest, d);
+          farthest = std::max(farthest, d);
         }
+      batch.min_depth = std::min(batch.min_depth, nearest);
+      batch.max_depth = std::max(batch.max_depth, farthest);
       DepthMapInfo& info = batch.views[v - first];
       info.path = dir / depth_map_name(v);
       info.width = buffer.width;
       info.height = buffer.height;
       info.scale = buffer.scale;
-      scene::write_image(info.path, buffer.width, buffer.height, 1, buffer.depth, scene::Encoding::LinearFloat);
+      // Each map's codes span its own depths: the finest steps the 16 bits allow for that view.
+      info.codes = nearest <= farthest ? DepthCodes::spanning(nearest, farthest) : DepthCodes{};
+      scene::write_code_map(info.path, buffer.width, buffer.height, encode_depths(buffer.depth, info.codes));
       buffer = DepthBuffer();  // release as soon as written
     }
     return batch;
@@ -200,7 +205,7 @@ class DepthRenderNode : public graph::Node {
 
   static std::string depth_map_name(std::size_t view) {
     char name[32];
-    std::snprintf(name, sizeof name, "view_%05zu.exr", view);
+    std::snprintf(name, sizeof name, "view_%05zu.tif", view);
     return name;
   }
 
@@ -227,7 +232,7 @@ void DepthRenderNode::write_batch_record(const std::filesystem::path& record_fil
   nlohmann::json views = nlohmann::json::array();
   for (const DepthMapInfo& v : batch.views)
     views.push_back({{"file", v.path.filename().string()}, {"width", v.width}, {"height", v.height},
-                     {"scale", {v.scale.x(), v.scale.y()}}});
+                     {"scale", {v.scale.x(), v.scale.y()}}, {"nearest", v.codes.nearest}, {"step", v.codes.step}});
   const bool any = batch.max_depth >= batch.min_depth;
   const nlohmann::json record = {{"fingerprint", fingerprint},
                                  {"min_depth", any ? nlohmann::json(batch.min_depth) : nlohmann::json()},
@@ -263,6 +268,8 @@ DepthRenderNode::RenderedBatch DepthRenderNode::read_batch_record(const std::fil
       info.width = v.at("width").get<int>();
       info.height = v.at("height").get<int>();
       info.scale = Eigen::Vector2d(v.at("scale").at(0).get<double>(), v.at("scale").at(1).get<double>());
+      info.codes.nearest = v.at("nearest").get<double>();
+      info.codes.step = v.at("step").get<double>();
       batch.views.push_back(std::move(info));
     }
     return batch;
@@ -277,8 +284,9 @@ void register_depth_render(graph::Registry& registry) {
   graph::NodeType t;
   t.type = "DepthRender";
   t.doc = "Once per run: one global depth map per view from all tile meshes (one tile in memory at a time, "
-          "per-pixel minimum), stored as float EXR (camera-z, +inf = no surface) in global_dir/depth and reused "
-          "while cameras, meshes and parameters are unchanged.";
+          "per-pixel minimum), stored as 16-bit codes over each map's depth range (camera-z, a code for no "
+          "surface) in deflated tiled TIFF in global_dir/depth, and reused while cameras, meshes and parameters "
+          "are unchanged and every map matches its checksum.";
   t.scope = graph::Scope::Global;
   t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: views and tile meshes")};
   t.outputs = {graph::PortSpec::of<DepthMaps>("depth", "one depth map per view, read through the image cache")};

@@ -1,10 +1,10 @@
 # One test binary per node folder: utexgen_<folder>_tests.
 # --- node tests (one block each) ---
-utexgen_add_test(utexgen_depth_render_tests SOURCES depth_render_test.cpp visibility_registry.cpp
+utexgen_add_test(utexgen_depth_render_tests SOURCES depth_render_test.cpp depth_codes_test.cpp visibility_registry.cpp
   LIBS utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine utexgen_visibility_testing utexgen_scene_index utexgen_scene TBB::tbb)
 utexgen_add_test(utexgen_scene_index_tests SOURCES scene_index_test.cpp visibility_registry.cpp
   LIBS utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine utexgen_visibility_testing utexgen_scene_index utexgen_scene TBB::tbb)
-utexgen_add_test(utexgen_coarse_visibility_tests SOURCES coarse_visibility_test.cpp view_culling_test.cpp visibility_registry.cpp
+utexgen_add_test(utexgen_coarse_visibility_tests SOURCES coarse_visibility_test.cpp depth_test_margins_test.cpp view_culling_test.cpp visibility_registry.cpp
   LIBS utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine utexgen_visibility_testing utexgen_scene_index utexgen_scene TBB::tbb)
 utexgen_add_test(utexgen_ray_refine_tests SOURCES ray_refine_test.cpp visibility_registry.cpp
   LIBS utexgen_node_depth_render utexgen_node_scene_index utexgen_node_coarse_visibility utexgen_node_ray_refine utexgen_visibility_testing utexgen_scene_index utexgen_scene TBB::tbb)

@@ -224,7 +224,7 @@ TEST_F(Faults, FileSizeLimitAtEachKindOfWriteFailsCleanlyAndTheRerunRecovers) {
     const std::string name = e.path().filename().string();
     std::string kind = e.path().extension().string();
     if (name == "scene_index.vdb" || name == "run.json" || name == "index.html") kind = name;
-    if (e.path().parent_path().filename() == "depth" && kind == ".exr") kind = "depth map";
+    if (e.path().parent_path().filename() == "depth" && kind == ".tif") kind = "depth map";
     const auto size = e.file_size();
     if (size > 1 && (!smallest.count(kind) || size < smallest[kind])) smallest[kind] = size;
   }
@@ -289,7 +289,7 @@ TEST_F(Faults, DamagedSceneIndexAndDepthMapAreRebuiltWithAWarning) {
   fs::resize_file(vdb, fs::file_size(vdb) / 2);  // what a short write left before
   fs::path depth_map;
   for (const auto& e : fs::directory_iterator(out / "global" / "depth"))
-    if (e.path().extension() == ".exr") depth_map = e.path();
+    if (e.path().extension() == ".tif") depth_map = e.path();
   fs::resize_file(depth_map, fs::file_size(depth_map) - 100);
   const Outcome r = run(out, {"--force"});
   EXPECT_EQ(r.exit_code, 0) << r.log;
