@@ -39,7 +39,9 @@ DepthVerdict face_depth_verdict(const ProjectedVertex& a, const ProjectedVertex&
       ++in_front;
     } else {
       const float face = tri.valid() ? tri.depth_at(Eigen::Vector2d(x + 0.5, y + 0.5)) : centroid_depth;
-      if (on_or_in_front(face, stored, map.same_surface + map.stored_error)) ++in_front;
+      // Visible only if on the map's surface for every depth the stored one stands for, occluded
+      // only if behind every one of them.
+      if (on_or_in_front(face, stored, map.same_surface - map.stored_error)) ++in_front;
       else if (face > stored + map.zone + map.stored_error) ++behind;
       else return DepthVerdict::Undecided;  // inside the zone: neither all in front nor all behind
     }

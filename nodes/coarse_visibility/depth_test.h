@@ -5,8 +5,8 @@
 //   all four in front of the map, or behind it by at most `same_surface` -> Visible
 //   all four behind the map by more than `zone`                          -> Occluded
 //   otherwise (inside the zone, or a silhouette)                         -> Undecided, for RayRefine.
-// Both margins are widened by the error of the stored depths, so the quantisation only ever moves a
-// pair into Undecided, never between Visible and Occluded.
+// The error of the stored depths narrows `same_surface` and widens `zone` (and the vertex test's
+// margin), so the quantisation only ever moves a pair into Undecided, for RayRefine's exact test.
 // `same_surface` < `zone`: a face that close behind the map at every sample is on the surface the
 // map saw (its own, or a neighbour tile's slightly different copy of it), not hidden by it.
 
@@ -22,8 +22,8 @@ struct DepthMapWindow {
   int width = 0, height = 0;                   // of the whole depth map
   float zone = 0;                              // zone of uncertainty, scene units
   float same_surface = 0;                      // depth differences taken as the same surface
-  // Bound of the error of the stored depths (DepthCodes::max_error): the map is taken as anywhere
-  // within it, so a verdict holds for every depth the stored one could stand for.
+  // Bound of the error of the stored depths (DepthCodes::max_error): a verdict must hold for every
+  // depth within it of the stored one.
   float stored_error = 0;
   float depth(int x, int y) const { return *region->pixel(x, y); }
 };

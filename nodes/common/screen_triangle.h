@@ -1,7 +1,8 @@
 #pragma once
 // A triangle projected into a depth map, with perspective-correct depth. DepthRender rasterises
 // with it and CoarseVisibility evaluates a face's depth with it, so a face that won a pixel
-// reproduces the stored depth bit for bit and the depth test needs no slack for its own surface.
+// reproduces the rendered depth bit for bit and the depth test needs no slack for its own surface
+// beyond the error of the stored codes (nodes/common/depth_codes.h).
 
 #include <cmath>
 

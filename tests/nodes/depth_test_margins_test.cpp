@@ -30,11 +30,15 @@ DepthVerdict verdict(float face_depth, float stored_error) {
                             map.window(stored_error));
 }
 
-TEST(DepthTestMargins, ErrorOfTheStoredDepthsMovesVerdictsOnlyIntoUndecidedOrOntoTheSurface) {
-  // Behind the map by more than same_surface, less than the zone.
+TEST(DepthTestMargins, ErrorOfTheStoredDepthsMovesVerdictsOnlyIntoUndecided) {
+  // Behind the map by less than same_surface: its surface for an exact map, but the map's surface
+  // may really lie 0.02 nearer, which puts the face beyond same_surface.
+  EXPECT_EQ(verdict(kMapDepth + 0.04f, 0.0f), DepthVerdict::Visible);
+  EXPECT_EQ(verdict(kMapDepth + 0.04f, 0.02f), DepthVerdict::Undecided);
+  EXPECT_EQ(verdict(kMapDepth + 0.02f, 0.02f), DepthVerdict::Visible);
+  // Behind by more than same_surface, less than the zone: undecided either way.
   EXPECT_EQ(verdict(kMapDepth + 0.06f, 0.0f), DepthVerdict::Undecided);
-  // The map's surface may really lie 0.02 deeper: the face may be on it.
-  EXPECT_EQ(verdict(kMapDepth + 0.06f, 0.02f), DepthVerdict::Visible);
+  EXPECT_EQ(verdict(kMapDepth + 0.06f, 0.02f), DepthVerdict::Undecided);
   // Behind by a little more than the zone: hidden for an exact map, not for one that may be 0.02 off.
   EXPECT_EQ(verdict(kMapDepth + 0.11f, 0.0f), DepthVerdict::Occluded);
   EXPECT_EQ(verdict(kMapDepth + 0.11f, 0.02f), DepthVerdict::Undecided);
