@@ -93,6 +93,23 @@ namespace {
 // Maps of codes (write_code_map): no colour space, tiled and compressed.
 constexpr int kCodeMapTile = 64;
 
+// Tile by tile, each a full tile: the writer would fill the part of an edge tile beyond the image
+// from memory it never initialised (files of the same pixels then differ, in size too). Filled
+// here with the nearest pixel inside, which deflates to next to nothing.
+bool write_code_tiles(OIIO::ImageOutput& out, int width, int height, const std::uint16_t* codes) {
+  std::vector<std::uint16_t> tile(static_cast<std::size_t>(kCodeMapTile) * kCodeMapTile);
+  for (int y0 = 0; y0 < height; y0 += kCodeMapTile)
+    for (int x0 = 0; x0 < width; x0 += kCodeMapTile) {
+      for (int ty = 0; ty < kCodeMapTile; ++ty) {
+        const std::size_t row = static_cast<std::size_t>(std::min(y0 + ty, height - 1)) * width;
+        for (int tx = 0; tx < kCodeMapTile; ++tx)
+          tile[static_cast<std::size_t>(ty) * kCodeMapTile + tx] = codes[row + std::min(x0 + tx, width - 1)];
+      }
+      if (!out.write_tile(x0, y0, 0, OIIO::TypeDesc::UINT16, tile.data())) return false;
+    }
+  return true;
+}
+
 void write_typed(const std::filesystem::path& path, int width, int height, int channels, OIIO::TypeDesc type,
                  const void* data, Encoding encoding, const Srgb8Compression& compression = {},
                  bool code_map = false) {
@@ -129,15 +146,19 @@ void write_typed(const std::filesystem::path& path, int width, int height, int c
   // Encoded in memory, then written through the checked atomic writer: a failed write is then an
   // error naming the cause, never a partial file, and never reaches the EXR library, whose tiled
   // writer deadlocks when a write fails with zero worker threads (a full disk hung the process).
+  const auto write_pixels = [&] {
+    return code_map ? write_code_tiles(*out, width, height, static_cast<const std::uint16_t*>(data))
+                    : out->write_image(type, data);
+  };
   OIIO::Filesystem::IOVecOutput memory;
   if (out->supports("ioproxy") && out->set_ioproxy(&memory)) {
-    const bool ok = out->open(path.string(), spec) && out->write_image(type, data) && out->close();
+    const bool ok = out->open(path.string(), spec) && write_pixels() && out->close();
     if (!ok) fail(path, out->geterror());
     write_encoded(path, memory.buffer().data(), memory.buffer().size());
     return;
   }
   const std::filesystem::path temp = core::temporary_sibling(path);
-  const bool ok = out->open(temp.string(), spec) && out->write_image(type, data) && out->close();
+  const bool ok = out->open(temp.string(), spec) && write_pixels() && out->close();
   if (!ok) {
     const std::string why = out->geterror();
     std::error_code ec;
