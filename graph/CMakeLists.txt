@@ -16,6 +16,8 @@ add_library(utexgen_graph SHARED
   node_docs.cpp
   param.cpp
   pipeline.cpp
+  pipeline_extends.cpp
+  pipeline_json.cpp
   pipeline_load.cpp
   pipeline_validate.cpp
   plugin_loader.cpp

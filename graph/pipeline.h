@@ -51,7 +51,8 @@ struct PipelineDocument {
   std::filesystem::path base_dir;  // folder of the file; plugins are relative to it
 };
 
-// `--set NODE.PARAM=VALUE`: VALUE is parsed as JSON, else taken as a string.
+// `--set NODE.PARAM=VALUE`: VALUE is parsed as JSON, else taken as a string. PARAM `impl` chooses
+// the node's implementation instead (`--set graph_cut_select.impl=icm`).
 struct ParamOverride {
   std::string node;
   std::string param;
@@ -88,6 +89,9 @@ struct Pipeline {
   int max_tiles_in_flight = kDefaultTilesInFlight;
   RunSources sources;
   std::vector<PipelineNode> nodes;  // dependency order (ties by name): producers before consumers
+  // What validation left out without it being an error ("location: text"), for the caller to
+  // show: parameters of another implementation of the node's type than the one chosen.
+  std::vector<std::string> notes;
 
   const PipelineNode* find(const std::string& name) const;
   const RunSource* find_source(const std::string& name) const;

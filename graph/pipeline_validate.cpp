@@ -1,5 +1,6 @@
 // validate_pipeline: every check that needs the registry, all problems collected in one pass.
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "graph/edit_distance.h"
@@ -22,8 +23,14 @@ std::string node_pointer(const std::string& name) { return pointer_append("/node
 class Validator {
  public:
   Validator(const PipelineDocument& doc, const Registry& registry, const RunSources& sources,
-            const std::vector<ParamOverride>& overrides, Diagnostics& diagnostics)
-      : doc_(doc), registry_(registry), sources_(sources), overrides_(overrides), diag_(diagnostics) {}
+            const std::vector<ParamOverride>& overrides, const std::map<std::string, std::string>& impl_set_at,
+            Diagnostics& diagnostics)
+      : doc_(doc),
+        registry_(registry),
+        sources_(sources),
+        overrides_(overrides),
+        impl_set_at_(impl_set_at),
+        diag_(diagnostics) {}
 
   std::optional<Pipeline> run() {
     const std::size_t errors_before = diag_.size();
@@ -51,6 +58,7 @@ class Validator {
     pipeline.on_error = doc_.on_error;
     pipeline.max_tiles_in_flight = doc_.max_tiles_in_flight;
     pipeline.sources = sources_;
+    pipeline.notes = std::move(notes_);
     for (const auto& name : order) pipeline.nodes.push_back(std::move(nodes.at(name)));
     return pipeline;
   }
@@ -80,7 +88,9 @@ class Validator {
     } else {
       std::vector<std::string> plain;
       for (const auto* i : impls) plain.push_back(i->impl);
-      diag_.error(DiagnosticKind::UnknownImpl, pointer_append(node_pointer(name), "impl"),
+      const auto set_at = impl_set_at_.find(name);
+      diag_.error(DiagnosticKind::UnknownImpl,
+                  set_at != impl_set_at_.end() ? set_at->second : pointer_append(node_pointer(name), "impl"),
                   "unknown impl '" + node.impl + "' of node type '" + node.type + "'" +
                       suggestions_.did_you_mean(node.impl, plain) +
                       "; registered: " + join(impl_names));
@@ -104,10 +114,31 @@ class Validator {
     // Each value remembers where it was written, so an override's problem points at --set.
     std::map<std::string, GivenParam> given;
     const std::string params_pointer = pointer_append(node_pointer(name), "params");
-    for (const auto& [key, value] : node.params.items()) given[key] = {value, pointer_append(params_pointer, key)};
+    for (const auto& [key, value] : node.params.items()) {
+      if (const std::string sibling = sibling_impl_with_param(d, key); !sibling.empty()) {
+        notes_.push_back(pointer_append(params_pointer, key) + ": parameter '" + key + "' is " + d.type + "/" + sibling +
+                         "'s; " + d.type + "/" + d.impl + " does not take it, so it is left out");
+        continue;
+      }
+      given[key] = {value, pointer_append(params_pointer, key)};
+    }
     for (const auto& o : overrides_)
       if (o.node == name) given[o.param] = {o.value, o.location()};
     return graph::resolve_params(d, given, suggestions_, diag_);
+  }
+
+  // A parameter written in the file for one implementation stays valid when another is chosen
+  // (--set NODE.impl=NAME, or an extending pipeline), so that swapping needs no other edit; the
+  // name of an implementation of the same type that declares it, empty when `descriptor`
+  // declares it itself or no implementation does (then it is a mistake, reported as unknown).
+  std::string sibling_impl_with_param(const NodeDescriptor& descriptor, const std::string& param) const {
+    const auto declares = [&](const NodeDescriptor& d) {
+      return std::any_of(d.params.begin(), d.params.end(), [&](const ParamSpec& p) { return p.name == param; });
+    };
+    if (declares(descriptor)) return {};
+    for (const NodeDescriptor* other : registry_.impls(descriptor.type))
+      if (other != &descriptor && declares(*other)) return other->impl;
+    return {};
   }
 
   std::map<std::string, Connection> resolve_inputs(const std::string& name, const PipelineNodeDoc& node,
@@ -236,7 +267,9 @@ class Validator {
   const Registry& registry_;
   const RunSources& sources_;
   const std::vector<ParamOverride>& overrides_;
+  const std::map<std::string, std::string>& impl_set_at_;  // node -> "--set NODE.impl" where given so
   Diagnostics& diag_;
+  std::vector<std::string> notes_;
   std::vector<std::string> node_names_;
   std::map<std::string, const NodeDescriptor*> descriptors_;
   SuggestionBudget suggestions_;
@@ -247,7 +280,24 @@ class Validator {
 std::optional<Pipeline> validate_pipeline(const PipelineDocument& document, const Registry& registry,
                                           const RunSources& sources, const std::vector<ParamOverride>& overrides,
                                           Diagnostics& diagnostics) {
-  return Validator(document, registry, sources, overrides, diagnostics).run();
+  // `--set NODE.impl=NAME` chooses the implementation before anything is resolved; every other
+  // override is a parameter.
+  PipelineDocument doc = document;
+  std::vector<ParamOverride> param_overrides;
+  std::map<std::string, std::string> impl_set_at;
+  for (const ParamOverride& o : overrides) {
+    if (o.param != "impl" || !doc.nodes.contains(o.node)) {
+      param_overrides.push_back(o);
+      continue;
+    }
+    if (!o.value.is_string() || o.value.get_ref<const std::string&>().empty()) {
+      diagnostics.error(DiagnosticKind::Structure, o.location(), "an implementation is a name: --set " + o.node + ".impl=NAME");
+      continue;
+    }
+    doc.nodes[o.node].impl = o.value.get<std::string>();
+    impl_set_at[o.node] = o.location();
+  }
+  return Validator(doc, registry, sources, param_overrides, impl_set_at, diagnostics).run();
 }
 
 }  // namespace utx::graph

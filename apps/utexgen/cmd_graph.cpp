@@ -127,6 +127,7 @@ std::optional<graph::Pipeline> load_checked(NodeRegistry& nodes, const GraphOpti
     std::cerr << options.pipeline << ": " << problems.size() << (problems.size() == 1 ? " problem" : " problems") << "\n";
     return std::nullopt;
   }
+  for (const auto& note : pipeline->notes) std::cerr << options.pipeline << ": " << note << "\n";
   return pipeline;
 }
 

@@ -294,6 +294,7 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
     std::cerr << "utexgen run: " << diagnostics.size() << " problem(s) in the pipeline; nothing was run\n";
     return 2;
   }
+  for (const auto& note : pipeline->notes) std::cerr << pipeline_origin << ": " << note << "\n";
 
   auto scene = std::make_shared<scene::Scene>();
   try {

@@ -13,7 +13,7 @@ utexgen_graph_fixture(test_nodes_plugin ${UTEXGEN_GRAPH_FIXTURE_NODES_DIR} fixtu
 target_link_libraries(test_nodes_plugin PRIVATE utexgen_graph_testing)
 
 utexgen_add_test(utexgen_graph_tests
-  SOURCES framework_test.cpp contract_test.cpp pipeline_validation_test.cpp pipeline_limits_test.cpp executor_test.cpp plugin_test.cpp
+  SOURCES framework_test.cpp contract_test.cpp pipeline_validation_test.cpp pipeline_limits_test.cpp pipeline_extends_test.cpp executor_test.cpp plugin_test.cpp
   LIBS utexgen_graph_testing Eigen3::Eigen)
 target_compile_definitions(utexgen_graph_tests PRIVATE
   UTEXGEN_GRAPH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

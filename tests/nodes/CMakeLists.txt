@@ -26,4 +26,5 @@ utexgen_add_test(utexgen_decode_photos_tests SOURCES decode_photos_test.cpp
 # --- end node tests ---
 
 # Across all built-in nodes: one contract per type, every declared parameter read.
-utexgen_add_test(utexgen_builtin_nodes_tests SOURCES builtin_params_test.cpp LIBS utexgen_nodes)
+utexgen_add_test(utexgen_builtin_nodes_tests SOURCES builtin_params_test.cpp shipped_pipelines_test.cpp LIBS utexgen_nodes)
+target_compile_definitions(utexgen_builtin_nodes_tests PRIVATE UTEXGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
