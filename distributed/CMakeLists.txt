@@ -1,7 +1,7 @@
 # Runs spread over processes with Open MPI (docs/distributed.md): rank 0's coordinator (no MPI,
 # unit-tested alone) and, when MPI was found, the transport and the nodes' WorkShare over it.
 # Includes only core/, graph/ and itself.
-add_library(utexgen_distributed STATIC coordinator.cpp launcher.cpp)
+add_library(utexgen_distributed STATIC coordinator.cpp launcher.cpp run_ranks.cpp)
 if(UTEXGEN_MPI)
   target_sources(utexgen_distributed PRIVATE mpi_run.cpp)
   target_link_libraries(utexgen_distributed PRIVATE MPI::MPI_CXX)

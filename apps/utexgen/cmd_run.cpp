@@ -29,9 +29,7 @@
 #include "apps/utexgen/tile_inputs_key.h"
 #include "core/atomic_file.h"
 #include "distributed/launcher.h"
-#ifdef UTEXGEN_WITH_MPI
-#include "distributed/mpi_run.h"
-#endif
+#include "distributed/run_ranks.h"
 #include "eval/holdout.h"
 #include "graph/executor.h"
 #include "graph/pipeline_load.h"
@@ -219,36 +217,6 @@ UntexturedTiles untextured_tiles(const graph::RunReport& report) {
   return found;
 }
 
-#ifdef UTEXGEN_WITH_MPI
-using Distributed = distributed::MpiRun;
-#else
-// Never made: without MPI there is only the one process.
-struct Distributed {
-  int rank() const { return 0; }
-  int ranks() const { return 1; }
-};
-#endif
-
-#ifdef UTEXGEN_WITH_MPI
-// Rank 0's display of a distributed run: its executor knows only rank 0's tiles when it finishes,
-// so the end of the run is announced once the other ranks' reports are merged in.
-class RunEndAfterMerge final : public graph::ProgressSink {
- public:
-  explicit RunEndAfterMerge(graph::ProgressSink& sink) : sink_(sink) {}
-  void run_started(const std::string& pipeline, std::size_t tiles) override { sink_.run_started(pipeline, tiles); }
-  void node_started(const std::string& node, const std::string& tile) override { sink_.node_started(node, tile); }
-  void node_finished(const std::string& node, const std::string& tile, graph::NodeRunStatus status) override {
-    sink_.node_finished(node, tile, status);
-  }
-  void progress(const graph::ProgressEvent& event) override { sink_.progress(event); }
-  void tile_finished(const std::string& tile, graph::TileStatus status) override { sink_.tile_finished(tile, status); }
-  void run_finished(const graph::RunReport&) override {}
-  void merged_run_finished(const graph::RunReport& report) { sink_.run_finished(report); }
-
- private:
-  graph::ProgressSink& sink_;
-};
-
 // Mesh files larger first: the proxy for a tile's work that a distributed run hands out by.
 std::vector<std::size_t> largest_first(const std::vector<std::string>& ids,
                                        const std::map<std::string, const scene::Tile*>& tile_by_id) {
@@ -263,307 +231,282 @@ std::vector<std::size_t> largest_first(const std::vector<std::string>& ids,
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bytes[a] > bytes[b]; });
   return order;
 }
-#endif
 
-int run_pipeline(const RunOptions& options, Distributed* ranks) {
-  // Rank 0 of a distributed run (or the only process) writes what belongs to the whole run.
-  const bool lead = ranks == nullptr || ranks->rank() == 0;
-  graph::WorkShare* share = &graph::single_process_share();
-#ifdef UTEXGEN_WITH_MPI
-  if (ranks != nullptr) share = &ranks->share();
-#endif
-  std::optional<tbb::global_control> thread_limit;
-  if (options.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+// What a run is given, every part of it checked before any work.
+struct RunInputs {
+  graph::Pipeline pipeline;
+  std::string pipeline_origin;
+  std::shared_ptr<scene::Scene> scene;
+  std::vector<std::string> held_out;
+};
 
-  // 1. Everything that can be wrong with the input is checked before any work.
-  NodeRegistry nodes(options.plugin_dirs);
+std::optional<RunInputs> pipeline_or_problems(const RunOptions& options, NodeRegistry& nodes) {
   graph::Diagnostics diagnostics;
   nodes.load_plugins(diagnostics);
   std::optional<graph::Pipeline> pipeline;
-  std::string pipeline_origin;
+  RunInputs inputs;
   if (options.pipeline.empty()) {
-    pipeline_origin = "<built-in utexgen.json>";
+    inputs.pipeline_origin = "<built-in utexgen.json>";
     pipeline = graph::load_pipeline_text(default_pipeline_json(), ".", nodes.registry(), nodes.plugins(),
                                          nodes::texturing_run_sources(), options.overrides, diagnostics);
   } else {
-    pipeline_origin = options.pipeline;
+    inputs.pipeline_origin = options.pipeline;
     pipeline = load_pipeline_file(options.pipeline, nodes, options.overrides, diagnostics);
   }
   if (!pipeline) {
-    std::cerr << diagnostics.format(pipeline_origin);
+    std::cerr << diagnostics.format(inputs.pipeline_origin);
     std::cerr << "utexgen run: " << diagnostics.size() << " problem(s) in the pipeline; nothing was run\n";
-    return 2;
+    return std::nullopt;
   }
-  for (const auto& note : pipeline->notes) std::cerr << pipeline_origin << ": " << note << "\n";
+  for (const auto& note : pipeline->notes) std::cerr << inputs.pipeline_origin << ": " << note << "\n";
+  inputs.pipeline = std::move(*pipeline);
+  return inputs;
+}
 
+// The scene, less the held-out photos; false (after saying why) when it cannot be run.
+bool load_run_scene(const RunOptions& options, RunInputs& inputs) {
   auto scene = std::make_shared<scene::Scene>();
   try {
     *scene = scene::load_scene(options.scene);
   } catch (const scene::SceneError& e) {
     std::cerr << "utexgen run: " << e.what() << "\nnothing was run\n";
-    return 2;
+    return false;
   }
   if (scene->tiles.empty()) {
     std::cerr << "utexgen run: scene '" << options.scene << "' has no tiles (its scene.json names no tiles.json, or "
               << "that lists none; `utexgen tile` cuts a mesh into tiles); nothing was run\n";
-    return 2;
+    return false;
   }
   if (scene->views.empty()) {
     std::cerr << "utexgen run: scene '" << options.scene << "' has no photos (its camera model lists no images, or "
               << "none of them is usable); nothing was run\n";
-    return 2;
+    return false;
   }
-  std::vector<std::string> held_out;
   if (options.holdout_fold >= 0 && options.holdout_fold >= options.holdout) {
     std::cerr << "utexgen run: --holdout-fold " << options.holdout_fold << " must be below --holdout " << options.holdout
               << "\nnothing was run\n";
-    return 2;
+    return false;
   }
   if (options.holdout > 0) {
-    held_out = apply_holdout(*scene, options.holdout, options.holdout_fold);
+    inputs.held_out = apply_holdout(*scene, options.holdout, options.holdout_fold);
     if (scene->views.empty()) {
-      std::cerr << "utexgen run: --holdout " << options.holdout << " leaves none of the " << held_out.size()
+      std::cerr << "utexgen run: --holdout " << options.holdout << " leaves none of the " << inputs.held_out.size()
                 << " photos to texture with\nnothing was run\n";
-      return 2;
+      return false;
     }
   }
   for (const auto& id : options.only_tiles)
     if (std::none_of(scene->tiles.begin(), scene->tiles.end(), [&](const scene::Tile& t) { return t.id == id; })) {
       std::cerr << "utexgen run: --tiles names '" << id << "', which is not a tile of " << options.scene << "\n";
-      return 2;
+      return false;
     }
+  inputs.scene = std::move(scene);
+  return true;
+}
+
+// The output folder, locked for this run and cleared of what a killed run left behind, by rank 0
+// alone while the other ranks wait; then the tiles whose meshes are broken, which fail before the
+// global stage reads every mesh (the other ranks read the record of rank 0's check).
+std::vector<graph::TileReport> prepare_output(const std::filesystem::path& out, scene::Scene& scene,
+                                              distributed::RunRanks& ranks, std::optional<OutputLock>& lock) {
+  std::vector<graph::TileReport> broken;
+  ranks.share().on_first_rank("<output folder>", [&] {
+    lock.emplace(out);
+    if (!lock->taken_over_from().empty())
+      std::cerr << "utexgen run: took over the lock of a run that is no longer running (" << lock->taken_over_from() << ")\n";
+    create_output_folders({out / "tiles", out / "global", out / "records"});
+    const std::vector<std::filesystem::path> leftovers = remove_leftovers(out);
+    if (!leftovers.empty())
+      std::cerr << "utexgen run: removed " << leftovers.size() << " leftover(s) of an interrupted run (e.g. "
+                << leftovers.front().string() << ")\n";
+    broken = check_tile_meshes(scene, out / "global" / "mesh_check.json", /*write_record=*/true);
+  });
+  if (!ranks.lead()) broken = check_tile_meshes(scene, out / "global" / "mesh_check.json", /*write_record=*/false);
+  return broken;
+}
+
+// The tiles this run is about (--tiles, or all), by id; a broken tile outside them is not reported.
+struct SelectedTiles {
+  std::vector<std::string> ids;
+  std::map<std::string, const scene::Tile*> by_id;
+};
+SelectedTiles select_tiles(const RunOptions& options, const scene::Scene& scene,
+                           std::vector<graph::TileReport>& broken) {
+  const auto selected = [&](const std::string& id) {
+    return options.only_tiles.empty() ||
+           std::find(options.only_tiles.begin(), options.only_tiles.end(), id) != options.only_tiles.end();
+  };
+  SelectedTiles tiles;
+  for (const auto& tile : scene.tiles)
+    if (selected(tile.id)) {
+      tiles.ids.push_back(tile.id);
+      tiles.by_id[tile.id] = &tile;
+    }
+  std::erase_if(broken, [&](const graph::TileReport& r) { return !selected(r.tile); });
+  return tiles;
+}
+
+std::unique_ptr<graph::ProgressSink> make_progress(const std::string& kind, bool lead) {
+  // The display is rank 0's; it learns of the other ranks' tiles from their reports.
+  if (!lead) return nullptr;
+  if (kind == "json") return graph::make_json_lines_progress(std::cout);
+  if (kind == "bar" || (kind == "auto" && isatty(STDERR_FILENO) != 0)) return graph::make_terminal_progress(std::cerr);
+  return nullptr;
+}
+
+graph::TileSource tile_source(const std::vector<std::string>& to_run, const SelectedTiles& tiles,
+                              std::shared_ptr<const scene::Scene> scene, const std::filesystem::path& out) {
+  graph::TileSource source;
+  source.tile_ids = to_run;
+  source.load = [&tiles, scene, out](const std::string& id) {
+    const scene::Tile& tile = *tiles.by_id.at(id);
+    nodes::TileInput input;
+    input.id = id;
+    input.tile = &tile;
+    input.mesh = std::make_shared<const scene::TriangleMesh>(scene->load_tile_mesh(tile));
+    for (std::size_t v : scene->tile_views(tile)) input.views.push_back(static_cast<std::uint32_t>(v));
+    input.output_dir = out / "tiles" / id;
+    return std::map<std::string, graph::Packet>{{"tile", graph::Packet::make(std::move(input))}};
+  };
+  return source;
+}
+
+// Ctrl-C and SIGTERM raise g_interrupted while installed: they stop the tiles, never the writing
+// of what the tiles did.
+class InterruptHandlers {
+ public:
+  InterruptHandlers() {
+    g_interrupted.store(false);
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+  }
+  ~InterruptHandlers() { restore(); }
+  InterruptHandlers(const InterruptHandlers&) = delete;
+  InterruptHandlers& operator=(const InterruptHandlers&) = delete;
+  void restore() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+};
+
+// The tile phase: the global nodes, the tiles whose kept results are out of date (the framework
+// skips the others), the after-tiles nodes; every rank's tiles merged into rank 0's report.
+graph::RunReport run_tiles(const RunOptions& options, const RunInputs& inputs, const SelectedTiles& tiles,
+                           bool any_broken, TileFolderResults& kept, RunReportWriter& writer,
+                           distributed::RunRanks& ranks) {
+  const std::filesystem::path out = options.out;
+  const std::uint64_t scene_key = scene_inputs_key(*inputs.scene);
+  const graph::TilePlan plan = graph::plan_tiles(
+      inputs.pipeline, tiles.ids,
+      [&](const std::string& id, core::Fnv1a64& key) { add_tile_source_fields(key, scene_key, *tiles.by_id.at(id)); },
+      kept, options.force);
+  if (ranks.lead())
+    for (const std::string& line : kept.damaged()) std::cerr << "utexgen run: warning: " << line << "; the tile runs again\n";
+  writer.set_skipped(plan.skipped);
+
+  const auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
+  const nodes::SceneContext scene_context{inputs.scene, images, out / "global", out};
+  const std::unique_ptr<graph::ProgressSink> progress = make_progress(options.progress, ranks.lead());
+  graph::ExecutorOptions exec_options;
+  exec_options.cancel = &g_interrupted;
+  exec_options.progress = progress.get();
+  exec_options.max_tiles_in_flight = options.tiles_in_flight;
+  exec_options.run_after_tiles_nodes = ranks.lead();
+  exec_options.kept_results = {&kept, &plan.keys};
+  graph::TileSource source = tile_source(plan.to_run, tiles, inputs.scene, out);
+  distributed::RunRanks::TilePhase phase = ranks.wire_tile_phase(
+      exec_options, source, largest_first(plan.to_run, tiles.by_id), inputs.pipeline.on_error == graph::OnError::Stop,
+      {[&](const graph::TileOutcome& outcome) { writer.tile_finished(outcome); },
+       [&writer](const graph::TileReport& tile) { writer.tile_finished_elsewhere(tile); }});
+
+  graph::RunReport report;
+  // After-tiles nodes (the tileset) run even when every tile is unchanged: they keep their own
+  // records of what is up to date.
+  const bool after_tiles = std::any_of(inputs.pipeline.nodes.begin(), inputs.pipeline.nodes.end(),
+                                       [](const graph::PipelineNode& n) { return n.scope() == graph::Scope::AfterTiles; });
+  if (plan.to_run.empty() && !any_broken && !after_tiles) {
+    std::cerr << "utexgen run: all " << plan.skipped.size() << " tile(s) unchanged since the last run; nothing to do\n";
+  } else if (!plan.to_run.empty() || after_tiles) {
+    graph::Executor executor(inputs.pipeline);
+    report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
+  }
+  phase.finish(report);
+  return report;
+}
+
+// Rank 0's end of the run: the record and the report, what to look at, and the exit status.
+int finish_run(const RunOptions& options, graph::RunReport& report, std::vector<graph::TileReport>& broken,
+               TileFolderResults& kept, RunReportWriter& writer, InterruptHandlers& interrupts) {
+  const std::filesystem::path out = options.out;
+  for (graph::TileReport& r : broken) {
+    // Their old results, if any, were made from another mesh.
+    kept.drop_outdated(r.tile, std::nullopt);
+    writer.tile_failed_before_start(r);
+    report.tiles.push_back(std::move(r));
+  }
+  bool report_written = false;
+  try {
+    report_written = writer.finish(report, options.report);
+  } catch (const std::exception&) {
+    // The run's own failure comes first (a full disk fails the tileset, then run.json): it is
+    // what the user has to act on, and run.json, which would have held it, is not there.
+    std::cerr << report.summary();
+    throw;
+  }
+  interrupts.restore();
+  for (const auto& node : report.global_nodes)
+    for (const auto& warning : node.warnings) std::cerr << "warning: " << node.node << ": " << warning << "\n";
+  std::cerr << report.summary();
+  if (!writer.skipped().empty()) std::cerr << writer.skipped().size() << " tile(s) skipped: unchanged since the last run\n";
+  std::cerr << "results: " << (out / "tiles").string() << "\nrun record: " << (out / "run.json").string() << "\n";
+  if (options.report && report_written) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
+  const UntexturedTiles untextured = untextured_tiles(report);
+  for (const std::string& id : untextured.ids)
+    std::cerr << "warning: tile " << id << ": no face got a photo (no camera of the tile sees it: check the poses, "
+              << "their frame against the meshes', and the tile's camera list)\n";
+  if (report.cancelled || g_interrupted.load()) return 130;
+  if (!report_written) return 1;
+  if (untextured.baked > 0 && untextured.ids.size() == untextured.baked) {
+    std::cerr << "utexgen run: no face of the " << untextured.baked << " tile(s) baked got a photo\n";
+    return 1;
+  }
+  return report.ok() ? 0 : 1;
+}
+
+// A rank other than 0: rank 0 records and reports the whole run; this rank's status is its part's.
+int own_part_status(const graph::RunReport& report) {
+  if (report.cancelled || g_interrupted.load()) return 130;
+  const bool ok = report.failure.empty() && report.count(graph::TileStatus::Failed) == 0 &&
+                  report.count(graph::TileStatus::Cancelled) == 0;
+  return ok ? 0 : 1;
+}
+
+int run_pipeline(const RunOptions& options, distributed::RunRanks& ranks) {
+  std::optional<tbb::global_control> thread_limit;
+  if (options.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+  NodeRegistry nodes(options.plugin_dirs);
+  std::optional<RunInputs> inputs = pipeline_or_problems(options, nodes);
+  if (!inputs || !load_run_scene(options, *inputs)) return 2;
 
   const std::filesystem::path out = options.out;
   std::optional<OutputLock> lock;
   try {
-    // 2. The output folder: locked for this run, cleared of what a killed run left behind; by rank
-    //    0 alone, the other ranks wait for it.
-    // 3. Broken meshes fail their tiles before the global stage, which reads every mesh; the other
-    //    ranks then read the record of rank 0's check and load only what it did not.
-    std::vector<graph::TileReport> broken;
-    share->on_first_rank("<output folder>", [&] {
-      lock.emplace(out);
-      if (!lock->taken_over_from().empty())
-        std::cerr << "utexgen run: took over the lock of a run that is no longer running (" << lock->taken_over_from() << ")\n";
-      create_output_folders({out / "tiles", out / "global", out / "records"});
-      const std::vector<std::filesystem::path> leftovers = remove_leftovers(out);
-      if (!leftovers.empty())
-        std::cerr << "utexgen run: removed " << leftovers.size() << " leftover(s) of an interrupted run (e.g. "
-                  << leftovers.front().string() << ")\n";
-      broken = check_tile_meshes(*scene, out / "global" / "mesh_check.json", /*write_record=*/true);
-    });
-    if (!lead) broken = check_tile_meshes(*scene, out / "global" / "mesh_check.json", /*write_record=*/false);
-
-    std::vector<const scene::Tile*> tiles;
-    for (const auto& tile : scene->tiles)
-      if (options.only_tiles.empty() ||
-          std::find(options.only_tiles.begin(), options.only_tiles.end(), tile.id) != options.only_tiles.end())
-        tiles.push_back(&tile);
-    std::erase_if(broken, [&](const graph::TileReport& r) {
-      return !options.only_tiles.empty() &&
-             std::find(options.only_tiles.begin(), options.only_tiles.end(), r.tile) == options.only_tiles.end();
-    });
-
-    std::map<std::string, const scene::Tile*> tile_by_id;
-    for (const auto* t : tiles) tile_by_id[t->id] = t;
-
-    // 4. The framework skips the tiles whose kept key matches their key now.
-    const std::uint64_t scene_key = scene_inputs_key(*scene);
+    std::vector<graph::TileReport> broken = prepare_output(out, *inputs->scene, ranks, lock);
+    const SelectedTiles tiles = select_tiles(options, *inputs->scene, broken);
     TileFolderResults kept(out / "tiles");
-    std::vector<std::string> tile_ids;
-    for (const auto* tile : tiles) tile_ids.push_back(tile->id);
-    const graph::TilePlan plan = graph::plan_tiles(
-        *pipeline, tile_ids,
-        [&](const std::string& id, core::Fnv1a64& key) { add_tile_source_fields(key, scene_key, *tile_by_id.at(id)); },
-        kept, options.force);
-    const std::vector<std::string>& to_run = plan.to_run;
-    const std::vector<std::string>& skipped = plan.skipped;
-    if (lead)
-      for (const std::string& line : kept.damaged())
-        std::cerr << "utexgen run: warning: " << line << "; the tile runs again\n";
-
-    auto images = std::make_shared<scene::ImageStore>(scene::ImageStore::Options{options.cache_mib});
-    nodes::SceneContext scene_context{scene, images, out / "global", out};
-
-    std::unique_ptr<graph::ProgressSink> progress;
-    const bool terminal = isatty(STDERR_FILENO) != 0;
-    if (!lead) {
-      // The display is rank 0's; it learns of this rank's tiles from their reports.
-    } else if (options.progress == "json") {
-      progress = graph::make_json_lines_progress(std::cout);
-    } else if (options.progress == "bar" || (options.progress == "auto" && terminal)) {
-      progress = graph::make_terminal_progress(std::cerr);
-    }
-
-    RunReportWriter writer(out, pipeline_origin, options.scene, *scene);
-    writer.set_held_out(held_out);
-    writer.set_skipped(skipped);
-    writer.set_ranks(ranks != nullptr ? ranks->ranks() : 1);
-
-    // Installed until the run record and the report are written: Ctrl-C stops the tiles, never
-    // the writing of what they did.
-    g_interrupted.store(false);
-    std::signal(SIGINT, on_interrupt);
-    std::signal(SIGTERM, on_interrupt);
-
-    graph::ExecutorOptions exec_options;
-    exec_options.cancel = &g_interrupted;
-    exec_options.progress = progress.get();
-    exec_options.max_tiles_in_flight = options.tiles_in_flight;
-    exec_options.share = share;
-#ifdef UTEXGEN_WITH_MPI
-    std::optional<RunEndAfterMerge> merged_progress;
-    if (ranks != nullptr && progress) exec_options.progress = &merged_progress.emplace(*progress);
-#endif
-    exec_options.run_after_tiles_nodes = lead;
-    // Reports of the tiles other ranks ran, by tile id (rank 0 of a distributed run).
-    std::mutex remote_mutex;
-    std::map<std::string, graph::TileReport> remote_reports;
-    exec_options.kept_results = {&kept, &plan.keys};
-    exec_options.on_tile_done = [&](const graph::TileOutcome& outcome) {
-#ifdef UTEXGEN_WITH_MPI
-      if (ranks != nullptr && !lead) {
-        ranks->send_to_first_rank({{"tile_report", graph::tile_report_to_json(outcome.report)}});
-        return;
-      }
-      if (ranks != nullptr && outcome.report.status == graph::TileStatus::Failed && pipeline->on_error == graph::OnError::Stop)
-        ranks->halt_tiles();
-#endif
-      writer.tile_finished(outcome);
-    };
-#ifdef UTEXGEN_WITH_MPI
-    // The handler reads this scope's writer and reports: it goes with them.
-    struct HandlerReset {
-      Distributed* ranks;
-      ~HandlerReset() {
-        if (ranks != nullptr) ranks->set_message_handler({});
-      }
-    } handler_reset{lead ? ranks : nullptr};
-    if (ranks != nullptr && lead)
-      ranks->set_message_handler([&](int rank, const nlohmann::json& message) {
-        graph::TileReport tile = graph::tile_report_from_json(message.at("tile_report"));
-        if (tile.status == graph::TileStatus::Failed && pipeline->on_error == graph::OnError::Stop) ranks->halt_tiles();
-        if (tile.status == graph::TileStatus::Failed && tile.error.find("(rank ") == std::string::npos)
-          tile.error += " (rank " + std::to_string(rank) + ")";
-        writer.tile_finished_elsewhere(tile);
-        if (progress) progress->tile_finished(tile.tile, tile.status);
-        std::lock_guard guard(remote_mutex);
-        remote_reports[tile.tile] = std::move(tile);
-      });
-#endif
-
-    graph::TileSource source;
-    source.tile_ids = to_run;
-#ifdef UTEXGEN_WITH_MPI
-    // A distributed run: whether this rank reached the end of the tile phase with the others, and
-    // what failed on some rank's run, if anything.
-    bool tile_phase_over = false;
-    std::string ranks_failure;
-    if (ranks != nullptr) {
-      source.next = [&, order = largest_first(to_run, tile_by_id)]() -> std::optional<std::size_t> {
-        const auto k = ranks->next_tile(order.size());
-        if (!k) return std::nullopt;
-        return order.at(*k);
-      };
-      exec_options.after_tile_phase = [&] {
-        ranks_failure = ranks->tiles_finished({});
-        tile_phase_over = true;
-      };
-    }
-#endif
-    source.load = [&](const std::string& id) {
-      const scene::Tile& tile = *tile_by_id.at(id);
-      nodes::TileInput input;
-      input.id = id;
-      input.tile = &tile;
-      input.mesh = std::make_shared<const scene::TriangleMesh>(scene->load_tile_mesh(tile));
-      for (std::size_t v : scene->tile_views(tile)) input.views.push_back(static_cast<std::uint32_t>(v));
-      input.output_dir = out / "tiles" / id;
-      return std::map<std::string, graph::Packet>{{"tile", graph::Packet::make(std::move(input))}};
-    };
-
-    graph::RunReport report;
-    // After-tiles nodes (the tileset) run even when every tile is unchanged: they keep their own
-    // records of what is up to date.
-    const bool after_tiles = std::any_of(pipeline->nodes.begin(), pipeline->nodes.end(),
-                                         [](const graph::PipelineNode& n) { return n.scope() == graph::Scope::AfterTiles; });
-    if (to_run.empty() && broken.empty() && !after_tiles) {
-      std::cerr << "utexgen run: all " << skipped.size() << " tile(s) unchanged since the last run; nothing to do\n";
-    } else if (!to_run.empty() || after_tiles) {
-      graph::Executor executor(*pipeline);
-      report = executor.run({{"scene", graph::Packet::make(scene_context)}}, source, exec_options);
-    }
-#ifdef UTEXGEN_WITH_MPI
-    if (ranks != nullptr) {
-      if (!tile_phase_over) {
-        // The run ended before its tile phase (a global node failed, a cancel): the others must not
-        // wait for this rank in a stage it will not reach.
-        if (!report.failure.empty()) ranks->stop_everything(report.failure);
-        ranks_failure = ranks->tiles_finished(report.failure);
-      }
-      if (report.failure.empty() && !ranks_failure.empty()) report.failure = ranks_failure;
-      std::lock_guard guard(remote_mutex);
-      for (graph::TileReport& tile : report.tiles) {
-        auto it = remote_reports.find(tile.tile);
-        if (it != remote_reports.end()) tile = std::move(it->second);
-      }
-      if (merged_progress) merged_progress->merged_run_finished(report);
-    }
-#endif
-    if (!lead) {
-      // Rank 0 records and reports the whole run; this rank's status is that of its own part.
-      std::signal(SIGINT, SIG_DFL);
-      std::signal(SIGTERM, SIG_DFL);
-      if (report.cancelled || g_interrupted.load()) return 130;
-      const bool own_part_ok = report.failure.empty() && report.count(graph::TileStatus::Failed) == 0 &&
-                               report.count(graph::TileStatus::Cancelled) == 0;
-      return own_part_ok ? 0 : 1;
-    }
-    for (graph::TileReport& r : broken) {
-      // Their old results, if any, were made from another mesh.
-      kept.drop_outdated(r.tile, std::nullopt);
-      writer.tile_failed_before_start(r);
-      report.tiles.push_back(std::move(r));
-    }
-
-    bool report_written = false;
-    try {
-      report_written = writer.finish(report, options.report);
-    } catch (const std::exception&) {
-      // The run's own failure comes first (a full disk fails the tileset, then run.json): it is
-      // what the user has to act on, and run.json, which would have held it, is not there.
-      std::cerr << report.summary();
-      throw;
-    }
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    for (const auto& node : report.global_nodes)
-      for (const auto& warning : node.warnings) std::cerr << "warning: " << node.node << ": " << warning << "\n";
-    std::cerr << report.summary();
-    if (!skipped.empty()) std::cerr << skipped.size() << " tile(s) skipped: unchanged since the last run\n";
-    std::cerr << "results: " << (out / "tiles").string() << "\nrun record: " << (out / "run.json").string() << "\n";
-    if (options.report && report_written) std::cerr << "report: " << (out / "report" / "index.html").string() << "\n";
-    const UntexturedTiles untextured = untextured_tiles(report);
-    for (const std::string& id : untextured.ids)
-      std::cerr << "warning: tile " << id << ": no face got a photo (no camera of the tile sees it: check the poses, "
-                << "their frame against the meshes', and the tile's camera list)\n";
-    if (report.cancelled || g_interrupted.load()) return 130;
-    if (!report_written) return 1;
-    if (untextured.baked > 0 && untextured.ids.size() == untextured.baked) {
-      std::cerr << "utexgen run: no face of the " << untextured.baked << " tile(s) baked got a photo\n";
-      return 1;
-    }
-    return report.ok() ? 0 : 1;
+    RunReportWriter writer(out, inputs->pipeline_origin, options.scene, *inputs->scene);
+    writer.set_held_out(inputs->held_out);
+    writer.set_ranks(ranks.count());
+    InterruptHandlers interrupts;
+    graph::RunReport report = run_tiles(options, *inputs, tiles, !broken.empty(), kept, writer, ranks);
+    if (!ranks.lead()) return own_part_status(report);
+    return finish_run(options, report, broken, kept, writer, interrupts);
   } catch (const OutputFolderError& e) {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
     std::cerr << "utexgen run: " << e.what() << "\nnothing was run\n";
     return e.exit_code();
   } catch (const std::exception& e) {
     // A write of the run itself (run.json, a tile record, a key) failed: the full disk, a
     // read-only or vanished folder. std::filesystem errors name their paths.
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
     std::cerr << "utexgen run: " << e.what() << "\n";
     return 1;
   }
@@ -573,25 +516,22 @@ int run_pipeline(const RunOptions& options, Distributed* ranks) {
 
 // One process, or one rank of `mpirun -np N utexgen run ...`.
 int run_command(const RunOptions& options) {
-  if (!distributed::launched_with_several_ranks()) return run_pipeline(options, nullptr);
-#ifdef UTEXGEN_WITH_MPI
-  std::unique_ptr<distributed::MpiRun> ranks;
+  if (!distributed::launched_with_several_ranks()) {
+    distributed::RunRanks one_process;
+    return run_pipeline(options, one_process);
+  }
+  std::unique_ptr<distributed::RunRanks> ranks;
   try {
-    ranks = distributed::MpiRun::start(&g_interrupted);
+    ranks = distributed::RunRanks::start_mpi(&g_interrupted);
   } catch (const std::exception& e) {
-    std::cerr << "utexgen run: " << e.what() << "\nnothing was run\n";
+    std::cerr << "utexgen run: " << e.what() << "; nothing was run\n";
     return 2;
   }
-  const int status = run_pipeline(options, ranks.get());
+  const int status = run_pipeline(options, *ranks);
   // Status 2: this rank found a problem before its run began; the others may already wait in a
   // stage it will never reach.
-  if (status == 2) ranks->stop_everything("rank " + std::to_string(ranks->rank()) + " could not start its run");
+  if (status == 2) ranks->could_not_start();
   return status;
-#else
-  std::cerr << "utexgen run: started as one of several MPI ranks, but this utexgen was built without MPI "
-               "(install libopenmpi-dev and build again); nothing was run\n";
-  return 2;
-#endif
 }
 
 void add_run_command(CLI::App& app, CommandStatus& status) {

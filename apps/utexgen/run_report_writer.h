@@ -22,6 +22,7 @@ class RunReportWriter {
 
   void set_held_out(std::vector<std::string> views) { held_out_ = std::move(views); }
   void set_skipped(std::vector<std::string> tiles) { skipped_ = std::move(tiles); }
+  const std::vector<std::string>& skipped() const { return skipped_; }
   void set_ranks(int ranks) { ranks_ = ranks; }
   // Called as each tile finishes: writes its record, OUT/records/<id>.json (outside OUT/tiles, so
   // a failed or cancelled tile leaves nothing there that could be taken for a result).
