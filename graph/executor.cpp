@@ -351,105 +351,92 @@ std::vector<const PipelineNode*> global_order(const Pipeline& pipeline, const Wo
   return order;
 }
 
-}  // namespace
+// One call of Executor::run, step by step; every step that can end the run says so by returning
+// false after writing report.failure (or seeing a cancel).
+class RunSteps {
+ public:
+  RunSteps(const Pipeline& pipeline, const TileSource& tiles, const ExecutorOptions& options,
+           std::map<std::string, Packet>& global_outputs)
+      : pipeline_(pipeline), tiles_(tiles), options_(options), global_outputs_(global_outputs),
+        keys_(node_cache_keys(pipeline)) {}
 
-Executor::Executor(const Pipeline& pipeline) : pipeline_(pipeline) {}
+  RunReport& report() { return report_; }
+  bool cancelled() const { return options_.cancel != nullptr && options_.cancel->load(); }
 
-RunReport Executor::run(const std::map<std::string, Packet>& global_sources, const TileSource& tiles,
-                        const ExecutorOptions& options) {
-  const auto run_start = Clock::now();
-  RunReport report;
-  report.pipeline = pipeline_.name;
-  report.tiles.resize(tiles.tile_ids.size());
-  for (std::size_t i = 0; i < tiles.tile_ids.size(); ++i) report.tiles[i].tile = tiles.tile_ids[i];
-  global_outputs_.clear();
-  if (options.progress != nullptr) options.progress->run_started(pipeline_.name, tiles.tile_ids.size());
-  auto finish = [&]() -> RunReport {
-    report.cancelled = options.cancel != nullptr && options.cancel->load();
-    report.seconds = seconds_since(run_start);
-    if (options.progress != nullptr) options.progress->run_finished(report);
-    return std::move(report);
-  };
-
-  const std::map<std::string, std::uint64_t> keys = node_cache_keys(pipeline_);
-  std::map<std::string, std::unique_ptr<Node>> instances;
-  for (const auto& node : pipeline_.nodes) {
-    try {
-      instances[node.name] = node.descriptor->create(node.params);
-      if (!instances[node.name]) throw std::logic_error("create() returned nothing");
-    } catch (const std::exception& e) {
-      report.failure = "cannot create node '" + node.name + "' (" + node.descriptor->type + "/" +
-                       node.descriptor->impl + "): " + e.what();
-      return finish();
-    }
+  void start() {
+    report_.pipeline = pipeline_.name;
+    report_.tiles.resize(tiles_.tile_ids.size());
+    for (std::size_t i = 0; i < tiles_.tile_ids.size(); ++i) report_.tiles[i].tile = tiles_.tile_ids[i];
+    if (options_.progress != nullptr) options_.progress->run_started(pipeline_.name, tiles_.tile_ids.size());
   }
-  for (const auto& source : pipeline_.sources)
-    if (source.scope == Scope::Global && !global_sources.contains(source.name)) {
+
+  RunReport finish() {
+    report_.cancelled = cancelled();
+    report_.seconds = seconds_since(started_);
+    if (options_.progress != nullptr) options_.progress->run_finished(report_);
+    return std::move(report_);
+  }
+
+  bool create_nodes() {
+    for (const auto& node : pipeline_.nodes) {
+      try {
+        instances_[node.name] = node.descriptor->create(node.params);
+        if (!instances_[node.name]) throw std::logic_error("create() returned nothing");
+      } catch (const std::exception& e) {
+        report_.failure = "cannot create node '" + node.name + "' (" + node.descriptor->type + "/" +
+                          node.descriptor->impl + "): " + e.what();
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool take_global_sources(const std::map<std::string, Packet>& sources) {
+    shared_ = sources;
+    for (const auto& source : pipeline_.sources) {
+      if (source.scope != Scope::Global || sources.contains(source.name)) continue;
       bool used = false;
       for (const auto& node : pipeline_.nodes)
         for (const auto& [port, c] : node.inputs) used = used || (c.from_source && c.node == source.name);
       if (used) {
-        report.failure = "no packet for global source '" + source.name + "'";
-        return finish();
+        report_.failure = "no packet for global source '" + source.name + "'";
+        return false;
       }
     }
-
-  // Global and after-tiles nodes run once each, in dependency order. `prepare` gathers a node's
-  // inputs, `commit` records its run and keeps its outputs; false when the run must end.
-  std::map<std::string, Packet> shared = global_sources;
-  const auto prepare = [&](const PipelineNode& node) {
-    std::map<std::string, Packet> inputs;
-    for (const auto& [port, c] : node.inputs)
-      inputs[port] = shared.at(c.from_source ? c.node : output_key(c.node, c.port));
-    return inputs;
-  };
-  const auto commit = [&](const PipelineNode& node, NodeRun run, std::map<std::string, Packet>& outputs) {
-    report.global_nodes.push_back(run);
-    if (run.status != NodeRunStatus::Ok) {
-      if (run.status == NodeRunStatus::Failed && report.failure.empty())
-        report.failure = (node.scope() == Scope::Global ? "global node '" : "after-tiles node '") + node.name +
-                         "' failed: " + run.error;
-      return false;
-    }
-    for (auto& [port, packet] : outputs) {
-      global_outputs_[output_key(node.name, port)] = packet;
-      shared[output_key(node.name, port)] = std::move(packet);
-    }
     return true;
-  };
-  const auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
-  const auto run_once = [&](const PipelineNode& node) {
-    if (cancelled()) return false;
-    NodeRun run;
-    std::map<std::string, Packet> outputs;
-    invoke(node, *instances[node.name], keys.at(node.name), {}, prepare(node), options, run, outputs);
-    return commit(node, std::move(run), outputs);
-  };
+  }
 
-  // Without tiles, only the global nodes an after-tiles node depends on are worth running.
-  std::set<std::string> needed_without_tiles;
-  for (auto it = pipeline_.nodes.rbegin(); it != pipeline_.nodes.rend(); ++it)
-    if (it->scope() == Scope::AfterTiles || needed_without_tiles.contains(it->name)) {
-      needed_without_tiles.insert(it->name);
-      for (const auto& [port, c] : it->inputs)
-        if (!c.from_source) needed_without_tiles.insert(c.node);
+  // Global nodes run once each, in dependency order; without tiles, only those an after-tiles
+  // node depends on are worth running.
+  bool run_global_nodes() {
+    std::set<std::string> needed_without_tiles;
+    for (auto it = pipeline_.nodes.rbegin(); it != pipeline_.nodes.rend(); ++it)
+      if (it->scope() == Scope::AfterTiles || needed_without_tiles.contains(it->name)) {
+        needed_without_tiles.insert(it->name);
+        for (const auto& [port, c] : it->inputs)
+          if (!c.from_source) needed_without_tiles.insert(c.node);
+      }
+    std::vector<const PipelineNode*> global_nodes;
+    for (const PipelineNode* node : global_order(pipeline_, options_.share))
+      if (!tiles_.tile_ids.empty() || needed_without_tiles.contains(node->name)) global_nodes.push_back(node);
+    if (options_.share != nullptr && options_.share->ranks() > 1) {
+      // The ranks' collectives must meet in the same order: one node at a time, in global_order.
+      for (const PipelineNode* node : global_nodes)
+        if (!run_once(*node)) return false;
+      return true;
     }
-  std::vector<const PipelineNode*> global_nodes;
-  for (const PipelineNode* node : global_order(pipeline_, options.share))
-    if (!tiles.tile_ids.empty() || needed_without_tiles.contains(node->name)) global_nodes.push_back(node);
-  if (options.share != nullptr && options.share->ranks() > 1) {
-    // The ranks' collectives must meet in the same order: one node at a time, in global_order.
-    for (const PipelineNode* node : global_nodes)
-      if (!run_once(*node)) return finish();
-  } else {
-    // Nodes that do not depend on each other run together: each alone leaves a core idle through
-    // its serial parts (mesh loading, writing files). Runs are reported wave by wave, each wave in
-    // pipeline order; a failure ends the run once its wave is through.
+    return run_in_waves(std::move(global_nodes));
+  }
+
+  // Nodes that do not depend on each other run together: each alone leaves a core idle through its
+  // serial parts (mesh loading, writing files). Runs are reported wave by wave, each wave in
+  // pipeline order; a failure ends the run once its wave is through.
+  bool run_in_waves(std::vector<const PipelineNode*> pending) {
     std::set<std::string> done;
-    while (!global_nodes.empty()) {
-      if (cancelled()) return finish();
+    while (!pending.empty()) {
+      if (cancelled()) return false;
       std::vector<const PipelineNode*> wave, later;
-      for (const PipelineNode* node : global_nodes) {
+      for (const PipelineNode* node : pending) {
         bool ready = true;
         for (const auto& [port, c] : node->inputs) ready = ready && (c.from_source || done.contains(c.node));
         (ready ? wave : later).push_back(node);
@@ -459,124 +446,200 @@ RunReport Executor::run(const std::map<std::string, Packet>& global_sources, con
         later.erase(later.begin());
       }
       std::vector<std::map<std::string, Packet>> inputs, outputs(wave.size());
-      for (const PipelineNode* node : wave) inputs.push_back(prepare(*node));
+      for (const PipelineNode* node : wave) inputs.push_back(inputs_of(*node));
       std::vector<NodeRun> runs(wave.size());
       tbb::task_group group;
       for (std::size_t i = 0; i < wave.size(); ++i)
-        group.run([&, i] {
-          invoke(*wave[i], *instances[wave[i]->name], keys.at(wave[i]->name), {}, std::move(inputs[i]), options, runs[i],
-                 outputs[i]);
-        });
+        group.run([&, i] { invoke_node(*wave[i], std::move(inputs[i]), runs[i], outputs[i]); });
       group.wait();
       bool ok = true;
       for (std::size_t i = 0; i < wave.size(); ++i) {
         ok = commit(*wave[i], std::move(runs[i]), outputs[i]) && ok;
         done.insert(wave[i]->name);
       }
-      if (!ok) return finish();
-      global_nodes = std::move(later);
+      if (!ok) return false;
+      pending = std::move(later);
     }
+    return true;
   }
 
-  RunState state;
-  state.pipeline = &pipeline_;
-  state.options = &options;
-  state.global_packets = &shared;
-  state.tiles = &tiles;
-  state.reports = &report.tiles;
-  std::map<std::string, std::size_t> tile_node_index;
-  for (const auto& node : pipeline_.nodes)
-    if (node.scope() == Scope::PerTile) {
-      tile_node_index[node.name] = state.plan.size();
-      state.plan.push_back({&node, instances[node.name].get(), keys.at(node.name), {}, {}, 0, {}});
-    }
-  std::map<std::string, int> readers;  // per-tile output -> input ports reading it
-  for (const auto& plan : state.plan)
-    for (const auto& [port, c] : plan.node->inputs)
-      if (!c.from_source && tile_node_index.contains(c.node)) ++readers[output_key(c.node, c.port)];
-  for (auto& plan : state.plan) {
-    for (const auto& [port, c] : plan.node->inputs)
-      if (!c.from_source && tile_node_index.contains(c.node) && readers.at(output_key(c.node, c.port)) == 1)
-        plan.handed_over.insert(output_key(c.node, c.port));
-    std::set<std::size_t> producers;
-    for (const auto& [port, c] : plan.node->inputs) {
-      if (c.from_source || !tile_node_index.contains(c.node)) continue;
-      const std::size_t p = tile_node_index.at(c.node);
-      producers.insert(p);
-      state.plan[p].consumed_outputs.insert(output_key(c.node, c.port));
-    }
-    plan.producers.assign(producers.begin(), producers.end());
-    for (std::size_t p : plan.producers) ++state.plan[p].consumers;
-  }
-  for (const auto& plan : state.plan) state.sinks += plan.consumers == 0 ? 1 : 0;
-  if (state.plan.empty()) state.sinks = 1;  // the admit node itself then completes the tile
-
-  const int in_flight = options.max_tiles_in_flight > 0 ? options.max_tiles_in_flight : pipeline_.max_tiles_in_flight;
-  flow::graph g;
-  flow::input_node<TileMsg> source(g, TileSourceBody{&state});
-  flow::limiter_node<TileMsg> limiter(g, static_cast<std::size_t>(in_flight));
-  TileNode admit(g, flow::unlimited, AdmitBody{&state});
-  DoneNode done(g, flow::unlimited, TileDoneBody{&state});
-  flow::make_edge(source, limiter);
-  flow::make_edge(limiter, admit);
-  flow::make_edge(flow::output_port<0>(done), limiter.decrementer());
-
-  std::vector<std::unique_ptr<TileNode>> nodes;
-  std::vector<std::unique_ptr<JoinNode>> joins;
-  std::vector<std::unique_ptr<MergeNode>> merges;
-  for (std::size_t i = 0; i < state.plan.size(); ++i)
-    nodes.push_back(std::make_unique<TileNode>(g, static_cast<std::size_t>(state.plan[i].node->descriptor->concurrency),
-                                               TileNodeBody{&state, i}));
-  for (std::size_t i = 0; i < state.plan.size(); ++i) {
-    const auto& producers = state.plan[i].producers;
-    if (producers.empty()) {
-      flow::make_edge(admit, *nodes[i]);
-      continue;
-    }
-    // Fan-in: binary key-matching joins chained, each followed by a merge back to one message.
-    flow::sender<TileMsg>* upstream = nodes[producers[0]].get();
-    for (std::size_t k = 1; k < producers.size(); ++k) {
-      joins.push_back(std::make_unique<JoinNode>(g, tile_key, tile_key));
-      merges.push_back(std::make_unique<MergeNode>(
-          g, flow::unlimited, [](const std::tuple<TileMsg, TileMsg>& pair) { return std::get<0>(pair); }));
-      flow::make_edge(*upstream, flow::input_port<0>(*joins.back()));
-      flow::make_edge(*nodes[producers[k]], flow::input_port<1>(*joins.back()));
-      flow::make_edge(*joins.back(), *merges.back());
-      upstream = merges.back().get();
-    }
-    flow::make_edge(*upstream, *nodes[i]);
-  }
-  for (std::size_t i = 0; i < state.plan.size(); ++i)
-    if (state.plan[i].consumers == 0) flow::make_edge(*nodes[i], done);
-  if (state.plan.empty()) flow::make_edge(admit, done);
-
-  const auto phase_start = Clock::now();
-  const double cpu_at_start = process_cpu_seconds();
-  source.activate();
-  g.wait_for_all();
-  report.tile_phase.wall_seconds = seconds_since(phase_start);
-  report.tile_phase.cpu_seconds = process_cpu_seconds() - cpu_at_start;
-  // The arena's workers, fewer where the run limits them (--threads sets a global_control).
-  report.tile_phase.threads = static_cast<int>(std::min<std::size_t>(
-      static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
-  if (!state.claim_error.empty()) {
-    report.failure = "the tile hand-out failed: " + state.claim_error;
-    return finish();
-  }
-  report.stopped_on_error = state.stop.load();
-  if (options.after_tile_phase) {
-    try {
-      options.after_tile_phase();
-    } catch (const std::exception& e) {
-      report.failure = std::string("after the tile phase: ") + e.what();
-      return finish();
-    }
-  }
-  if (!report.stopped_on_error && options.run_after_tiles_nodes)
+  // Which per-tile node feeds which, which outputs a single reader may take over, and how many
+  // branches end a tile.
+  void plan_tile_nodes(RunState& state) {
+    state.pipeline = &pipeline_;
+    state.options = &options_;
+    state.global_packets = &shared_;
+    state.tiles = &tiles_;
+    state.reports = &report_.tiles;
+    std::map<std::string, std::size_t> tile_node_index;
     for (const auto& node : pipeline_.nodes)
-      if (node.scope() == Scope::AfterTiles && !run_once(node)) break;
-  return finish();
+      if (node.scope() == Scope::PerTile) {
+        tile_node_index[node.name] = state.plan.size();
+        state.plan.push_back({&node, instances_[node.name].get(), keys_.at(node.name), {}, {}, 0, {}});
+      }
+    std::map<std::string, int> readers;  // per-tile output -> input ports reading it
+    for (const auto& plan : state.plan)
+      for (const auto& [port, c] : plan.node->inputs)
+        if (!c.from_source && tile_node_index.contains(c.node)) ++readers[output_key(c.node, c.port)];
+    for (auto& plan : state.plan) {
+      for (const auto& [port, c] : plan.node->inputs)
+        if (!c.from_source && tile_node_index.contains(c.node) && readers.at(output_key(c.node, c.port)) == 1)
+          plan.handed_over.insert(output_key(c.node, c.port));
+      std::set<std::size_t> producers;
+      for (const auto& [port, c] : plan.node->inputs) {
+        if (c.from_source || !tile_node_index.contains(c.node)) continue;
+        const std::size_t p = tile_node_index.at(c.node);
+        producers.insert(p);
+        state.plan[p].consumed_outputs.insert(output_key(c.node, c.port));
+      }
+      plan.producers.assign(producers.begin(), producers.end());
+      for (std::size_t p : plan.producers) ++state.plan[p].consumers;
+    }
+    for (const auto& plan : state.plan) state.sinks += plan.consumers == 0 ? 1 : 0;
+    if (state.plan.empty()) state.sinks = 1;  // the admit node itself then completes the tile
+  }
+
+  // The flow graph of the per-tile nodes, fed through a limiter of tiles in flight; returns when
+  // every tile is through.
+  void run_tile_graph(RunState& state) {
+    const int in_flight = options_.max_tiles_in_flight > 0 ? options_.max_tiles_in_flight : pipeline_.max_tiles_in_flight;
+    flow::graph g;
+    flow::input_node<TileMsg> source(g, TileSourceBody{&state});
+    flow::limiter_node<TileMsg> limiter(g, static_cast<std::size_t>(in_flight));
+    TileNode admit(g, flow::unlimited, AdmitBody{&state});
+    DoneNode done(g, flow::unlimited, TileDoneBody{&state});
+    flow::make_edge(source, limiter);
+    flow::make_edge(limiter, admit);
+    flow::make_edge(flow::output_port<0>(done), limiter.decrementer());
+
+    std::vector<std::unique_ptr<TileNode>> nodes;
+    std::vector<std::unique_ptr<JoinNode>> joins;
+    std::vector<std::unique_ptr<MergeNode>> merges;
+    for (std::size_t i = 0; i < state.plan.size(); ++i)
+      nodes.push_back(std::make_unique<TileNode>(g, static_cast<std::size_t>(state.plan[i].node->descriptor->concurrency),
+                                                 TileNodeBody{&state, i}));
+    for (std::size_t i = 0; i < state.plan.size(); ++i) {
+      const auto& producers = state.plan[i].producers;
+      if (producers.empty()) {
+        flow::make_edge(admit, *nodes[i]);
+        continue;
+      }
+      // Fan-in: binary key-matching joins chained, each followed by a merge back to one message.
+      flow::sender<TileMsg>* upstream = nodes[producers[0]].get();
+      for (std::size_t k = 1; k < producers.size(); ++k) {
+        joins.push_back(std::make_unique<JoinNode>(g, tile_key, tile_key));
+        merges.push_back(std::make_unique<MergeNode>(
+            g, flow::unlimited, [](const std::tuple<TileMsg, TileMsg>& pair) { return std::get<0>(pair); }));
+        flow::make_edge(*upstream, flow::input_port<0>(*joins.back()));
+        flow::make_edge(*nodes[producers[k]], flow::input_port<1>(*joins.back()));
+        flow::make_edge(*joins.back(), *merges.back());
+        upstream = merges.back().get();
+      }
+      flow::make_edge(*upstream, *nodes[i]);
+    }
+    for (std::size_t i = 0; i < state.plan.size(); ++i)
+      if (state.plan[i].consumers == 0) flow::make_edge(*nodes[i], done);
+    if (state.plan.empty()) flow::make_edge(admit, done);
+
+    const auto phase_start = Clock::now();
+    const double cpu_at_start = process_cpu_seconds();
+    source.activate();
+    g.wait_for_all();
+    report_.tile_phase.wall_seconds = seconds_since(phase_start);
+    report_.tile_phase.cpu_seconds = process_cpu_seconds() - cpu_at_start;
+    // The arena's workers, fewer where the run limits them (--threads sets a global_control).
+    report_.tile_phase.threads = static_cast<int>(std::min<std::size_t>(
+        static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+  }
+
+  bool end_tile_phase(const RunState& state) {
+    if (!state.claim_error.empty()) {
+      report_.failure = "the tile hand-out failed: " + state.claim_error;
+      return false;
+    }
+    report_.stopped_on_error = state.stop.load();
+    if (!options_.after_tile_phase) return true;
+    try {
+      options_.after_tile_phase();
+    } catch (const std::exception& e) {
+      report_.failure = std::string("after the tile phase: ") + e.what();
+      return false;
+    }
+    return true;
+  }
+
+  void run_after_tiles_nodes() {
+    if (report_.stopped_on_error || !options_.run_after_tiles_nodes) return;
+    for (const auto& node : pipeline_.nodes)
+      if (node.scope() == Scope::AfterTiles && !run_once(node)) return;
+  }
+
+ private:
+  std::map<std::string, Packet> inputs_of(const PipelineNode& node) const {
+    std::map<std::string, Packet> inputs;
+    for (const auto& [port, c] : node.inputs)
+      inputs[port] = shared_.at(c.from_source ? c.node : output_key(c.node, c.port));
+    return inputs;
+  }
+
+  void invoke_node(const PipelineNode& node, std::map<std::string, Packet> inputs, NodeRun& run,
+                   std::map<std::string, Packet>& outputs) {
+    invoke(node, *instances_.at(node.name), keys_.at(node.name), {}, std::move(inputs), options_, run, outputs);
+  }
+
+  // Records a global or after-tiles node's run and keeps its outputs; false when the run must end.
+  bool commit(const PipelineNode& node, NodeRun run, std::map<std::string, Packet>& outputs) {
+    report_.global_nodes.push_back(run);
+    if (run.status != NodeRunStatus::Ok) {
+      if (run.status == NodeRunStatus::Failed && report_.failure.empty())
+        report_.failure = (node.scope() == Scope::Global ? "global node '" : "after-tiles node '") + node.name +
+                          "' failed: " + run.error;
+      return false;
+    }
+    for (auto& [port, packet] : outputs) {
+      global_outputs_[output_key(node.name, port)] = packet;
+      shared_[output_key(node.name, port)] = std::move(packet);
+    }
+    return true;
+  }
+
+  bool run_once(const PipelineNode& node) {
+    if (cancelled()) return false;
+    NodeRun run;
+    std::map<std::string, Packet> outputs;
+    invoke_node(node, inputs_of(node), run, outputs);
+    return commit(node, std::move(run), outputs);
+  }
+
+  const Pipeline& pipeline_;
+  const TileSource& tiles_;
+  const ExecutorOptions& options_;
+  std::map<std::string, Packet>& global_outputs_;
+  const std::map<std::string, std::uint64_t> keys_;
+  const Clock::time_point started_ = Clock::now();
+  RunReport report_;
+  std::map<std::string, std::unique_ptr<Node>> instances_;
+  std::map<std::string, Packet> shared_;  // global sources and the outputs of the nodes run once
+};
+
+}  // namespace
+
+Executor::Executor(const Pipeline& pipeline) : pipeline_(pipeline) {}
+
+RunReport Executor::run(const std::map<std::string, Packet>& global_sources, const TileSource& tiles,
+                        const ExecutorOptions& options) {
+  global_outputs_.clear();
+  RunSteps steps(pipeline_, tiles, options, global_outputs_);
+  steps.start();
+  if (!steps.create_nodes() || !steps.take_global_sources(global_sources) || !steps.run_global_nodes())
+    return steps.finish();
+  RunState state;
+  steps.plan_tile_nodes(state);
+  steps.run_tile_graph(state);
+  if (!steps.end_tile_phase(state)) return steps.finish();
+  steps.run_after_tiles_nodes();
+  return steps.finish();
 }
 
 }  // namespace utx::graph
