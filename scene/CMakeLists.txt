@@ -45,6 +45,7 @@ add_library(utexgen_scene STATIC
   camera_exports.cpp
   odm_project.cpp
   scene.cpp
+  scene_cut.cpp
   scene_source.cpp
   texrecon_cam.cpp
   tiling.cpp

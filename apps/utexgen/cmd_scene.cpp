@@ -19,6 +19,7 @@
 #include "scene/local_origin.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
+#include "scene/scene_cut.h"
 #include "scene/scene_json.h"
 #include "scene/scene_source.h"
 #include "scene/tile_box_reach.h"
@@ -37,123 +38,57 @@ struct TileArgs {
   std::vector<double> georeference;  // lat, lon, height; empty: the --scene's own, if any
 };
 
-std::vector<scene::View> load_views(const scene::SceneDescription& d) {
-  std::vector<std::string> problems;
-  std::vector<scene::View> views = scene::read_views(d, problems);
-  if (!problems.empty()) {
-    std::string message = "cameras '" + d.cameras.string() + "' have " + std::to_string(problems.size()) + " problem(s):";
-    for (const std::string& p : problems) message += "\n  " + p;
-    throw scene::SceneError(message);
+// Problems with the flags themselves; the rest is scene::cut_scene's to find.
+std::optional<std::string> tile_args_problem(const TileArgs& args, scene::CutOptions& options) {
+  options.grid.overlap = args.overlap;
+  if (!parse_grid(args.grid, options.grid.nx, options.grid.ny)) return "--grid must look like 4x3, got '" + args.grid + "'";
+  if (!(args.max_gsd_ratio >= 1)) return "--max-gsd-ratio must be at least 1";
+  options.assign.max_gsd_ratio = args.max_gsd_ratio;
+  if (!args.georeference.empty()) {
+    const double lat = args.georeference[0], lon = args.georeference[1], height = args.georeference[2];
+    if (!(lat >= -90 && lat <= 90) || !(lon >= -180 && lon <= 180) || !(height >= -1e5 && height <= 1e5))
+      return "--georeference needs latitude in [-90, 90], longitude in [-180, 180] and height in [-100000, 100000] "
+             "metres";
+    if (args.scene.empty()) return "--georeference goes into scene.json, which only --scene makes";
+    options.georeference = scene::Georeference{lat, lon, height};
   }
-  return views;
+  if (args.mesh.empty() && args.scene.empty())
+    return "--mesh is required (only an OpenDroneMap project as --scene brings its own mesh)";
+  options.mesh = args.mesh;
+  options.cameras = args.scene;
+  options.source = {args.images, args.bundler_list};
+  options.out = args.out;
+  return std::nullopt;
 }
 
 int run_tile(const TileArgs& args) {
-  scene::GridOptions grid;
-  grid.overlap = args.overlap;
-  if (!parse_grid(args.grid, grid.nx, grid.ny)) {
-    std::cerr << "tile: --grid must look like 4x3, got '" << args.grid << "'\n";
+  scene::CutOptions options;
+  if (const auto problem = tile_args_problem(args, options)) {
+    std::cerr << "tile: " << *problem << '\n';
     return 2;
   }
-  if (const std::string problem = grid.check(); !problem.empty()) {
-    std::cerr << "tile: " << problem << '\n';
-    return 2;
-  }
-  if (!(args.max_gsd_ratio >= 1)) {
-    std::cerr << "tile: --max-gsd-ratio must be at least 1\n";
-    return 2;
-  }
-  if (!args.georeference.empty()) {
-    const double lat = args.georeference[0], lon = args.georeference[1], height = args.georeference[2];
-    if (!(lat >= -90 && lat <= 90) || !(lon >= -180 && lon <= 180) || !(height >= -1e5 && height <= 1e5)) {
-      std::cerr << "tile: --georeference needs latitude in [-90, 90], longitude in [-180, 180] and height in "
-                   "[-100000, 100000] metres\n";
-      return 2;
-    }
-    if (args.scene.empty()) {
-      std::cerr << "tile: --georeference goes into scene.json, which only --scene makes\n";
-      return 2;
-    }
-  }
-  // Everything is read and checked before the first file is written.
-  scene::TriangleMesh mesh;
-  scene::MeshReport report;
-  std::optional<scene::SceneDescription> description;
-  std::vector<scene::View> views;
-  // Far from 0 (UTM, ECEF) the cut works in a local frame, and the tiles are written in double.
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  std::string mesh_path = args.mesh;
+  scene::CutResult result;
   try {
-    if (!args.scene.empty()) {
-      description = scene::describe_scene_source(args.scene, {args.images, args.bundler_list});
-      description->tiles.reset();
-      if (mesh_path.empty() && description->whole_mesh) mesh_path = description->whole_mesh->string();
-      description->whole_mesh.reset();
-      if (!args.georeference.empty())
-        description->georeference = scene::Georeference{args.georeference[0], args.georeference[1], args.georeference[2]};
-      else
-        for (const std::string& note : description->notes) std::cout << "tile: note: " << note << '\n';
-    }
-    if (mesh_path.empty()) {
-      std::cerr << "tile: --mesh is required (only an OpenDroneMap project as --scene brings its own mesh)\n";
-      return 2;
-    }
-    mesh = scene::load_mesh(mesh_path, &report);
-    origin = scene::choose_local_origin(mesh.bounds());
-    if (!origin.isZero(0)) mesh = scene::load_mesh(mesh_path, origin, &report);
-    if (description) views = load_views(*description);
-  } catch (const std::exception& e) {
+    result = scene::cut_scene(options);
+  } catch (const scene::SceneError& e) {
     std::cerr << "tile: " << e.what() << '\n';
     return 2;
-  }
-  for (const std::string& w : report.warnings()) std::cerr << "tile: warning: " << mesh_path << ": " << w << '\n';
-
-  try {
-    const fs::path out(args.out);
-    const std::vector<scene::GridCell> cells = scene::grid_cells(mesh.bounds(), grid);
-    std::vector<scene::Tile> tiles;
-    scene::AssignOptions assign;
-    assign.max_gsd_ratio = args.max_gsd_ratio;
-    for (const scene::GridCell& cell : cells) {
-      scene::TriangleMesh part = scene::extract_cell(mesh, cell);
-      if (part.faces.empty()) {
-        std::cerr << "tile: note: cell " << cell.id << " holds no faces and is skipped\n";
-        continue;
-      }
-      scene::Tile tile;
-      tile.id = cell.id;
-      tile.mesh_path = out / "tiles" / ("tile_" + cell.id + ".ply");
-      tile.box = part.bounds();
-      tile.box.min += origin;
-      tile.box.max += origin;
-      // extract_cell copies the faces of the band into both tiles; delivery keeps each in one.
-      tile.cell = cell.cell.shifted(-origin.x(), -origin.y());
-      tile.overlap = scene::TileOverlap::Copied;
-      std::string camera_note;
-      if (description) {
-        const scene::CameraAssignment a = scene::assign_cameras(tile.box, views, assign);
-        for (std::size_t v : a.views) tile.cameras.push_back(views[v].name);
-        if (a.views.empty()) camera_note = ", WARNING: no camera sees it (listed with all cameras)";
-        else camera_note = ", " + std::to_string(a.views.size()) + " cameras (best GSD " + std::to_string(a.best_gsd) + " m/px)";
-      }
-      fs::create_directories(tile.mesh_path.parent_path());
-      scene::save_ply(part, tile.mesh_path, origin);
-      std::cout << "tile " << tile.id << ": " << part.num_faces() << " faces" << camera_note << '\n';
-      tiles.push_back(std::move(tile));
-    }
-    // The index files come last: a run that fails midway leaves no tiles.json pointing at
-    // missing meshes.
-    scene::write_tiles_json(tiles, out / "tiles.json");
-    if (description) {
-      description->tiles = out / "tiles.json";
-      scene::write_scene_json(*description, out / "scene.json");
-    }
-    std::cout << "tile: wrote " << tiles.size() << " tiles to " << out.string() << '\n';
-    return 0;
   } catch (const std::exception& e) {
     std::cerr << "tile: " << e.what() << '\n';
     return 1;
   }
+  for (const std::string& note : result.source_notes) std::cout << "tile: note: " << note << '\n';
+  for (const std::string& w : result.mesh_warnings) std::cerr << "tile: warning: " << result.mesh.string() << ": " << w << '\n';
+  for (const std::string& id : result.empty_cells) std::cerr << "tile: note: cell " << id << " holds no faces and is skipped\n";
+  for (const scene::CutTile& tile : result.tiles) {
+    std::cout << "tile " << tile.id << ": " << tile.faces << " faces";
+    if (tile.cameras && tile.cameras->views.empty()) std::cout << ", WARNING: no camera sees it (listed with all cameras)";
+    else if (tile.cameras)
+      std::cout << ", " << tile.cameras->views.size() << " cameras (best GSD " << std::to_string(tile.cameras->best_gsd) << " m/px)";
+    std::cout << '\n';
+  }
+  std::cout << "tile: wrote " << result.tiles.size() << " tiles to " << args.out << '\n';
+  return 0;
 }
 
 // `b` moved by `origin`: boxes are shown in the user's frame.

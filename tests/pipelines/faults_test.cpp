@@ -160,9 +160,10 @@ TEST_F(Faults, OutputFolderThatCannotBeWrittenIsAnError) {
   probe.args = {"--version"};
   probe.log = root() / "probe.log";
   if (run_utexgen(probe).exit_code != 0) GTEST_SKIP() << "the unprivileged user cannot run the binary here";
-  // The pipeline file, where the unprivileged user can read it.
+  // The pipeline file and the one it extends, where the unprivileged user can read them.
   const fs::path pipeline = root() / "ci.json";
   fs::copy_file(kPipeline, pipeline, fs::copy_options::overwrite_existing);
+  fs::copy_file(kPipeline.parent_path() / "utexgen.json", root() / "utexgen.json", fs::copy_options::overwrite_existing);
   const Outcome inside = run_utexgen({{"run", pipeline.string(), "--scene", scene().string(), "--out", (locked / "out").string()},
                                       root() / "locked_inside.log", std::nullopt, true});
   EXPECT_EQ(inside.exit_code, 1) << inside.log;

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "scene/scene_cut.h"
+#include "scene/tiles_json.h"
 #include "scene/tiling.h"
+#include "tests/scene/temp_dir.h"
 
 namespace utx::scene {
 namespace {
@@ -91,6 +94,37 @@ TEST(Tiling, ACameraCloserThanTheBoxSamplesIsFoundByItsOpticalAxis) {
   View up = camera_above("up", 2.5, 2.5, 2, 100);
   up.camera = Camera(up.camera.intrinsics(), Eigen::Matrix3d::Identity(), -Eigen::Vector3d(2.5, 2.5, 2));
   EXPECT_TRUE(assign_cameras(box, {up}, {3.0, 3}).views.empty());
+}
+
+TEST(CutScene, ACutWritesEveryTileAndAnIndexOfThem) {
+  testing::TempDir dir;
+  save_ply(strip(), dir / "strip.ply");
+  CutOptions options;
+  options.mesh = dir / "strip.ply";
+  options.grid = {2, 1, 0.0};
+  options.out = dir / "cut";
+  const CutResult result = cut_scene(options);
+  ASSERT_EQ(result.tiles.size(), 2u);
+  EXPECT_EQ(result.tiles[0].faces + result.tiles[1].faces, strip().num_faces());
+  EXPECT_FALSE(result.tiles[0].cameras.has_value());
+  EXPECT_FALSE(result.wrote_scene_json);
+  const std::vector<Tile> written = read_tiles_json(dir / "cut" / "tiles.json");
+  ASSERT_EQ(written.size(), 2u);
+  for (const Tile& tile : written) EXPECT_TRUE(std::filesystem::exists(tile.mesh_path)) << tile.id;
+}
+
+TEST(CutScene, BadInputIsASceneErrorAndNothingIsWritten) {
+  testing::TempDir dir;
+  CutOptions options;
+  options.mesh = dir / "missing.ply";
+  options.grid = {2, 2, 0.01};
+  options.out = dir / "cut";
+  EXPECT_THROW(cut_scene(options), SceneError);
+  options.mesh.clear();  // no mesh, and no camera source that brings one
+  EXPECT_THROW(cut_scene(options), SceneError);
+  options.grid.nx = 0;
+  EXPECT_THROW(cut_scene(options), SceneError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "cut"));
 }
 
 }  // namespace
