@@ -1,9 +1,11 @@
 // A run spread over three MPI ranks on this machine (mpirun --oversubscribe, loopback), on the
 // tiny synthetic survey with the CI pipeline: its tiles are the tiles of one process byte for byte,
 // a job killed mid-run resumes on rerun with the same tiles, and an interrupt of one rank stops
-// every rank with the run recorded by rank 0 (docs/distributed.md).
+// every rank with the run recorded by rank 0 (docs/distributed.md). Then two ranks on two "hosts"
+// (network namespaces joined by a veth pair) that talk over TCP only, as on a cluster.
 
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -169,6 +171,77 @@ TEST_F(Distributed, InterruptOfOneRankStopsEveryRankAndRankZeroRecordsTheRun) {
   const Outcome again = run_utexgen(mpi_run(out));
   ASSERT_EQ(again.exit_code, 0) << again.log;
   EXPECT_TRUE(tiles_of(out) == tiles_of(reference())) << "tiles differ from the undisturbed run";
+}
+
+// Two network namespaces joined by a veth pair, each a host with its own address: Open MPI starts
+// the second rank through an rsh agent that enters the other namespace, and its ranks reach each
+// other over TCP alone (no shared memory transport). Both see this machine's files, as the nodes
+// of a cluster see a shared file system. Removed with the object.
+class TwoHosts {
+ public:
+  explicit TwoHosts(const fs::path& dir) : dir_(dir) {
+    const std::string id = std::to_string(::getpid() % 1000000);
+    ns_ = {"utx" + id + "a", "utx" + id + "b"};
+    const std::string a = ns_[0], b = ns_[1];
+    ready_ = shell("ip netns add " + a + " && ip netns add " + b + " && ip link add " + a + " type veth peer name " + b +
+                   " && ip link set " + a + " netns " + a + " && ip link set " + b + " netns " + b +
+                   " && ip -n " + a + " addr add " + address(0) + "/24 dev " + a + " && ip -n " + b + " addr add " +
+                   address(1) + "/24 dev " + b + " && ip -n " + a + " link set lo up && ip -n " + b +
+                   " link set lo up && ip -n " + a + " link set " + a + " up && ip -n " + b + " link set " + b + " up");
+    std::ofstream agent(agent_path());
+    agent << "#!/bin/sh\n# Open MPI's rsh agent: $1 is the host, the rest its command line.\nhost=\"$1\"; shift\n"
+          << "case \"$host\" in\n  " << address(0) << ") ns=" << a << " ;;\n  " << address(1) << ") ns=" << b
+          << " ;;\n  *) echo \"agent: unknown host $host\" >&2; exit 1 ;;\nesac\nexec ip netns exec \"$ns\" /bin/sh -c \"$*\"\n";
+    agent.close();
+    fs::permissions(agent_path(), fs::perms::owner_all);
+    std::ofstream(dir_ / "hosts") << address(0) << " slots=1\n" << address(1) << " slots=1\n";
+  }
+  ~TwoHosts() {
+    for (const auto& ns : ns_) shell("ip netns del " + ns + " 2>/dev/null");
+  }
+  TwoHosts(const TwoHosts&) = delete;
+  TwoHosts& operator=(const TwoHosts&) = delete;
+
+  bool ready() const { return ready_; }
+  static std::string address(int host) { return "10.213.0." + std::to_string(host + 1); }
+
+  // mpirun, itself in the first host's namespace, with a rank on each host and TCP only.
+  Spawn mpirun(const std::vector<std::string>& utexgen_args, const fs::path& log) const {
+    Spawn s;
+    s.program = "/usr/sbin/ip";
+    if (!fs::exists(s.program)) s.program = "/sbin/ip";
+    s.args = {"netns", "exec", ns_[0], UTEXGEN_MPIEXEC, "--allow-run-as-root", "-np", "2",
+              "--hostfile", (dir_ / "hosts").string(), "--mca", "plm_rsh_agent", agent_path().string(),
+              "--mca", "btl", "tcp,self", "--mca", "btl_tcp_if_include", "10.213.0.0/24",
+              "--mca", "oob_tcp_if_include", "10.213.0.0/24", "-x", "PATH", utexgen_binary().string()};
+    for (const auto& a : utexgen_args) s.args.push_back(a);
+    s.log = log;
+    return s;
+  }
+
+ private:
+  static bool shell(const std::string& command) { return std::system(command.c_str()) == 0; }
+  fs::path agent_path() const { return dir_ / "rsh_agent.sh"; }
+
+  fs::path dir_;
+  std::vector<std::string> ns_;
+  bool ready_ = false;
+};
+
+TEST_F(Distributed, TwoHostsTalkingOnlyOverTcpWriteTheTilesOfOneProcessByteForByte) {
+  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
+  const TwoHosts hosts(root());
+  if (!hosts.ready()) GTEST_SKIP() << "network namespaces cannot be made here (no CAP_SYS_ADMIN, or no iproute2)";
+  const fs::path out = root() / "two_hosts";
+  const Outcome r = run_utexgen(hosts.mpirun(run_args(out), root() / "two_hosts.log"));
+  ASSERT_EQ(r.exit_code, 0) << r.log;
+  EXPECT_TRUE(tiles_of(out) == tiles_of(reference())) << "tiles differ from the single-process run";
+  const json run = json::parse(read_text(out / "run.json"));
+  EXPECT_EQ(run["ranks"], 2);
+  EXPECT_TRUE(run["ok"].get<bool>()) << run.dump(1);
+  std::set<int> ranks;
+  for (const auto& tile : run["tiles"]) ranks.insert(tile["rank"].get<int>());
+  EXPECT_EQ(ranks, (std::set<int>{0, 1})) << "both hosts ran tiles";
 }
 
 }  // namespace
