@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <stdexcept>
 #include <vector>
 
@@ -16,20 +17,9 @@
 #include "graph/work_share.h"
 #include "graph/packet.h"
 #include "graph/param.h"
+#include "graph/port.h"
 
 namespace utx::graph {
-
-struct PortSpec {
-  std::string name;
-  std::string type;  // PortTypeName<T>::value
-  std::string doc;
-  bool optional = false;  // inputs only: may be left unconnected
-
-  template <class T>
-  static PortSpec of(std::string name, std::string doc, bool optional = false) {
-    return PortSpec{std::move(name), PortTypeName<T>::value, std::move(doc), optional};
-  }
-};
 
 // Global nodes run once per run, before any tile; their outputs are shared read-only with every
 // tile. PerTile nodes run once per tile. AfterTiles nodes run once per run after every tile has
@@ -141,6 +131,28 @@ class NodeContext : public Interrupter {
   template <class T>
   void out(std::string port, T value) {
     set_output(std::move(port), Packet::make<T>(std::move(value)));
+  }
+
+  // Through the node type's typed port constants (graph/port.h): the type comes with the port.
+  template <class T>
+  bool has(const Input<T>& port) const {
+    return has_input(port.name);
+  }
+  template <class T>
+  const T& in(const Input<T>& port) const {
+    return in<T>(port.name);
+  }
+  template <class T>
+  std::shared_ptr<const T> in_ptr(const Input<T>& port) const {
+    return in_ptr<T>(port.name);
+  }
+  template <class T>
+  T take(const Input<T>& port) {
+    return take<T>(port.name);
+  }
+  template <class T>
+  void out(const Output<T>& port, std::type_identity_t<T> value) {
+    out<T>(std::string(port.name), std::move(value));
   }
 
   // Counts and timings that end up in run.json ("faces": 12034, "undecided_pairs": 311, ...).

@@ -10,6 +10,7 @@
 #include "nodes/common/labeling.h"
 #include "nodes/common/photo_scores.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/ports/graph_cut_select.h"
 #include "nodes/graph_cut_select/alpha_expansion.h"
 #include "nodes/graph_cut_select/icm.h"
 #include "nodes/graph_cut_select/register.h"
@@ -28,9 +29,9 @@ class SelectNode : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const auto& tile = ctx.in<TileInput>("tile");
-    const auto& candidates = ctx.in<Candidates>("candidates");
-    const auto& scores = ctx.in<PhotoScores>("scores");
+    const auto& tile = ctx.in(ports::graph_cut_select::kTile);
+    const auto& candidates = ctx.in(ports::graph_cut_select::kCandidates);
+    const auto& scores = ctx.in(ports::graph_cut_select::kScores);
     if (!tile.mesh) throw std::invalid_argument("GraphCutSelect: tile " + tile.id + " has no mesh");
 
     const SelectionProblem problem = build_selection_problem(*tile.mesh, candidates, scores, options_);
@@ -70,7 +71,7 @@ class SelectNode : public graph::Node {
       ctx.warn("tile " + tile.id + ": " + std::to_string(labeling.untextured_faces) + " faces left untextured (" +
                std::to_string(problem.faces_without_candidates) + " without candidates, " +
                std::to_string(problem.faces_all_rejected) + " with every candidate rejected)");
-    ctx.out("labeling", std::move(labeling));
+    ctx.out(ports::graph_cut_select::kLabeling, std::move(labeling));
   }
 
  private:
@@ -129,10 +130,9 @@ void register_graph_cut_select(graph::Registry& registry) {
   t.type = "GraphCutSelect";
   t.doc = "Chooses one view per face (or none: untextured) from its candidates that are not outliers.";
   t.scope = graph::Scope::PerTile;
-  t.inputs = {graph::PortSpec::of<TileInput>("tile", "the tile's mesh (face adjacency)"),
-              graph::PortSpec::of<Candidates>("candidates", "visible (face, view) pairs"),
-              graph::PortSpec::of<PhotoScores>("scores", "data term and outlier flag per pair")};
-  t.outputs = {graph::PortSpec::of<Labeling>("labeling", "one view per face, or -1 (untextured)")};
+  t.inputs = {ports::graph_cut_select::kTile.spec(), ports::graph_cut_select::kCandidates.spec(),
+              ports::graph_cut_select::kScores.spec()};
+  t.outputs = {ports::graph_cut_select::kLabeling.spec()};
   registry.add_type(std::move(t));
   {
     auto d = select_impl("alpha_expansion",

@@ -8,6 +8,7 @@
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/seam_measure.h"
 #include "nodes/common/texture_patches.h"
+#include "nodes/common/ports/mvc_interpolate.h"
 #include "nodes/mvc_interpolate/mean_value_interpolation.h"
 
 namespace utx::nodes {
@@ -32,14 +33,14 @@ class MeanValueNode final : public graph::Node {
   explicit MeanValueNode(const MeanValueNodeOptions& options) : measure_patch_seams_(options.measure_patch_seams) {}
 
   void process(graph::NodeContext& ctx) const override {
-    const graph::Packet& input = ctx.input("patches");
+    const graph::Packet& input = ctx.input(ports::mvc_interpolate::kPatchesIn.name);
     const auto& patches = input.get<TexturePatches>();
-    const auto& scene_context = ctx.in<SceneContext>("scene");
-    const auto& tile = ctx.in<TileInput>("tile");
+    const auto& scene_context = ctx.in(ports::mvc_interpolate::kScene);
+    const auto& tile = ctx.in(ports::mvc_interpolate::kTile);
     if (patches.adjustments_complete) {
       ctx.stat("inner_vertices", 0);
       if (measure_patch_seams_) report_patch_seams(ctx, scene_context, tile, patches);
-      ctx.set_output("patches", input);  // already complete (e.g. tile_leveling): shared, not copied
+      ctx.set_output(std::string(ports::mvc_interpolate::kPatches.name), input);  // already complete (e.g. tile_leveling): shared, not copied
       return;
     }
     if (!scene_context.scene) throw std::invalid_argument("scene packet holds no scene");
@@ -53,7 +54,7 @@ class MeanValueNode final : public graph::Node {
       ctx.warn(std::to_string(stats.patches_without_boundary) +
                " closed patches have no boundary to interpolate from and stay unadjusted");
     if (measure_patch_seams_) report_patch_seams(ctx, scene_context, tile, result);
-    ctx.out("patches", std::move(result));
+    ctx.out(ports::mvc_interpolate::kPatches, std::move(result));
   }
 
  private:
@@ -85,12 +86,9 @@ void register_mvc_interpolate(graph::Registry& registry) {
   t.doc = "Gives every inner vertex of each texture patch a colour adjustment, interpolated from the patch's "
           "boundary vertices.";
   t.scope = graph::Scope::PerTile;
-  t.inputs = {
-      graph::PortSpec::of<SceneContext>("scene", "cameras (the embedding is the projection into the patch's photo)"),
-      graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-      graph::PortSpec::of<TexturePatches>("patches", "patches with boundary adjustments"),
-  };
-  t.outputs = {graph::PortSpec::of<TexturePatches>("patches", "patches with every vertex adjusted")};
+  t.inputs = {ports::mvc_interpolate::kScene.spec(), ports::mvc_interpolate::kTile.spec(),
+              ports::mvc_interpolate::kPatchesIn.spec()};
+  t.outputs = {ports::mvc_interpolate::kPatches.spec()};
   registry.add_type(std::move(t));
 
   graph::NodeImpl d;

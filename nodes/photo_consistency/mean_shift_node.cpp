@@ -10,6 +10,7 @@
 #include "nodes/common/candidates.h"
 #include "nodes/common/photo_scores.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/ports/photo_consistency.h"
 #include "nodes/photo_consistency/color_outliers.h"
 #include "nodes/photo_consistency/face_view_sampling.h"
 #include "nodes/photo_consistency/register.h"
@@ -57,9 +58,9 @@ class MeanShiftPhotoConsistency : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const auto& scene = ctx.in<SceneContext>("scene");
-    const auto& tile = ctx.in<TileInput>("tile");
-    const auto& candidates = ctx.in<Candidates>("candidates");
+    const auto& scene = ctx.in(ports::photo_consistency::kScene);
+    const auto& tile = ctx.in(ports::photo_consistency::kTile);
+    const auto& candidates = ctx.in(ports::photo_consistency::kCandidates);
     if (!scene.scene || !scene.images) throw std::invalid_argument("PhotoConsistency: the scene has no views or image store");
     if (!tile.mesh) throw std::invalid_argument("PhotoConsistency: tile " + tile.id + " has no mesh");
 
@@ -110,7 +111,7 @@ class MeanShiftPhotoConsistency : public graph::Node {
     ctx.stat("seconds", seconds);
     if (unusable > 0)
       ctx.warn(std::to_string(unusable) + " candidate pairs project behind the camera or outside their photo");
-    ctx.out("scores", std::move(scores));
+    ctx.out(ports::photo_consistency::kScores, std::move(scores));
   }
 
  private:
@@ -127,10 +128,9 @@ void register_photo_consistency(graph::Registry& registry) {
   t.doc = "Scores every candidate (face, view) pair: how good the view's photo of the face is, its mean colour, "
           "and whether it is an outlier the selection must not use.";
   t.scope = graph::Scope::PerTile;
-  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "cameras and photos"),
-              graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-              graph::PortSpec::of<Candidates>("candidates", "visible (face, view) pairs")};
-  t.outputs = {graph::PortSpec::of<PhotoScores>("scores", "quality, mean colour and outlier flag per candidate")};
+  t.inputs = {ports::photo_consistency::kScene.spec(), ports::photo_consistency::kTile.spec(),
+              ports::photo_consistency::kCandidates.spec()};
+  t.outputs = {ports::photo_consistency::kScores.spec()};
   registry.add_type(std::move(t));
 
   graph::NodeImpl d;

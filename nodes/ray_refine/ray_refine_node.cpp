@@ -12,6 +12,7 @@
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/scene_index_packet.h"
 #include "nodes/common/segment_occlusion_params.h"
+#include "nodes/common/ports/ray_refine.h"
 #include "nodes/ray_refine/register.h"
 #include "scene/index/segment_occlusion.h"
 #include "scene/raycaster.h"
@@ -25,12 +26,12 @@ class RayRefineNode : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
-    const TileInput& tile = ctx.in<TileInput>("tile");
+    const scene::Scene& scene = *ctx.in(ports::ray_refine::kScene).scene;
+    const TileInput& tile = ctx.in(ports::ray_refine::kTile);
     // Taken: where no other node reads CoarseVisibility's table (the shipped pipelines), it is moved
     // here instead of copied: a medium tile's table has millions of entries, tens of MB written
     // into fresh pages (docs/changelog.md).
-    Candidates cands = ctx.take<Candidates>("candidates");
+    Candidates cands = ctx.take(ports::ray_refine::kCandidatesIn);
     const scene::TriangleMesh& mesh = *tile.mesh;
     if (cands.num_faces() != mesh.num_faces())
       throw std::invalid_argument("RayRefine: tile " + tile.id + ": candidates for " + std::to_string(cands.num_faces()) +
@@ -44,7 +45,7 @@ class RayRefineNode : public graph::Node {
       scene::RayCaster tile_rays;  // built only when some pair needs it
       tile_rays.add_mesh(mesh);
       tile_rays.commit();
-      const scene::SceneIndex* index = ctx.in<SceneIndexPacket>("index").index.get();
+      const scene::SceneIndex* index = ctx.in(ports::ray_refine::kIndex).index.get();
       const scene::Box3 box = tile.tile != nullptr ? tile.tile->box : mesh.bounds();
       const scene::SegmentOcclusion occlusion(&tile_rays, box, index, options_);
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.num_faces(), 256),
@@ -87,7 +88,7 @@ class RayRefineNode : public graph::Node {
     ctx.stat("pairs_out", static_cast<double>(cands.entries.size()));
     ctx.stat("seconds", seconds);
     ctx.stat("rays_per_second", seconds > 0 ? undecided / seconds : 0.0);
-    ctx.out<Candidates>("candidates", std::move(cands));
+    ctx.out(ports::ray_refine::kCandidates, std::move(cands));
   }
 
  private:
@@ -101,11 +102,9 @@ void register_ray_refine(graph::Registry& registry) {
   t.type = "RayRefine";
   t.doc = "Decides the Undecided face-view pairs CoarseVisibility left; outputs only Visible entries.";
   t.scope = graph::Scope::PerTile;
-  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
-              graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-              graph::PortSpec::of<Candidates>("candidates", "coarse candidates, some Undecided"),
-              graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
-  t.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidates, all Visible")};
+  t.inputs = {ports::ray_refine::kScene.spec(), ports::ray_refine::kTile.spec(), ports::ray_refine::kCandidatesIn.spec(),
+              ports::ray_refine::kIndex.spec()};
+  t.outputs = {ports::ray_refine::kCandidates.spec()};
   registry.add_type(std::move(t));
 
   graph::NodeImpl d;

@@ -10,6 +10,7 @@
 #include "nodes/common/labeling.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/texture_patches.h"
+#include "nodes/common/ports/vertex_adjust.h"
 #include "nodes/vertex_adjust/global_reference.h"
 #include "nodes/vertex_adjust/patch_builder.h"
 #include "nodes/vertex_adjust/pinned_vertices.h"
@@ -26,15 +27,15 @@ struct TileData {
 };
 
 TileData tile_data(const graph::NodeContext& ctx) {
-  const auto& scene_context = ctx.in<SceneContext>("scene");
-  const auto& tile = ctx.in<TileInput>("tile");
+  const auto& scene_context = ctx.in(ports::vertex_adjust::kScene);
+  const auto& tile = ctx.in(ports::vertex_adjust::kTile);
   if (!scene_context.scene || !scene_context.images) throw std::invalid_argument("scene packet holds no scene or images");
   if (!tile.mesh) throw std::invalid_argument("tile '" + tile.id + "' holds no mesh");
   return {*scene_context.scene, *scene_context.images, *tile.mesh};
 }
 
 TexturePatches patches_of(const graph::NodeContext& ctx, const TileData& data) {
-  TexturePatches patches = build_texture_patches(data.mesh, ctx.in<Labeling>("labeling"), data.scene.views.size());
+  TexturePatches patches = build_texture_patches(data.mesh, ctx.in(ports::vertex_adjust::kLabeling), data.scene.views.size());
   return patches;
 }
 
@@ -56,12 +57,12 @@ class GlobalReferenceNode final : public graph::Node {
       const std::vector<std::uint8_t> pinned =
           options_.pinned == PinnedVertices::All
               ? std::vector<std::uint8_t>(data.mesh.num_vertices(), 1)
-              : vertices_near_other_tiles(data.mesh, data.scene.tiles, ctx.in<TileInput>("tile").id, options_.band_margin);
+              : vertices_near_other_tiles(data.mesh, data.scene.tiles, ctx.in(ports::vertex_adjust::kTile).id, options_.band_margin);
       ctx.stat("pinned_inner_vertices", static_cast<double>(pin_vertices(pinned, patches)));
     }
     ctx.check_cancelled();
     const GlobalReferenceStats stats = adjust_boundaries_to_global_reference(
-        data.scene, data.images, data.mesh, ctx.in<Candidates>("candidates"), options_, patches);
+        data.scene, data.images, data.mesh, ctx.in(ports::vertex_adjust::kCandidates), options_, patches);
     patch_stats(ctx, patches);
     ctx.stat("vertices_without_target", static_cast<double>(stats.vertices_without_target));
     ctx.stat("window_samples", static_cast<double>(stats.samples));
@@ -69,7 +70,7 @@ class GlobalReferenceNode final : public graph::Node {
       ctx.warn(std::to_string(stats.vertices_without_target) +
                " vertices that should get a target are seen by no candidate view; MVCInterpolate fills them "
                "from their neighbours");
-    ctx.out("patches", std::move(patches));
+    ctx.out(ports::vertex_adjust::kPatches, std::move(patches));
   }
 
  private:
@@ -83,7 +84,7 @@ class NoAdjustmentNode final : public graph::Node {
     TexturePatches patches = patches_of(ctx, data);
     patches.adjustments_complete = true;
     patch_stats(ctx, patches);
-    ctx.out("patches", std::move(patches));
+    ctx.out(ports::vertex_adjust::kPatches, std::move(patches));
   }
 };
 
@@ -103,7 +104,7 @@ class TileLevelingNode final : public graph::Node {
     if (stats.error > options_.tolerance)
       ctx.warn("seam leveling stopped after " + std::to_string(stats.iterations) +
                " iterations with relative residual " + std::to_string(stats.error));
-    ctx.out("patches", std::move(patches));
+    ctx.out(ports::vertex_adjust::kPatches, std::move(patches));
   }
 
  private:
@@ -161,13 +162,9 @@ void register_vertex_adjust(graph::Registry& registry) {
   t.doc = "Groups the tile's faces with the same view into texture patches and gives their vertices colour "
           "adjustments that hide the seams between patches.";
   t.scope = graph::Scope::PerTile;
-  t.inputs = {
-      graph::PortSpec::of<SceneContext>("scene", "cameras and photos"),
-      graph::PortSpec::of<TileInput>("tile", "the tile's mesh"),
-      graph::PortSpec::of<Candidates>("candidates", "per-vertex global candidate views (refined)", true),
-      graph::PortSpec::of<Labeling>("labeling", "one view per face"),
-  };
-  t.outputs = {graph::PortSpec::of<TexturePatches>("patches", "texture patches with per-vertex colour adjustments")};
+  t.inputs = {ports::vertex_adjust::kScene.spec(), ports::vertex_adjust::kTile.spec(),
+              ports::vertex_adjust::kCandidates.spec(), ports::vertex_adjust::kLabeling.spec()};
+  t.outputs = {ports::vertex_adjust::kPatches.spec()};
   registry.add_type(std::move(t));
 
   graph::NodeImpl global;

@@ -1,6 +1,7 @@
 // The plugin's entry point: registers GraphCutSelect/nearest_view.
 #include "graph/plugin_api.h"
 #include "nodes/common/run_inputs.h"
+#include "nodes/common/ports/graph_cut_select.h"
 #include "plugins/nearest_view/nearest_view.h"
 
 namespace utx::plugins {
@@ -10,15 +11,15 @@ namespace {
 class NearestViewNode final : public graph::Node {
  public:
   void process(graph::NodeContext& ctx) const override {
-    const auto& tile = ctx.in<nodes::TileInput>("tile");
+    const auto& tile = ctx.in(nodes::ports::graph_cut_select::kTile);
     if (!tile.mesh) throw std::invalid_argument("tile '" + tile.id + "' has no mesh");
     nodes::Labeling labeling =
-        select_nearest_views(*tile.mesh, ctx.in<nodes::Candidates>("candidates"), ctx.in<nodes::PhotoScores>("scores"));
+        select_nearest_views(*tile.mesh, ctx.in(nodes::ports::graph_cut_select::kCandidates), ctx.in(nodes::ports::graph_cut_select::kScores));
     ctx.stat("faces", static_cast<double>(labeling.face_view.size()));
     ctx.stat("untextured_faces", static_cast<double>(labeling.untextured_faces));
     ctx.stat("patches", static_cast<double>(labeling.patches));
     ctx.stat("mrf", 0);  // 0: not an MRF solution, the energy is left at 0
-    ctx.out("labeling", std::move(labeling));
+    ctx.out(nodes::ports::graph_cut_select::kLabeling, std::move(labeling));
   }
 };
 
