@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -76,6 +77,7 @@ class DepthRenderNode : public graph::Node {
       // The manifest is the completion record: removed before any map is replaced, written last.
       std::error_code ignored;
       std::filesystem::remove(manifest, ignored);
+      remove_stale_maps(dir, scene.views.size());
     }
     // Sizing the batches probes every view's buffer: only worth it when there is something to render.
     const BatchPlan plan = maps ? BatchPlan{} : plan_batches(scene, ctx.share().ranks());
@@ -207,6 +209,21 @@ class DepthRenderNode : public graph::Node {
     char name[32];
     std::snprintf(name, sizeof name, "view_%05zu.tif", view);
     return name;
+  }
+
+  // Maps this render does not write: an older format's (float EXR) or views no longer in the scene.
+  // Left there, they would keep their disk for as long as OUT is kept.
+  static void remove_stale_maps(const std::filesystem::path& dir, std::size_t views) {
+    std::set<std::string> written;
+    for (std::size_t v = 0; v < views; ++v) written.insert(depth_map_name(v));
+    std::error_code ec;
+    std::vector<std::filesystem::path> stale;
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      const std::string ext = entry.path().extension().string();
+      if (name.starts_with("view_") && (ext == ".exr" || ext == ".tif") && !written.count(name)) stale.push_back(entry.path());
+    }
+    for (const auto& file : stale) std::filesystem::remove(file, ec);
   }
 
   static std::filesystem::path batch_record_path(const std::filesystem::path& dir, std::size_t first) {

@@ -156,5 +156,24 @@ TEST(DepthRender, AlteredOrTruncatedMapIsDetectedAndRenderedAgain) {
   EXPECT_TRUE(reused.warnings().empty());
 }
 
+TEST(DepthRender, RenderingAgainRemovesMapsOfAnOlderFormatAndOfViewsNoLongerThere) {
+  ObliqueGround g;
+  const SceneContext ctx = g.scene.context();
+  graph::NodeHarness first(visibility_registry(), "DepthRender");
+  first.input("scene", ctx).run();
+  const std::filesystem::path dir = first.output<DepthMaps>("depth").views[0].path.parent_path();
+  // What an earlier version left: float EXR maps, and a map of a view the scene has no more.
+  for (const char* name : {"view_00000.exr", "view_00003.exr", "view_00007.tif"}) std::ofstream(dir / name) << "old";
+  std::ofstream(dir / "notes.txt") << "not a map";
+  graph::NodeHarness again(visibility_registry(), "DepthRender");
+  again.param("resolution", 0.25).input("scene", ctx).run();
+  EXPECT_EQ(again.stats().at("recomputed"), 1.0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "view_00000.exr"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "view_00003.exr"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "view_00007.tif"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "view_00000.tif"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "notes.txt"));
+}
+
 }  // namespace
 }  // namespace utx::nodes
