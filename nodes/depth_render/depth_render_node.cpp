@@ -212,7 +212,8 @@ class DepthRenderNode : public graph::Node {
   }
 
   // Maps this render does not write: an older format's (float EXR) or views no longer in the scene.
-  // Left there, they would keep their disk for as long as OUT is kept.
+  // Left there, they would keep their disk for as long as OUT is kept. Only names of maps
+  // (view_NNNNN.ext): another rank's temporary files in the folder are being written.
   static void remove_stale_maps(const std::filesystem::path& dir, std::size_t views) {
     std::set<std::string> written;
     for (std::size_t v = 0; v < views; ++v) written.insert(depth_map_name(v));
@@ -221,7 +222,9 @@ class DepthRenderNode : public graph::Node {
     for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
       const std::string name = entry.path().filename().string();
       const std::string ext = entry.path().extension().string();
-      if (name.starts_with("view_") && (ext == ".exr" || ext == ".tif") && !written.count(name)) stale.push_back(entry.path());
+      const bool map_name = name.size() == 14 && name.starts_with("view_") &&
+                            std::all_of(name.begin() + 5, name.begin() + 10, [](char c) { return c >= '0' && c <= '9'; });
+      if (map_name && (ext == ".exr" || ext == ".tif") && !written.count(name)) stale.push_back(entry.path());
     }
     for (const auto& file : stale) std::filesystem::remove(file, ec);
   }

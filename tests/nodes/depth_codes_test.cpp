@@ -165,6 +165,8 @@ TEST(DepthRender, RenderingAgainRemovesMapsOfAnOlderFormatAndOfViewsNoLongerTher
   // What an earlier version left: float EXR maps, and a map of a view the scene has no more.
   for (const char* name : {"view_00000.exr", "view_00003.exr", "view_00007.tif"}) std::ofstream(dir / name) << "old";
   std::ofstream(dir / "notes.txt") << "not a map";
+  // Another rank's map being written (core/atomic_file.h's temporary name) is not stale.
+  std::ofstream(dir / "view_00009.tmp4242_0.tif") << "in flight";
   graph::NodeHarness again(visibility_registry(), "DepthRender");
   again.param("resolution", 0.25).input("scene", ctx).run();
   EXPECT_EQ(again.stats().at("recomputed"), 1.0);
@@ -173,6 +175,7 @@ TEST(DepthRender, RenderingAgainRemovesMapsOfAnOlderFormatAndOfViewsNoLongerTher
   EXPECT_FALSE(std::filesystem::exists(dir / "view_00007.tif"));
   EXPECT_TRUE(std::filesystem::exists(dir / "view_00000.tif"));
   EXPECT_TRUE(std::filesystem::exists(dir / "notes.txt"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "view_00009.tmp4242_0.tif"));
 }
 
 }  // namespace
