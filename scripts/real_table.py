@@ -17,6 +17,12 @@ import time
 MIB = 1024 * 1024
 
 
+def bad_input(message):
+    """Exit status 2, as utexgen's for invalid input."""
+    print(f"real_bench: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def timed(command, log_path):
     """Runs command with stdout and stderr to log_path; (wall seconds, peak RSS in MiB) of the
     process and the children it waited for. Exits with the log's tail when it fails."""
@@ -48,16 +54,16 @@ def scene_source(spec):
     folder = os.path.abspath(folder)
     for needed in ("images", "model_txt"):
         if not os.path.isdir(os.path.join(folder, needed)):
-            sys.exit(f"real_bench: scene {folder} has no {needed}/ folder")
+            bad_input(f"scene {folder} has no {needed}/ folder")
     if mesh is None:
         meshes = sorted(glob.glob(os.path.join(folder, "mesh_odm_*.ply"))) or sorted(glob.glob(os.path.join(folder, "mesh_*.ply")))
         if len(meshes) != 1:
-            sys.exit(f"real_bench: scene {folder}: name its mesh (--scene DIR:MESH.ply); found {len(meshes)}: "
-                     + ", ".join(os.path.basename(m) for m in meshes))
+            bad_input(f"scene {folder}: name its mesh (--scene DIR:MESH.ply); found {len(meshes)}: "
+                      + ", ".join(os.path.basename(m) for m in meshes))
         mesh = meshes[0]
     mesh = os.path.join(folder, mesh)
     if not os.path.isfile(mesh):
-        sys.exit(f"real_bench: scene {folder}: no mesh {mesh}")
+        bad_input(f"scene {folder}: no mesh {mesh}")
     return folder, mesh
 
 
@@ -91,7 +97,7 @@ def colmap_views(model):
                 fx, cx, cy = params
                 fy = fx
             else:
-                sys.exit(f"real_bench: {model}/cameras.txt:{number}: camera model {kind}; undistort it first (PINHOLE)")
+                bad_input(f"{model}/cameras.txt:{number}: camera model {kind}; undistort it first (PINHOLE)")
             cameras[fields[0]] = (width, height, fx, fy, cx, cy)
     views = {}
     with open(os.path.join(model, "images.txt")) as f:
@@ -230,20 +236,23 @@ def main():
     args = parser.parse_args()
     folds = list(range(args.holdout)) if args.folds == "all" else [int(f) for f in args.folds.split(",")]
     if any(not 0 <= f < args.holdout for f in folds):
-        sys.exit(f"real_bench: folds must be within 0..{args.holdout - 1}")
+        bad_input(f"--folds must be within 0..{args.holdout - 1}")
+    if args.texrecon and not os.access(args.texrecon, os.X_OK):
+        bad_input(f"--texrecon {args.texrecon} is not an executable file")
+    sources = [scene_source(spec) for spec in args.scene]
+    # Read before anything runs, so a model texrecon cannot take stops the bench at once.
+    scene_views = [colmap_views(os.path.join(folder, "model_txt")) if args.texrecon else {} for folder, _ in sources]
     methods = ["utexgen 2x2", "utexgen untiled"] + [f"MVS-Texturing untiled, run {i + 1}" for i in range(args.peer_runs if args.texrecon else 0)]
 
     lines = ["| scene | fold | held-out photos | method | PSNR dB | gross % | coverage % | seam jump excess | wall s | peak RSS MiB |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     print("\n".join(lines), flush=True)
-    for spec in args.scene:
-        folder, mesh = scene_source(spec)
+    for (folder, mesh), views in zip(sources, scene_views):
         name = os.path.basename(folder.rstrip("/"))
         out = os.path.join(args.out, name)
         os.makedirs(out, exist_ok=True)
         tiled = tiled_scene(args.utexgen, folder, mesh, "2x2", out)
         untiled = tiled_scene(args.utexgen, folder, mesh, "1x1", out)
-        views = colmap_views(os.path.join(folder, "model_txt")) if args.texrecon else {}
         per_method = {m: [] for m in methods}
         for fold in folds:
             fold_dir = os.path.join(out, f"fold{fold}")
