@@ -5,10 +5,10 @@
 
 #include "graph/param_table.h"
 #include "graph/registry.h"
+#include "nodes/common/ports/mvc_interpolate.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/seam_measure.h"
 #include "nodes/common/texture_patches.h"
-#include "nodes/common/ports/mvc_interpolate.h"
 #include "nodes/mvc_interpolate/mean_value_interpolation.h"
 
 namespace utx::nodes {

@@ -9,10 +9,10 @@
 
 #include "graph/registry.h"
 #include "nodes/common/candidates.h"
+#include "nodes/common/ports/ray_refine.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/scene_index_packet.h"
 #include "nodes/common/segment_occlusion_params.h"
-#include "nodes/common/ports/ray_refine.h"
 #include "nodes/ray_refine/register.h"
 #include "scene/index/segment_occlusion.h"
 #include "scene/raycaster.h"

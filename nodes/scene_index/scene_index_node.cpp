@@ -11,6 +11,7 @@
 #include "core/hash.h"
 #include "graph/param_table.h"
 #include "graph/registry.h"
+#include "nodes/common/ports/scene_index.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/scene_index_packet.h"
 #include "nodes/scene_index/register.h"
@@ -71,7 +72,7 @@ class SceneIndexNode : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const SceneContext& sc = ctx.in<SceneContext>("scene");
+    const SceneContext& sc = ctx.in(ports::scene_index::kScene);
     const scene::Scene& scene = *sc.scene;
     std::filesystem::create_directories(sc.global_dir);
     const double voxel = choose_voxel_size(scene, voxel_size_, resolution_);
@@ -103,7 +104,7 @@ class SceneIndexNode : public graph::Node {
     ctx.stat("active_voxels", static_cast<double>(index->active_voxels()));
     ctx.stat("memory_bytes", static_cast<double>(index->memory_bytes()));
     ctx.stat("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    ctx.out<SceneIndexPacket>("index", SceneIndexPacket{std::move(index), vdb});
+    ctx.out(ports::scene_index::kIndex, SceneIndexPacket{std::move(index), vdb});
   }
 
  private:
@@ -177,8 +178,8 @@ void register_scene_index(graph::Registry& registry) {
   t.doc = "Once per run: an index of the whole scene's surfaces that answers occlusion queries for a tile "
           "without holding the other tiles' meshes.";
   t.scope = graph::Scope::Global;
-  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: tile meshes")};
-  t.outputs = {graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene")};
+  t.inputs = {ports::scene_index::kScene.spec()};
+  t.outputs = {ports::scene_index::kIndex.spec()};
   t.produced_on_first_rank = true;
   registry.add_type(std::move(t));
 

@@ -1,7 +1,7 @@
 // The plugin's entry point: registers GraphCutSelect/nearest_view.
 #include "graph/plugin_api.h"
-#include "nodes/common/run_inputs.h"
 #include "nodes/common/ports/graph_cut_select.h"
+#include "nodes/common/run_inputs.h"
 #include "plugins/nearest_view/nearest_view.h"
 
 namespace utx::plugins {
