@@ -19,6 +19,7 @@ find_package(Boost 1.74 CONFIG REQUIRED)        # Boost.Beast (header-only): the
 find_package(Threads REQUIRED)
 
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: the photo store decodes JPEG rows straight from the photo (scene/jpeg_rows.h)
 # Debian's OIIO target names /usr/include/opencv4, absent without OpenCV's dev files; OIIO's
 # headers never include OpenCV.
 get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)

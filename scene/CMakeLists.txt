@@ -38,6 +38,7 @@ add_library(utexgen_scene STATIC
   image_store.cpp
   strip_cache.cpp
   decoded_photo.cpp
+  jpeg_rows.cpp
   image_write.cpp
   raycaster.cpp
   georeference.cpp
@@ -51,4 +52,4 @@ add_library(utexgen_scene STATIC
 )
 target_link_libraries(utexgen_scene
   PUBLIC utexgen_scene_formats Eigen3::Eigen
-  PRIVATE OpenImageIO::OpenImageIO embree nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE OpenImageIO::OpenImageIO JPEG::JPEG PkgConfig::libdeflate embree nlohmann_json::nlohmann_json TBB::tbb)

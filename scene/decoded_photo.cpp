@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include <OpenImageIO/imageio.h>
+#include <libdeflate.h>
 
 #include "core/atomic_file.h"
 #include "scene/png_reader.h"
@@ -17,8 +18,13 @@
 namespace utx::scene {
 namespace {
 
-constexpr char kMagic[8] = {'U', 'T', 'X', 'R', 'O', 'W', 'S', '1'};
+constexpr char kMagic[8] = {'U', 'T', 'X', 'S', 'T', 'R', 'P', '1'};
 constexpr std::size_t kHeaderBytes = 64;
+constexpr std::size_t kTableEntryBytes = 16;  // stored bytes, checksum
+constexpr std::size_t kTrailerBytes = 16;     // stored strips' total, checksum
+// libdeflate's fastest level: the higher ones make copies a few percent smaller at several times
+// the writing time (docs/results.md, "Photo store").
+constexpr int kDeflateLevel = 1;
 // Beyond these a header is taken for damage, not for a photo.
 constexpr int kMaxSide = 1 << 20;
 constexpr int kMaxChannels = 64;
@@ -44,7 +50,8 @@ std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser: every input bit
   return x ^ (x >> 31);
 }
 
-std::array<std::uint8_t, kHeaderBytes> encode_header(const DecodedPhoto::Geometry& g, const PhotoStamp& source) {
+std::array<std::uint8_t, kHeaderBytes> encode_header(const DecodedPhoto::Geometry& g, DecodedPhoto::Codec codec,
+                                                     const PhotoStamp& source) {
   std::array<std::uint8_t, kHeaderBytes> h{};
   std::memcpy(h.data(), kMagic, sizeof kMagic);
   store32(h.data() + 8, static_cast<std::uint32_t>(g.width));
@@ -52,23 +59,48 @@ std::array<std::uint8_t, kHeaderBytes> encode_header(const DecodedPhoto::Geometr
   store32(h.data() + 16, static_cast<std::uint32_t>(g.channels));
   store32(h.data() + 20, static_cast<std::uint32_t>(g.sample_bytes));
   store32(h.data() + 24, static_cast<std::uint32_t>(g.strip_rows));
+  store32(h.data() + 28, static_cast<std::uint32_t>(codec));
   store64(h.data() + 32, source.size);
   store64(h.data() + 40, static_cast<std::uint64_t>(source.mtime_ns));
-  store64(h.data() + 48, g.row_bytes() * static_cast<std::uint64_t>(g.height));
   return h;
 }
 
-std::uint64_t trailer_checksum(const std::array<std::uint8_t, kHeaderBytes>& header,
-                               const std::vector<std::uint64_t>& strips) {
+std::uint64_t trailer_checksum(const std::array<std::uint8_t, kHeaderBytes>& header, const std::vector<std::uint8_t>& table,
+                               std::uint64_t stored_total) {
   std::vector<std::uint8_t> bytes(header.begin(), header.end());
-  const auto* table = reinterpret_cast<const std::uint8_t*>(strips.data());
-  bytes.insert(bytes.end(), table, table + strips.size() * sizeof(std::uint64_t));
+  bytes.insert(bytes.end(), table.begin(), table.end());
+  std::uint8_t total[8];
+  store64(total, stored_total);
+  bytes.insert(bytes.end(), total, total + 8);
   return strip_checksum(bytes.data(), bytes.size());
 }
 
-std::uint64_t expected_file_bytes(const DecodedPhoto::Geometry& g) {
-  return kHeaderBytes + g.row_bytes() * static_cast<std::uint64_t>(g.height) + static_cast<std::uint64_t>(g.strips()) * 8 + 8;
+std::uint64_t raw_file_bytes(const DecodedPhoto::Geometry& g) {
+  return kHeaderBytes + g.row_bytes() * static_cast<std::uint64_t>(g.height) +
+         static_cast<std::uint64_t>(g.strips()) * kTableEntryBytes + kTrailerBytes;
 }
+
+// Each sample becomes its difference (mod 256, byte by byte) from the same byte of the pixel to its
+// left: exactly reversible, and small where the photo is smooth.
+void difference_rows(std::uint8_t* data, std::size_t rows, std::size_t row_bytes, std::size_t pixel_bytes) {
+  for (std::size_t r = 0; r < rows; ++r) {
+    std::uint8_t* row = data + r * row_bytes;
+    for (std::size_t i = row_bytes; i-- > pixel_bytes;) row[i] = static_cast<std::uint8_t>(row[i] - row[i - pixel_bytes]);
+  }
+}
+void undo_difference_rows(std::uint8_t* data, std::size_t rows, std::size_t row_bytes, std::size_t pixel_bytes) {
+  for (std::size_t r = 0; r < rows; ++r) {
+    std::uint8_t* row = data + r * row_bytes;
+    for (std::size_t i = pixel_bytes; i < row_bytes; ++i) row[i] = static_cast<std::uint8_t>(row[i] + row[i - pixel_bytes]);
+  }
+}
+
+struct FreeCompressor {
+  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+};
+struct FreeDecompressor {
+  void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+};
 
 [[noreturn]] void fail_copy(const std::filesystem::path& copy, const std::string& why) {
   throw DecodedPhotoError("decoded photo '" + copy.string() + "': " + why);
@@ -192,7 +224,7 @@ class PhotoRows {
 
 std::variant<DecodedPhoto, DecodedPhoto::NoCopy> DecodedPhoto::write(const std::filesystem::path& photo,
                                                                     const std::filesystem::path& copy, int strip_rows,
-                                                                    std::uint64_t keep_free_bytes) {
+                                                                    std::uint64_t keep_free_bytes, Codec codec) {
   const PhotoStamp source = stamp_of_photo(photo);
   PhotoRows rows(photo);
   const std::optional<Geometry> geometry = rows.geometry();
@@ -205,27 +237,55 @@ std::variant<DecodedPhoto, DecodedPhoto::NoCopy> DecodedPhoto::write(const std::
                             std::to_string(g.height) + "x" + std::to_string(g.channels));
   std::error_code ec;
   const std::filesystem::space_info space = std::filesystem::space(copy.parent_path(), ec);
-  if (!ec && space.available < expected_file_bytes(g) + keep_free_bytes) return NoCopy::NoRoom;
-  const auto header = encode_header(g, source);
-  std::vector<std::uint64_t> checksums;
-  std::vector<std::uint8_t> strip(g.row_bytes() * static_cast<std::size_t>(std::min(g.strip_rows, g.height)));
+  if (!ec && space.available < raw_file_bytes(g) + keep_free_bytes) return NoCopy::NoRoom;
+  const auto header = encode_header(g, codec, source);
+  const std::size_t pixel_bytes = static_cast<std::size_t>(g.channels) * g.sample_bytes;
+  const std::size_t strip_bytes = g.row_bytes() * static_cast<std::size_t>(std::min(g.strip_rows, g.height));
+  std::vector<std::uint8_t> strip(strip_bytes), packed;
+  std::unique_ptr<libdeflate_compressor, FreeCompressor> compressor;
+  if (codec == Codec::Deflate) {
+    compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
+    if (!compressor) throw std::bad_alloc();
+    packed.resize(libdeflate_deflate_compress_bound(compressor.get(), strip_bytes));
+  }
+  std::vector<StoredStrip> strips;
+  std::vector<std::uint8_t> table;
+  std::uint64_t offset = kHeaderBytes;
   core::write_file_atomically(copy, [&](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(header.data()), header.size());
     for (int y0 = 0; y0 < g.height; y0 += g.strip_rows) {
       const int y1 = std::min(g.height, y0 + g.strip_rows);
       rows.read(y0, y1, strip.data());
       const std::size_t bytes = g.row_bytes() * static_cast<std::size_t>(y1 - y0);
-      checksums.push_back(strip_checksum(strip.data(), bytes));
-      out.write(reinterpret_cast<const char*>(strip.data()), static_cast<std::streamsize>(bytes));
+      StoredStrip stored{offset, bytes, strip_checksum(strip.data(), bytes)};
+      const std::uint8_t* data = strip.data();
+      if (codec == Codec::Deflate) {
+        difference_rows(strip.data(), static_cast<std::size_t>(y1 - y0), g.row_bytes(), pixel_bytes);
+        stored.bytes = libdeflate_deflate_compress(compressor.get(), strip.data(), bytes, packed.data(), packed.size());
+        if (stored.bytes == 0) fail_copy(copy, "a strip did not fit its compression bound");
+        data = packed.data();
+      }
+      out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(stored.bytes));
+      offset += stored.bytes;
+      std::uint8_t entry[kTableEntryBytes];
+      store64(entry, stored.bytes);
+      store64(entry + 8, stored.checksum);
+      table.insert(table.end(), entry, entry + kTableEntryBytes);
+      strips.push_back(stored);
     }
-    out.write(reinterpret_cast<const char*>(checksums.data()), static_cast<std::streamsize>(checksums.size() * 8));
-    const std::uint64_t trailer = trailer_checksum(header, checksums);
-    out.write(reinterpret_cast<const char*>(&trailer), 8);
+    const std::uint64_t stored_total = offset - kHeaderBytes;
+    out.write(reinterpret_cast<const char*>(table.data()), static_cast<std::streamsize>(table.size()));
+    std::uint8_t trailer[kTrailerBytes];
+    store64(trailer, stored_total);
+    store64(trailer + 8, trailer_checksum(header, table, stored_total));
+    out.write(reinterpret_cast<const char*>(trailer), kTrailerBytes);
   }, core::Durability::Unsynced);
   DecodedPhoto written;
   written.path_ = copy;
   written.geometry_ = g;
-  written.strip_checksums_ = std::move(checksums);
+  written.codec_ = codec;
+  written.file_bytes_ = offset + table.size() + kTrailerBytes;
+  written.strips_ = std::move(strips);
   return written;
 }
 
@@ -248,8 +308,10 @@ std::optional<DecodedPhoto> DecodedPhoto::open(const std::filesystem::path& copy
   g.channels = static_cast<int>(load32(header.data() + 16));
   g.sample_bytes = static_cast<int>(load32(header.data() + 20));
   g.strip_rows = static_cast<int>(load32(header.data() + 24));
+  const std::uint32_t codec = load32(header.data() + 28);
   if (g.width <= 0 || g.height <= 0 || g.width > kMaxSide || g.height > kMaxSide || g.channels <= 0 ||
-      g.channels > kMaxChannels || (g.sample_bytes != 1 && g.sample_bytes != 2) || g.strip_rows <= 0)
+      g.channels > kMaxChannels || (g.sample_bytes != 1 && g.sample_bytes != 2) || g.strip_rows <= 0 ||
+      codec > static_cast<std::uint32_t>(Codec::Deflate))
     return refuse("has a damaged header");
   const PhotoStamp recorded{load64(header.data() + 32), static_cast<std::int64_t>(load64(header.data() + 40))};
   PhotoStamp now;
@@ -260,23 +322,37 @@ std::optional<DecodedPhoto> DecodedPhoto::open(const std::filesystem::path& copy
   }
   if (!(recorded == now)) return std::nullopt;  // the photo changed: an outdated copy, not a damaged one
   const std::uint64_t size = std::filesystem::file_size(copy, ec);
-  if (ec || size != expected_file_bytes(g))
-    return refuse("has " + std::to_string(ec ? 0 : size) + " bytes, its header says " + std::to_string(expected_file_bytes(g)));
-  std::vector<std::uint64_t> checksums(static_cast<std::size_t>(g.strips()));
-  std::uint64_t trailer = 0;
-  in.seekg(static_cast<std::streamoff>(kHeaderBytes + g.row_bytes() * static_cast<std::uint64_t>(g.height)));
-  if (!in.read(reinterpret_cast<char*>(checksums.data()), static_cast<std::streamsize>(checksums.size() * 8)) ||
-      !in.read(reinterpret_cast<char*>(&trailer), 8))
+  const std::uint64_t table_bytes = static_cast<std::uint64_t>(g.strips()) * kTableEntryBytes;
+  if (ec || size < kHeaderBytes + table_bytes + kTrailerBytes)
+    return refuse("has " + std::to_string(ec ? 0 : size) + " bytes, too few for its header's " +
+                  std::to_string(g.strips()) + " strips");
+  std::uint8_t trailer[kTrailerBytes];
+  in.seekg(static_cast<std::streamoff>(size - kTrailerBytes));
+  if (!in.read(reinterpret_cast<char*>(trailer), kTrailerBytes)) return refuse("has an unreadable checksum table");
+  const std::uint64_t stored_total = load64(trailer);
+  const std::uint64_t expected = kHeaderBytes + stored_total + table_bytes + kTrailerBytes;
+  if (stored_total > size || size != expected)
+    return refuse("has " + std::to_string(size) + " bytes, its header and trailer say " + std::to_string(expected));
+  std::vector<std::uint8_t> table(table_bytes);
+  in.seekg(static_cast<std::streamoff>(kHeaderBytes + stored_total));
+  if (!in.read(reinterpret_cast<char*>(table.data()), static_cast<std::streamsize>(table.size())))
     return refuse("has an unreadable checksum table");
-  if (trailer != trailer_checksum(header, checksums)) return refuse("has a damaged header or checksum table");
+  if (load64(trailer + 8) != trailer_checksum(header, table, stored_total))
+    return refuse("has a damaged header or checksum table");
   DecodedPhoto result;
   result.path_ = copy;
   result.geometry_ = g;
-  result.strip_checksums_ = std::move(checksums);
+  result.codec_ = static_cast<Codec>(codec);
+  result.file_bytes_ = size;
+  std::uint64_t offset = kHeaderBytes;
+  for (int s = 0; s < g.strips(); ++s) {
+    const std::uint8_t* entry = table.data() + static_cast<std::size_t>(s) * kTableEntryBytes;
+    result.strips_.push_back({offset, load64(entry), load64(entry + 8)});
+    offset += load64(entry);
+  }
+  if (offset != kHeaderBytes + stored_total) return refuse("has a damaged header or checksum table");
   return result;
 }
-
-std::uint64_t DecodedPhoto::file_bytes() const { return expected_file_bytes(geometry_); }
 
 void DecodedPhoto::read_rows(int y0, int y1, std::uint8_t* out) const {
   const Geometry& g = geometry_;
@@ -284,18 +360,35 @@ void DecodedPhoto::read_rows(int y0, int y1, std::uint8_t* out) const {
   const Descriptor fd(::open(path_.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0) fail_copy(path_, std::strerror(errno));
   const std::size_t row = g.row_bytes();
+  const std::size_t pixel_bytes = static_cast<std::size_t>(g.channels) * g.sample_bytes;
   std::vector<std::uint8_t> partial;  // a strip that [y0, y1) covers only in part
+  std::vector<std::uint8_t> packed;   // a deflated strip as stored
+  std::unique_ptr<libdeflate_decompressor, FreeDecompressor> decompressor;
   for (int s = y0 / g.strip_rows; s <= (y1 - 1) / g.strip_rows; ++s) {
+    const StoredStrip& stored = strips_[static_cast<std::size_t>(s)];
     const int sy0 = s * g.strip_rows, sy1 = std::min(g.height, sy0 + g.strip_rows);
-    const std::size_t bytes = row * static_cast<std::size_t>(sy1 - sy0);
+    const std::size_t rows = static_cast<std::size_t>(sy1 - sy0);
+    const std::size_t bytes = row * rows;
     const bool whole = sy0 >= y0 && sy1 <= y1;
     std::uint8_t* target = out + (static_cast<std::size_t>(std::max(sy0, y0) - y0)) * row;
     if (!whole) {
       partial.resize(bytes);
       target = partial.data();
     }
-    read_exactly(fd.get(), target, bytes, kHeaderBytes + row * static_cast<std::uint64_t>(sy0), path_);
-    if (strip_checksum(target, bytes) != strip_checksums_[static_cast<std::size_t>(s)])
+    if (codec_ == Codec::Raw) {
+      if (stored.bytes != bytes) fail_copy(path_, "strip " + std::to_string(s) + " has the wrong size");
+      read_exactly(fd.get(), target, bytes, stored.offset, path_);
+    } else {
+      if (!decompressor) decompressor.reset(libdeflate_alloc_decompressor());
+      if (!decompressor) throw std::bad_alloc();
+      packed.resize(stored.bytes);
+      read_exactly(fd.get(), packed.data(), stored.bytes, stored.offset, path_);
+      if (libdeflate_deflate_decompress(decompressor.get(), packed.data(), packed.size(), target, bytes, nullptr) !=
+          LIBDEFLATE_SUCCESS)
+        fail_copy(path_, "strip " + std::to_string(s) + " does not inflate to its size");
+      undo_difference_rows(target, rows, row, pixel_bytes);
+    }
+    if (strip_checksum(target, bytes) != stored.checksum)
       fail_copy(path_, "strip " + std::to_string(s) + " does not match its checksum");
     if (!whole) {
       const int from = std::max(sy0, y0), to = std::min(sy1, y1);

@@ -12,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "scene/decoded_photo.h"
+#include "scene/jpeg_rows.h"
 
 namespace utx::scene {
 
@@ -28,6 +29,10 @@ struct StripCache::Impl {
     std::filesystem::path path;
     Geometry geometry;
     std::mutex decode_mutex;                     // held while `input` is used
+    // Sequential JPEGs are decoded by JpegRows (rows above skipped, not decoded), the rest by
+    // OpenImageIO; which one is found at the first decode. Guarded by decode_mutex.
+    enum class Decoder { Unknown, Jpeg, Oiio } decoder = Decoder::Unknown;
+    std::unique_ptr<JpegRows> jpeg;              // guarded by decode_mutex
     std::unique_ptr<OIIO::ImageInput> input;     // guarded by decode_mutex
     std::string broken;                          // why decoding failed; guarded by decode_mutex
     std::vector<std::shared_ptr<Strip>> strips;  // guarded by Impl::mutex
@@ -138,6 +143,7 @@ struct StripCache::Impl {
       std::unique_lock other_lock(other->decode_mutex, std::try_to_lock);
       if (other_lock.owns_lock()) {
         other->input.reset();
+        other->jpeg.reset();
         other->open = false;
         open_files.erase(it);
       }
@@ -206,17 +212,49 @@ struct StripCache::Impl {
     const int y0 = s * rows, y1 = std::min(g.height, y0 + rows);
     // A photo that failed once fails every later read, wherever its strips were: rows the decoder
     // could not produce are filled with grey, not known to be missing.
-    auto fail = [&](const std::string& why) -> ImageError {
+    auto fail_with = [&](std::string message) -> ImageError {
       f.input.reset();
+      f.jpeg.reset();
       note_closed(f);
       {
         std::lock_guard lock(mutex);
         drop_strips(f);
       }
-      f.broken = "image '" + f.path.string() + "': cannot read pixels (" + why + ")";
+      f.broken = std::move(message);
       return ImageError(f.broken);
     };
+    auto fail = [&](const std::string& why) -> ImageError {
+      return fail_with("image '" + f.path.string() + "': cannot read pixels (" + why + ")");
+    };
     if (y0 >= g.height) throw fail("the file changed while it was being read");
+    if (f.decoder == File::Decoder::Unknown) {
+      f.jpeg = JpegRows::open(f.path);
+      f.decoder = f.jpeg ? File::Decoder::Jpeg : File::Decoder::Oiio;
+      if (f.jpeg) note_open(f);
+    }
+    if (f.decoder == File::Decoder::Jpeg) {
+      auto same_shape = [&](const JpegRows& j) {
+        return j.width() == g.width && j.height() == g.height && j.channels() == g.channels && g.sample_bytes == 1;
+      };
+      if (f.jpeg && !same_shape(*f.jpeg)) f.jpeg.reset();  // opened before the file was rewritten
+      if (!f.jpeg) {
+        f.jpeg = JpegRows::open(f.path);
+        if (!f.jpeg) throw fail("the file changed while it was being read");
+        note_open(f);
+        if (!same_shape(*f.jpeg)) throw fail("the file changed while it was being read");
+      }
+      auto strip = new_strip(f, g, s, y1 - y0);
+      try {
+        f.jpeg->read(y0, y1, strip->samples.get());
+      } catch (const JpegRowsError& e) {
+        throw fail_with(e.what());
+      }
+      if (y1 == g.height) {  // any later read starts again from the top
+        f.jpeg.reset();
+        note_closed(f);
+      }
+      return strip;
+    }
     auto matches = [&](const OIIO::ImageSpec& spec) {
       return spec.width == g.width && spec.height == g.height && spec.nchannels == g.channels &&
              static_cast<int>(spec.format.size()) == g.sample_bytes;
@@ -315,6 +353,8 @@ void StripCache::invalidate(const std::filesystem::path& path) const {
   std::lock_guard decoding(f->decode_mutex);
   f->broken.clear();
   f->input.reset();
+  f->jpeg.reset();
+  f->decoder = Impl::File::Decoder::Unknown;
   impl_->note_closed(*f);
 }
 

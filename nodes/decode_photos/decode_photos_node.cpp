@@ -1,8 +1,10 @@
-// DecodePhotos/raw_rows: decodes every photo once per run into OUT/global/photos (raw rows with a
-// checksum per strip, scene/decoded_photo.h) and hands the tiles a scene whose image store reads
-// those instead of decoding the JPEG or PNG again. Without it, each tile that needs a window near
-// the bottom of a photo decodes the photo from its top, once per tile, and again whenever the
-// strips were evicted. Copies stay valid across runs while their photos are unchanged.
+// DecodePhotos: decodes the photos that cannot be read by rows once per run into OUT/global/photos
+// (strips with a checksum each, scene/decoded_photo.h) and hands the tiles a scene whose image
+// store reads those instead of decoding the PNG again. Without a copy, each tile that needs a
+// window near the bottom of a PNG decodes it from its top, once per tile, and again whenever the
+// strips were evicted. Sequential JPEGs need none under `compressed_strips`: the store skips to
+// the rows a window needs (scene/jpeg_rows.h). Copies stay valid across runs while their photos
+// are unchanged.
 
 #include <algorithm>
 #include <atomic>
@@ -24,12 +26,14 @@
 #include "nodes/decode_photos/register.h"
 #include "scene/decoded_photo.h"
 #include "scene/image_store.h"
+#include "scene/jpeg_rows.h"
 
 namespace utx::nodes {
 namespace {
 
-constexpr int kVersion = 1;
-constexpr const char* kCopyExtension = ".rows";
+constexpr int kVersion = 2;
+constexpr const char* kCopyExtension = ".strips";
+constexpr const char* kFormerCopyExtension = ".rows";  // raw_rows' copies before version 2: removed
 // Photos per hand-out: small enough that the ranks of a distributed run share the work evenly,
 // large enough that every core of a rank has photos to decode.
 constexpr std::size_t kPhotosPerBatch = 16;
@@ -47,7 +51,7 @@ const graph::ParamTable<DecodePhotosOptions>& decode_photos_params() {
   return table;
 }
 
-// <file name>.<8 hex digits of the absolute path>.rows: readable, two photos of one name in
+// <file name>.<8 hex digits of the absolute path>.strips: readable, two photos of one name in
 // different folders do not meet, and a scene given by a relative path finds the copies a run
 // given the absolute one made.
 std::string copy_name(const std::filesystem::path& photo) {
@@ -58,10 +62,16 @@ std::string copy_name(const std::filesystem::path& photo) {
   return photo.filename().string() + "." + core::to_hex(h.value()).substr(0, 8) + kCopyExtension;
 }
 
+// What an impl copies, and how.
+struct CopyPolicy {
+  scene::DecodedPhoto::Codec codec = scene::DecodedPhoto::Codec::Deflate;
+  bool copy_row_jpegs = false;  // false: JPEGs that scene::JpegRows reads get no copy
+};
+
 class DecodePhotosNode : public graph::Node {
  public:
-  explicit DecodePhotosNode(const DecodePhotosOptions& options)
-      : keep_free_bytes_(static_cast<std::uint64_t>(options.keep_free_gib * 1073741824.0)) {}
+  DecodePhotosNode(const DecodePhotosOptions& options, CopyPolicy policy)
+      : keep_free_bytes_(static_cast<std::uint64_t>(options.keep_free_gib * 1073741824.0)), policy_(policy) {}
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
@@ -81,6 +91,8 @@ class DecodePhotosNode : public graph::Node {
     const int strip_rows = sc.images->strip_rows();
     // The copies found in order or written here, each photo's in its own slot.
     std::vector<std::optional<scene::DecodedPhoto>> held(photos.size());
+    // Photos read straight from the file (sequential JPEGs under compressed_strips): no copy.
+    std::vector<char> direct(photos.size(), 0);
 
     std::atomic<std::size_t> written{0}, not_strip{0}, left_for_space{0};
     std::mutex warnings_mutex;
@@ -103,12 +115,17 @@ class DecodePhotosNode : public graph::Node {
             note("image '" + photos[p].string() + "' has an alpha channel, which utexgen ignores: every pixel is "
                  "textured as photographed (remove masked photos or mask by other means)");
         };
+        if (!policy_.copy_row_jpegs && scene::JpegRows::open(photos[p])) {
+          direct[p] = 1;
+          return;
+        }
         held[p] = scene::DecodedPhoto::open(copies[p], photos[p], &why);
+        if (held[p] && held[p]->codec() != policy_.codec) held[p].reset();  // made by the other impl
         if (held[p]) return note_alpha();
         if (!why.empty()) note(why + "; decoding the photo again");
         // A photo that cannot be decoded is left to the tiles, which report it as they always did.
         try {
-          auto made = scene::DecodedPhoto::write(photos[p], copies[p], strip_rows, keep_free_bytes_);
+          auto made = scene::DecodedPhoto::write(photos[p], copies[p], strip_rows, keep_free_bytes_, policy_.codec);
           if (auto* copy = std::get_if<scene::DecodedPhoto>(&made)) {
             held[p] = std::move(*copy);
             ++written;
@@ -133,11 +150,20 @@ class DecodePhotosNode : public graph::Node {
 
     // Every rank takes every copy that is in order, whichever rank wrote it: those of the batches
     // other ranks took are opened here.
-    std::size_t used = 0;
+    std::size_t used = 0, read_direct = 0;
     std::uint64_t bytes = 0;
+    std::set<std::string> expected;
     for (std::size_t p = 0; p < photos.size(); ++p) {
+      // Another rank's photo: whether it is read direct is asked again (a header read).
+      if (!held[p] && !direct[p] && !policy_.copy_row_jpegs && scene::JpegRows::open(photos[p])) direct[p] = 1;
+      if (direct[p]) {
+        ++read_direct;
+        continue;
+      }
+      expected.insert(copies[p].filename().string());
       std::string why;
       if (!held[p]) held[p] = scene::DecodedPhoto::open(copies[p], photos[p], &why);
+      if (held[p] && held[p]->codec() != policy_.codec) held[p].reset();
       if (!held[p]) continue;
       bytes += held[p]->file_bytes();
       ++used;
@@ -146,12 +172,11 @@ class DecodePhotosNode : public graph::Node {
     // Copies of photos the scene no longer has, and temporaries of a killed run, go. Rank 0 holds
     // the output folder's lock, so no other process is writing here.
     ctx.share().on_first_rank(ctx.node_name() + " (clean-up)", [&] {
-      std::set<std::string> expected;
-      for (const auto& copy : copies) expected.insert(copy.filename().string());
       std::error_code ec;
       for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
         const std::string name = entry.path().filename().string();
-        const bool stale_copy = name.ends_with(kCopyExtension) && !expected.contains(name);
+        const bool stale_copy =
+            (name.ends_with(kCopyExtension) && !expected.contains(name)) || name.ends_with(kFormerCopyExtension);
         if (stale_copy || core::is_temporary_name(name)) std::filesystem::remove(entry.path(), ec);
       }
     });
@@ -160,6 +185,7 @@ class DecodePhotosNode : public graph::Node {
     ctx.stat("photos", static_cast<double>(photos.size()));
     ctx.stat("decoded", static_cast<double>(written.load()));
     ctx.stat("copies_used", static_cast<double>(used));
+    ctx.stat("read_from_jpeg", static_cast<double>(read_direct));
     ctx.stat("not_strip_photos", static_cast<double>(not_strip.load()));
     ctx.stat("left_for_space", static_cast<double>(left_for_space.load()));
     ctx.stat("copy_bytes", static_cast<double>(bytes));
@@ -169,6 +195,7 @@ class DecodePhotosNode : public graph::Node {
 
  private:
   std::uint64_t keep_free_bytes_;
+  CopyPolicy policy_;
 };
 
 }  // namespace
@@ -184,23 +211,43 @@ void register_decode_photos(graph::Registry& registry) {
       "scene", "the same scene, whose image store reads the decoded copies (same pixels, read faster)")};
   registry.add_type(std::move(t));
 
-  graph::NodeImpl d;
-  d.type = "DecodePhotos";
-  d.impl = "raw_rows";
-  d.version = kVersion;
-  d.default_impl = true;
-  d.doc =
-      "Writes global_dir/photos/<photo>.<path hash>.rows for every JPEG, PNG or scanline TIFF photo: its "
-      "native samples row by row (width x height x channels bytes, twice that for 16-bit), with a checksum "
-      "per strip that is checked on every read (a copy that fails is removed and the photo decoded instead). "
-      "Copies are reused while the photo's size and modification time are unchanged; those of photos no "
-      "longer in the scene are removed. Split over the ranks of a distributed run.";
-  d.params = decode_photos_params().specs();
-  d.concurrency = 1;
-  d.create = [](const graph::Params& p) {
-    return std::make_unique<DecodePhotosNode>(decode_photos_params().read(p));
+  graph::NodeImpl compressed;
+  compressed.type = "DecodePhotos";
+  compressed.impl = "compressed_strips";
+  compressed.version = kVersion;
+  compressed.default_impl = true;
+  compressed.doc =
+      "Sequential JPEG photos get no copy: the image store decodes the rows a window needs straight from the "
+      "JPEG, skipping the rows above it without their inverse DCT. Every other PNG, scanline TIFF or "
+      "progressive JPEG photo gets global_dir/photos/<photo>.<path hash>.strips: its native samples in strips, "
+      "each stored as differences from the pixel to the left and deflated (about the size of a PNG), with a "
+      "checksum per strip that is checked on every read (a copy that fails is removed and the photo decoded "
+      "instead). Copies are reused while the photo's size and modification time are unchanged; those of "
+      "photos no longer in the scene, or read straight from the JPEG, are removed. Split over the ranks of a "
+      "distributed run.";
+  compressed.params = decode_photos_params().specs();
+  compressed.concurrency = 1;
+  compressed.create = [](const graph::Params& p) {
+    return std::make_unique<DecodePhotosNode>(decode_photos_params().read(p), CopyPolicy{});
   };
-  registry.add_impl(std::move(d));
+  registry.add_impl(std::move(compressed));
+
+  graph::NodeImpl raw;
+  raw.type = "DecodePhotos";
+  raw.impl = "raw_rows";
+  raw.version = kVersion;
+  raw.doc =
+      "Writes global_dir/photos/<photo>.<path hash>.strips for every JPEG, PNG or scanline TIFF photo: its "
+      "native samples row by row, uncompressed (width x height x channels bytes, twice that for 16-bit: "
+      "several times the photos' size), with a checksum per strip that is checked on every read. The fastest "
+      "reads, for scenes whose photos' decoded size fits the disk easily; otherwise as compressed_strips.";
+  raw.params = decode_photos_params().specs();
+  raw.concurrency = 1;
+  raw.create = [](const graph::Params& p) {
+    return std::make_unique<DecodePhotosNode>(decode_photos_params().read(p),
+                                              CopyPolicy{scene::DecodedPhoto::Codec::Raw, /*copy_row_jpegs=*/true});
+  };
+  registry.add_impl(std::move(raw));
 }
 
 }  // namespace utx::nodes

@@ -8,6 +8,7 @@ utexgen_add_test(utexgen_scene_tests
     decoded_photo_test.cpp
     fingerprint_test.cpp
     image_test.cpp
+    jpeg_rows_test.cpp
     png_reader_test.cpp
     strip_cache_test.cpp
     tile_cells_test.cpp
@@ -17,7 +18,7 @@ utexgen_add_test(utexgen_scene_tests
     scene_test.cpp
     scene_input_test.cpp
     tiling_test.cpp
-  LIBS utexgen_scene utexgen_scene_index PkgConfig::libdeflate OpenImageIO::OpenImageIO)
+  LIBS utexgen_scene utexgen_scene_index PkgConfig::libdeflate OpenImageIO::OpenImageIO JPEG::JPEG)
 target_compile_definitions(utexgen_scene_tests PRIVATE UTEXGEN_SCENE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Runs the `utexgen` binary (tile, info) as a user would.

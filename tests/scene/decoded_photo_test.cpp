@@ -98,7 +98,7 @@ TEST(DecodedPhoto, JpegCopyHoldsTheSamplesTheDecoderGives) {
 TEST(DecodedPhoto, DamagedStripIsNeverReadAndTheCopyIsRemoved) {
   TempDir dir;
   write_coded_png(dir / "p.png", 400, 1000, 1);
-  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0)));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0, DecodedPhoto::Codec::Raw)));
   auto copy = open_copy(dir / "p.rows", dir / "p.png");  // checked before the damage
   ASSERT_TRUE(copy);
   flip_byte(dir / "p.rows", 64 + 400 * 3 * 700 + 5);  // row 700, in strip 43
@@ -108,6 +108,47 @@ TEST(DecodedPhoto, DamagedStripIsNeverReadAndTheCopyIsRemoved) {
   EXPECT_FALSE(std::filesystem::exists(dir / "p.rows"));
   EXPECT_EQ(wrong_pixels(store.read_rgb(dir / "p.png"), 1), 0);
   EXPECT_THROW(copy->read_rows(0, 16, std::vector<std::uint8_t>(400 * 3 * 16).data()), DecodedPhotoError);
+}
+
+TEST(DecodedPhoto, DamagedDeflatedStripIsNeverReadAndTheCopyIsRemoved) {
+  TempDir dir;
+  write_coded_png(dir / "p.png", 400, 1000, 1);
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0, DecodedPhoto::Codec::Deflate)));
+  auto copy = open_copy(dir / "p.rows", dir / "p.png");
+  ASSERT_TRUE(copy);
+  EXPECT_EQ(copy->codec(), DecodedPhoto::Codec::Deflate);
+  flip_byte(dir / "p.rows", std::filesystem::file_size(dir / "p.rows") / 2);  // inside some strip's deflated bytes
+  ImageStore store(small_store());
+  store.use_decoded_copy(dir / "p.png", copy);
+  EXPECT_EQ(wrong_pixels(store.read_rgb(dir / "p.png"), 1), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.rows"));
+}
+
+TEST(DecodedPhoto, DeflatedCopyIsSmallerThanTheRawOneAndHoldsTheSameSamples) {
+  TempDir dir;
+  // A 16-bit grey + alpha photo: the differences go byte by byte across 4-byte pixels.
+  std::vector<float> linear;
+  for (int y = 0; y < 70; ++y)
+    for (int x = 0; x < 90; ++x) {
+      linear.push_back(0.5f + 0.3f * std::sin(0.07f * x + 0.05f * y));
+      linear.push_back(x < 45 ? 0.25f : 1.0f);
+    }
+  write_image(dir / "g.png", 90, 70, 2, linear, Encoding::Srgb16);
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "g.png", dir / "raw", 16, 0, DecodedPhoto::Codec::Raw)));
+  ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "g.png", dir / "deflated", 16, 0, DecodedPhoto::Codec::Deflate)));
+  auto raw = open_copy(dir / "raw", dir / "g.png");
+  auto deflated = open_copy(dir / "deflated", dir / "g.png");
+  ASSERT_TRUE(raw && deflated);
+  EXPECT_EQ(raw->geometry().sample_bytes, 2);
+  EXPECT_LT(deflated->file_bytes(), raw->file_bytes() / 2);
+  EXPECT_EQ(deflated->file_bytes(), std::filesystem::file_size(dir / "deflated"));
+  const std::size_t row = raw->geometry().row_bytes();
+  for (const auto& [y0, y1] : std::vector<std::pair<int, int>>{{0, 70}, {5, 6}, {15, 33}, {69, 70}}) {
+    std::vector<std::uint8_t> a(row * (y1 - y0)), b(row * (y1 - y0));
+    raw->read_rows(y0, y1, a.data());
+    deflated->read_rows(y0, y1, b.data());
+    EXPECT_EQ(a, b) << "rows " << y0 << ".." << y1;
+  }
 }
 
 TEST(DecodedPhoto, OnlyACompleteCopyOfThePhotoAsItIsNowIsTaken) {
@@ -120,9 +161,9 @@ TEST(DecodedPhoto, OnlyACompleteCopyOfThePhotoAsItIsNowIsTaken) {
   ASSERT_TRUE(wrote(DecodedPhoto::write(dir / "p.png", dir / "p.rows", 16, 0)));
   ASSERT_TRUE(DecodedPhoto::open(dir / "p.rows", dir / "p.png", &why)) << why;
 
-  // A damaged checksum table is refused, naming the copy.
+  // A damaged checksum table (its last entry, before the 16-byte trailer) is refused, naming the copy.
   const std::uint64_t size = std::filesystem::file_size(dir / "p.rows");
-  flip_byte(dir / "p.rows", size - 12);
+  flip_byte(dir / "p.rows", size - 20);
   EXPECT_FALSE(DecodedPhoto::open(dir / "p.rows", dir / "p.png", &why));
   EXPECT_NE(why.find("p.rows"), std::string::npos) << why;
   EXPECT_NE(why.find("checksum"), std::string::npos) << why;
