@@ -22,7 +22,7 @@ utexgen_add_test(utexgen_bake_tests
 utexgen_add_test(utexgen_tileset_tests SOURCES tileset_test.cpp tileset_axis_charts_test.cpp
   LIBS utexgen_node_tileset utexgen_scene TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json)
 utexgen_add_test(utexgen_decode_photos_tests SOURCES decode_photos_test.cpp
-  LIBS utexgen_node_decode_photos utexgen_scene)
+  LIBS utexgen_node_decode_photos utexgen_scene OpenImageIO::OpenImageIO)
 # --- end node tests ---
 
 # Across all built-in nodes: one contract per type, every declared parameter read.

@@ -7,6 +7,7 @@
 #include <random>
 
 #include <gtest/gtest.h>
+#include <OpenImageIO/imageio.h>
 
 #include "graph/harness.h"
 #include "nodes/common/run_inputs.h"
@@ -72,8 +73,8 @@ struct Outcome {
   std::vector<std::string> warnings;
 };
 
-Outcome run(const SceneContext& in, nlohmann::json keep_free_gib = 0.0) {
-  graph::NodeHarness h(registry(), "DecodePhotos");
+Outcome run(const SceneContext& in, nlohmann::json keep_free_gib = 0.0, const std::string& impl = {}) {
+  graph::NodeHarness h(registry(), "DecodePhotos", impl);
   h.param("keep_free_gib", keep_free_gib).input("scene", in).run();
   return {h.output<SceneContext>("scene"), h.stats(), h.warnings()};
 }
@@ -86,7 +87,23 @@ std::size_t files_in(const std::filesystem::path& dir) {
   return n;
 }
 
-TEST(DecodePhotos, CopiesEveryPhotoOnceAndThePassedSceneReadsItsPixels) {
+std::uintmax_t bytes_in(const std::filesystem::path& dir) {
+  std::uintmax_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) n += e.file_size();
+  return n;
+}
+
+void flip_byte(const std::filesystem::path& file, std::uint64_t offset) {
+  std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekg(static_cast<std::streamoff>(offset));
+  char byte = 0;
+  io.read(&byte, 1);
+  byte = static_cast<char>(byte ^ 0x5a);
+  io.seekp(static_cast<std::streamoff>(offset));
+  io.write(&byte, 1);
+}
+
+TEST(DecodePhotos, CompressedStripsCopyThePngsAndReadTheJpegStraightFromItsFile) {
   Folder f;
   std::filesystem::create_directories(f.path / "photos");
   const std::vector<std::string> names = {"a.png", "b.png", "c.jpg"};
@@ -94,24 +111,96 @@ TEST(DecodePhotos, CopiesEveryPhotoOnceAndThePassedSceneReadsItsPixels) {
 
   const Outcome first = run(scene_of(f.path, names));
   EXPECT_EQ(first.stats.at("photos"), 3);
-  EXPECT_EQ(first.stats.at("decoded"), 3);
-  EXPECT_EQ(first.stats.at("copies_used"), 3);
-  EXPECT_EQ(first.stats.at("copy_bytes"), 3 * (64 + 120 * 90 * 3 + 6 * 8 + 8));
+  EXPECT_EQ(first.stats.at("decoded"), 2);
+  EXPECT_EQ(first.stats.at("copies_used"), 2);
+  EXPECT_EQ(first.stats.at("read_from_jpeg"), 1);
   EXPECT_TRUE(first.warnings.empty());
-  EXPECT_EQ(files_in(copies(f.path)), 3u);
+  EXPECT_EQ(files_in(copies(f.path)), 2u);
+  EXPECT_EQ(first.stats.at("copy_bytes"), static_cast<double>(bytes_in(copies(f.path))));
+  EXPECT_LT(first.stats.at("copy_bytes"), 2 * 120 * 90 * 3 / 4);  // deflated: far below the raw samples
   const scene::ImageRegion b = first.scene.images->read_rgb(f.path / "photos" / "b.png", {10, 70, 100, 90});
   for (int y = 70; y < 90; ++y)
     for (int x = 10; x < 100; ++x) ASSERT_FLOAT_EQ(b.pixel(x, y)[1], value_at(x, y, 1, 1)) << x << "," << y;
-  // The JPEG through the copy is what the decoder gives.
   const scene::ImageStore direct;
   EXPECT_EQ(first.scene.images->read_rgb(f.path / "photos" / "c.jpg").data(),
             direct.read_rgb(f.path / "photos" / "c.jpg").data());
 
-  // The next run reuses every copy.
   const Outcome second = run(scene_of(f.path, names));
   EXPECT_EQ(second.stats.at("decoded"), 0);
-  EXPECT_EQ(second.stats.at("copies_used"), 3);
+  EXPECT_EQ(second.stats.at("copies_used"), 2);
   EXPECT_EQ(second.stats.at("recomputed"), 0);
+}
+
+TEST(DecodePhotos, ADamagedCompressedCopyIsNeverReadAndIsMadeAgain) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  write_photo(f.path / "photos" / "a.png", 3);
+  run(scene_of(f.path, {"a.png"}));
+  const auto copy = std::filesystem::directory_iterator(copies(f.path))->path();
+  flip_byte(copy, std::filesystem::file_size(copy) / 2);  // in a deflated strip: found when it is read
+
+  const Outcome damaged = run(scene_of(f.path, {"a.png"}));
+  EXPECT_EQ(damaged.stats.at("copies_used"), 1);  // its header and table are in order
+  const scene::ImageRegion all = damaged.scene.images->read_rgb(f.path / "photos" / "a.png");
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 120; ++x) ASSERT_FLOAT_EQ(all.pixel(x, y)[0], value_at(x, y, 0, 3)) << x << "," << y;
+  EXPECT_FALSE(std::filesystem::exists(copy));  // removed when its strip failed
+
+  const Outcome again = run(scene_of(f.path, {"a.png"}));
+  EXPECT_EQ(again.stats.at("decoded"), 1);
+  EXPECT_TRUE(std::filesystem::exists(copy));
+
+  flip_byte(copy, std::filesystem::file_size(copy) - 20);  // its checksum table: refused at once, made again
+  const Outcome table = run(scene_of(f.path, {"a.png"}));
+  EXPECT_EQ(table.stats.at("decoded"), 1);
+  ASSERT_EQ(table.warnings.size(), 1u);
+  EXPECT_NE(table.warnings[0].find("checksum table; decoding the photo again"), std::string::npos) << table.warnings[0];
+}
+
+TEST(DecodePhotos, RawRowsCopyEveryPhotoAndSwitchingImplsReplacesTheCopies) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  const std::vector<std::string> names = {"a.png", "b.png", "c.jpg"};
+  for (int i = 0; i < 3; ++i) write_photo(f.path / "photos" / names[i], i);
+  std::filesystem::create_directories(copies(f.path));
+  std::ofstream(copies(f.path) / "a.png.0123abcd.rows") << "a copy of an earlier version";
+
+  const Outcome raw = run(scene_of(f.path, names), 0.0, "raw_rows");
+  EXPECT_EQ(raw.stats.at("decoded"), 3);
+  EXPECT_EQ(raw.stats.at("read_from_jpeg"), 0);
+  EXPECT_EQ(raw.stats.at("copy_bytes"), 3 * (64 + 120 * 90 * 3 + 6 * 16 + 16));  // samples, table, trailer
+  EXPECT_EQ(files_in(copies(f.path)), 3u);  // the earlier version's copy is gone
+  const scene::ImageStore direct;
+  EXPECT_EQ(raw.scene.images->read_rgb(f.path / "photos" / "c.jpg").data(),
+            direct.read_rgb(f.path / "photos" / "c.jpg").data());
+
+  const Outcome compressed = run(scene_of(f.path, names), 0.0, "compressed_strips");
+  EXPECT_EQ(compressed.stats.at("decoded"), 2);  // the raw copies are not taken
+  EXPECT_EQ(files_in(copies(f.path)), 2u);       // the JPEG's copy is gone
+  EXPECT_TRUE(compressed.warnings.empty());
+}
+
+TEST(DecodePhotos, AProgressiveJpegGetsACompressedCopy) {
+  Folder f;
+  std::filesystem::create_directories(f.path / "photos");
+  std::vector<float> linear;
+  for (int y = 0; y < 90; ++y)
+    for (int x = 0; x < 120; ++x)
+      for (int c = 0; c < 3; ++c) linear.push_back(value_at(x, y, c, 4));
+  auto out = OIIO::ImageOutput::create("p.jpg");
+  OIIO::ImageSpec spec(120, 90, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("jpeg:progressive", 1);
+  ASSERT_TRUE(out->open((f.path / "photos" / "p.jpg").string(), spec));
+  std::vector<std::uint8_t> codes;
+  for (float v : linear) codes.push_back(static_cast<std::uint8_t>(std::lround(scene::linear_to_srgb(v) * 255.0f)));
+  ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, codes.data()));
+  out->close();
+  const Outcome r = run(scene_of(f.path, {"p.jpg"}));
+  EXPECT_EQ(r.stats.at("decoded"), 1);
+  EXPECT_EQ(r.stats.at("read_from_jpeg"), 0);
+  const scene::ImageStore direct;
+  EXPECT_EQ(r.scene.images->read_rgb(f.path / "photos" / "p.jpg").data(),
+            direct.read_rgb(f.path / "photos" / "p.jpg").data());
 }
 
 TEST(DecodePhotos, CopiesAreFoundWhetherThePhotosAreNamedByAbsoluteOrRelativePaths) {
@@ -137,7 +226,7 @@ TEST(DecodePhotos, AChangedPhotoIsDecodedAgainAndCopiesOfRemovedPhotosGo) {
   for (const char* name : {"a.png", "b.png", "c.png"}) write_photo(f.path / "photos" / name, 0);
   run(scene_of(f.path, {"a.png", "b.png", "c.png"}));
   write_photo(f.path / "photos" / "b.png", 7);
-  std::ofstream(copies(f.path) / "x.tmp123_4.rows") << "left by a killed run";
+  std::ofstream(copies(f.path) / "x.tmp123_4.strips") << "left by a killed run";
 
   const Outcome again = run(scene_of(f.path, {"a.png", "b.png"}));
   EXPECT_EQ(again.stats.at("decoded"), 1);
