@@ -19,6 +19,7 @@ utexgen_add_bench(utexgen_pipeline_bench SOURCES pipeline_validation_bench.cpp L
 utexgen_add_bench(utexgen_bake_bench SOURCES bake_bench.cpp LIBS utexgen_node_bake utexgen_scene)
 utexgen_add_bench(utexgen_scene_bench SOURCES scene_bench.cpp LIBS utexgen_scene)
 utexgen_add_bench(utexgen_png_bench SOURCES png_bench.cpp LIBS utexgen_scene OpenImageIO::OpenImageIO)
+utexgen_add_bench(utexgen_photo_store_bench SOURCES photo_store_bench.cpp LIBS utexgen_scene)
 utexgen_add_bench(utexgen_colour_seams SOURCES colour_seams.cpp
   LIBS utexgen_node_vertex_adjust utexgen_node_mvc_interpolate utexgen_colour_testing)
 utexgen_add_bench(utexgen_synth_timing SOURCES synth_timing.cpp LIBS utexgen_eval utexgen_synth)
