@@ -22,9 +22,10 @@ constexpr char kMagic[8] = {'U', 'T', 'X', 'S', 'T', 'R', 'P', '1'};
 constexpr std::size_t kHeaderBytes = 64;
 constexpr std::size_t kTableEntryBytes = 16;  // stored bytes, checksum
 constexpr std::size_t kTrailerBytes = 16;     // stored strips' total, checksum
-// libdeflate's fastest level: the higher ones make copies a few percent smaller at several times
-// the writing time (docs/results.md, "Photo store").
-constexpr int kDeflateLevel = 1;
+// libdeflate's default level: its fastest leaves copies a tenth larger than the PNGs they come
+// from, for a third of the writing time, and reading is as fast either way (docs/results.md,
+// "Photo store"). Copies are written once and kept across runs.
+constexpr int kDeflateLevel = 6;
 // Beyond these a header is taken for damage, not for a photo.
 constexpr int kMaxSide = 1 << 20;
 constexpr int kMaxChannels = 64;

@@ -1,6 +1,9 @@
 #pragma once
 // Decoded rows of untiled 8/16-bit photos (JPEG, PNG, scanline TIFF), held as full-width strips of
-// native samples under a memory cap, least recently used strip evicted first.
+// native samples under a memory cap, least recently used strip evicted first. A missing strip is
+// read from the photo's decoded copy if it has one (scene/decoded_photo.h), else decoded: a
+// sequential JPEG's by scene/jpeg_rows.h (the rows above skipped), any other photo's by
+// OpenImageIO from its top.
 //
 // Why not OpenImageIO's ImageCache for these files: OIIO 2.4 reads an untiled file's virtual tile
 // through ImageInput::read_scanlines with an explicit data type, which stages every strip in a
