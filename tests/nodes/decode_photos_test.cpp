@@ -137,7 +137,7 @@ TEST(DecodePhotos, ADamagedCompressedCopyIsNeverReadAndIsMadeAgain) {
   write_photo(f.path / "photos" / "a.png", 3);
   run(scene_of(f.path, {"a.png"}));
   const auto copy = std::filesystem::directory_iterator(copies(f.path))->path();
-  flip_byte(copy, std::filesystem::file_size(copy) / 2);  // in a deflated strip: found when it is read
+  flip_byte(copy, 64 + 5);  // in the first strip's deflated bytes, past the header: found when it is read
 
   const Outcome damaged = run(scene_of(f.path, {"a.png"}));
   EXPECT_EQ(damaged.stats.at("copies_used"), 1);  // its header and table are in order
