@@ -15,6 +15,10 @@ namespace utx::nodes {
 
 // glTF 2.0's component types, buffer-view targets and sampler codes.
 namespace gltf_codes {
+constexpr int kByte = 5120;
+constexpr int kUnsignedByte = 5121;
+constexpr int kShort = 5122;
+constexpr int kUnsignedShort = 5123;
 constexpr int kFloat = 5126;
 constexpr int kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962;

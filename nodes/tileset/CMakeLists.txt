@@ -13,6 +13,7 @@ utexgen_node_library(utexgen_node_tileset
   build_tileset.cpp
   finer_surface.cpp
   lod_mesh.cpp
+  level0_pages.cpp
   page_resample.cpp
   rebake_level.cpp
   register.cpp

@@ -18,6 +18,7 @@
 
 #include "core/atomic_file.h"
 #include "core/hash.h"
+#include "nodes/tileset/level0_pages.h"
 #include "nodes/tileset/lod_mesh.h"
 #include "nodes/tileset/page_resample.h"
 #include "nodes/tileset/rebake_level.h"
@@ -29,7 +30,7 @@ namespace utx::nodes::tileset {
 namespace {
 
 // Bump when the contents written for the same inputs change.
-constexpr int kBuildVersion = 3;
+constexpr int kBuildVersion = 4;
 constexpr const char* kBuildRecord = "build.json";
 // A coarser level that keeps more than this share of the finer one's faces gains too little to
 // be worth a level (its locked borders dominate).
@@ -133,7 +134,10 @@ class Builder {
     h.field(std::to_string(kBuildVersion)).field(options.coarse_atlas == CoarseAtlas::rebake ? "rebake" : "halve");
     h.field(number_text(options.keep)).field(std::to_string(options.min_faces));
     h.field(std::to_string(options.min_page_side)).field(std::to_string(options.jpeg_quality));
+    h.field(options.geometry == GeometryCoding::quantized ? "quantized" : "floats").field(number_text(options.position_step));
     options_key_ = h.value();
+    encoding_.geometry = options.geometry;
+    encoding_.position_step = options.position_step;
     read_record();
   }
 
@@ -163,6 +167,7 @@ class Builder {
     result.tileset_json = input_.out_dir / "tileset.json";
     result.root_bytes = root.content.bytes;
     result.built = built_.load();
+    result.source_bytes = source_bytes_.load();
     result.reused = reused_.load();
     return result;
   }
@@ -193,9 +198,15 @@ class Builder {
     c.key = key;
     const auto path = input_.out_dir / uri;
     std::filesystem::create_directories(path.parent_path());
-    write_lod_glb(mesh, path);
+    write_lod_glb(mesh, path, encoding_);
     c.hash = file_hash(path, &c.bytes);
     c.box = scene_bounds(mesh);
+    if (encoding_.geometry == GeometryCoding::quantized) {
+      // The file's positions lie on the grid, within half a step of the mesh's.
+      const Eigen::Vector3d half_step = Eigen::Vector3d::Constant(0.5 * position_grid_step(encoding_.position_step));
+      c.box.min -= half_step;
+      c.box.max += half_step;
+    }
     c.faces = mesh.faces();
     ++built_;
     return c;
@@ -213,32 +224,36 @@ class Builder {
     }
     SimplifyResult r = simplify_level(mesh, options_.keep);
     if (static_cast<double>(r.mesh.faces()) > max_kept * static_cast<double>(mesh.faces())) return std::nullopt;
-    tbb::parallel_for(std::size_t{0}, r.mesh.pages.size(),
-                      [&](std::size_t i) {
-      r.mesh.pages[i] = halve_page(r.mesh.pages[i], options_.min_page_side, options_.jpeg_quality);
+    tbb::parallel_for(std::size_t{0}, r.mesh.pages.size(), [&](std::size_t i) {
+      const DecodedPage* decoded = i < mesh.halved_pages.size() && !mesh.halved_pages[i].srgb8.empty() ? &mesh.halved_pages[i] : nullptr;
+      const PageSize size = page_size(r.mesh.pages[i]);
+      // Level 0's pages were decoded and halved already: those pixels, unless min_page_side holds the page larger.
+      if (decoded != nullptr && decoded->width == std::min(size.width, std::max(options_.min_page_side, (size.width + 1) / 2)) &&
+          decoded->height == std::min(size.height, std::max(options_.min_page_side, (size.height + 1) / 2)))
+        r.mesh.pages[i] = encode_page(decoded->srgb8, decoded->width, decoded->height, options_.jpeg_quality);
+      else
+        r.mesh.pages[i] = halve_page(r.mesh.pages[i], options_.min_page_side, options_.jpeg_quality);
     });
     return r;
   }
 
   TreeNode tile_chain(const TilesetTile& tile) {
-    std::uint64_t level0_bytes = 0;
-    const std::uint64_t key0 = file_hash(tile.glb, &level0_bytes);
-    const std::string level0_uri = std::filesystem::relative(tile.glb, input_.out_dir).generic_string();
+    std::uint64_t source_bytes = 0;
+    const std::uint64_t source_key = file_hash(tile.glb, &source_bytes);
+    source_bytes_ += source_bytes;
+    const std::uint64_t key0 = derived_key(source_key, "level0");
     std::vector<Content> levels;
     if (auto it = record_.chains.find(tile.id); it != record_.chains.end() && record_.options_key == options_key_ &&
-                                                 !it->second.empty() && it->second[0].key == key0 &&
-                                                 it->second[0].uri == level0_uri) {
-      bool all = true;
+                                                 !it->second.empty() && it->second[0].uri == level0_uri(tile)) {
+      bool all = verified(it->second[0], key0);
       for (std::size_t k = 1; k < it->second.size() && all; ++k)
         all = verified(it->second[k], derived_key(it->second[k - 1].key, "level"));
       if (all) {
         levels = it->second;
-        levels[0].hash = key0;
-        levels[0].bytes = level0_bytes;
-        reused_ += levels.size() - 1;
+        reused_ += levels.size();
       }
     }
-    if (levels.empty()) levels = build_chain(tile, key0, level0_bytes, level0_uri);
+    if (levels.empty()) levels = build_chain(tile, key0);
     {
       std::lock_guard lock(record_mutex_);
       new_record_.chains[tile.id] = levels;
@@ -255,16 +270,12 @@ class Builder {
     return node;
   }
 
-  std::vector<Content> build_chain(const TilesetTile& tile, std::uint64_t key0, std::uint64_t bytes0,
-                                   const std::string& uri0) {
+  static std::string level0_uri(const TilesetTile& tile) { return "tiles/" + tile.id + "/L0.glb"; }
+
+  std::vector<Content> build_chain(const TilesetTile& tile, std::uint64_t key0) {
     LodMesh level = read_lod_glb(tile.glb);
-    std::vector<Content> levels(1);
-    levels[0].uri = uri0;
-    levels[0].key = key0;
-    levels[0].hash = key0;
-    levels[0].bytes = bytes0;
-    levels[0].box = scene_bounds(level);
-    levels[0].faces = level.faces();
+    encode_level0_pages(level, options_.jpeg_quality, level.faces() > static_cast<std::size_t>(options_.min_faces));
+    std::vector<Content> levels{write_content(level, level0_uri(tile), key0)};
     while (level.faces() > static_cast<std::size_t>(options_.min_faces)) {
       interrupter_.check_cancelled();
       std::optional<SimplifyResult> step = coarser(level, kMinReduction);
@@ -456,6 +467,8 @@ class Builder {
   BuildRecord new_record_;
   std::mutex record_mutex_, progress_mutex_;
   std::atomic<std::size_t> built_{0}, reused_{0};
+  std::atomic<std::uint64_t> source_bytes_{0};
+  LodEncoding encoding_;
 };
 
 }  // namespace
@@ -473,7 +486,14 @@ const graph::ParamTable<TilesetOptions>& tileset_option_params() {
           .integer("min_page_side", &TilesetOptions::min_page_side, 1, 16384,
                    "halve: atlas pages are never halved below this many texels a side")
           .integer("jpeg_quality", &TilesetOptions::jpeg_quality, 0, 100,
-                   "coarser levels' atlas pages as JPEG at this quality (0: PNG, as level 0)");
+                   "every level's atlas pages as JPEG at this quality (level 0: the tiles' PNG pages re-encoded, JPEG "
+                   "pages kept as they are); 0: level 0's pages as the tiles have them, coarser levels' as PNG")
+          .choice("geometry", &TilesetOptions::geometry,
+                  {{"quantized", GeometryCoding::quantized}, {"floats", GeometryCoding::floats}},
+                  "vertex data of the contents: quantized (KHR_mesh_quantization: 16-bit positions on a grid shared by "
+                  "all tiles, byte normals, 16-bit texture coordinates and indices) or 32-bit floats")
+          .real("position_step", &TilesetOptions::position_step, 1e-5, 1.0,
+                "quantized: the positions' grid step is the largest power of two of metres not above this");
   return table;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The run's 3D Tiles 1.1 tileset (docs/tileset.md): per tile a pyramid of levels of detail, a
-// quadtree of merged levels above the tiles, OUT/3dtiles/tileset.json, and a build record
+// The run's 3D Tiles 1.1 tileset (docs/tileset.md): per tile a pyramid of levels of detail (level
+// 0 the tile's .glb re-encoded: JPEG pages, quantized geometry), a quadtree of merged levels above the tiles, OUT/3dtiles/tileset.json, and a build record
 // (OUT/3dtiles/build.json) that lets a rerun rebuild only the levels whose inputs changed.
 
 #include <cstdint>
@@ -13,6 +13,7 @@
 
 #include "graph/interrupter.h"
 #include "graph/param_table.h"
+#include "nodes/tileset/lod_mesh.h"
 
 namespace utx::nodes::tileset {
 
@@ -27,7 +28,9 @@ struct TilesetOptions {
   double keep = 0.25;      // faces of a coarser level, as a fraction of the finer one's
   int min_faces = 2048;    // a tile's pyramid ends at a level this small
   int min_page_side = 16;  // `halve`: atlas pages are never halved below this many texels a side
-  int jpeg_quality = 90;   // coarser levels' pages as JPEG at this quality; 0: PNG
+  int jpeg_quality = 90;   // every level's pages as JPEG at this quality; 0: as Bake wrote them (level 0), PNG (coarser)
+  GeometryCoding geometry = GeometryCoding::quantized;
+  double position_step = 0.001;  // quantized: grid step, metres (its largest power of two not above)
   // Why these are rejected, or empty.
   std::string check() const;
 };
@@ -56,7 +59,8 @@ struct TilesetResult {
   std::size_t reused = 0;          // content files verified and kept from an earlier run
   std::size_t removed = 0;         // files of an earlier run the new tileset no longer references
   std::size_t level0_faces = 0;    // faces of all full-resolution contents: the run's faces
-  std::uint64_t level0_bytes = 0;  // bytes of the full-resolution .glb files
+  std::uint64_t level0_bytes = 0;  // bytes of the full-resolution contents (level 0 under OUT/3dtiles)
+  std::uint64_t source_bytes = 0;  // bytes of the tiles' .glb files they were made from
   std::uint64_t coarse_bytes = 0;  // bytes of the coarser levels written under OUT/3dtiles
   std::uint64_t root_bytes = 0;    // bytes of the root's content: what a viewer loads first
 };

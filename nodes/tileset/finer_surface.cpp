@@ -83,7 +83,8 @@ FinerSurface::FinerSurface(const LodMesh& mesh, const std::vector<std::size_t>& 
   const std::vector<int> pages(used_pages.begin(), used_pages.end());
   tbb::parallel_for(std::size_t{0}, pages.size(), [&](std::size_t i) {
     const auto page = static_cast<std::size_t>(pages[i]);
-    pages_[page] = halved(decode_page(mesh.pages.at(page)));
+    if (page < mesh.halved_pages.size() && !mesh.halved_pages[page].srgb8.empty()) pages_[page] = mesh.halved_pages[page];
+    else pages_[page] = halved(decode_page(mesh.pages.at(page)));
   });
   if (faces_.empty()) return;
 

@@ -20,7 +20,8 @@ namespace utx::nodes::tileset {
 
 class FinerSurface {
  public:
-  // `primitives`: indices into mesh.primitives (one tile's). Decodes the pages they use; throws
+  // `primitives`: indices into mesh.primitives (one tile's). Decodes and halves the pages they use (takes
+  // mesh.halved_pages where set); throws
   // std::runtime_error when one cannot be decoded.
   FinerSurface(const LodMesh& mesh, const std::vector<std::size_t>& primitives);
 

@@ -1,5 +1,6 @@
 #include "nodes/tileset/lod_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -28,22 +29,74 @@ bool keep_encoded(tinygltf::Image* image, const int, std::string*, std::string*,
   throw std::runtime_error(path.string() + ": " + what);
 }
 
-template <class T, int N>
-std::vector<Eigen::Matrix<T, N, 1>> read_vectors(const tinygltf::Model& model, int index,
-                                                 const std::filesystem::path& path, const char* what) {
+// One component as glTF stores it, as a float: normalized integers per glTF 2.0 section 3.11.
+double component_value(const std::uint8_t* p, int type, bool normalized) {
+  switch (type) {
+    case kFloat: {
+      float f;
+      std::memcpy(&f, p, 4);
+      return f;
+    }
+    case kByte: {
+      const auto v = static_cast<std::int8_t>(*p);
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case kUnsignedByte: return normalized ? *p / 255.0 : *p;
+    case kShort: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(v / 32767.0, -1.0) : v;
+    }
+    case kUnsignedShort: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? v / 65535.0 : v;
+    }
+    default: return 0;
+  }
+}
+
+// An accessor of N components per vertex, each float, or an integer type KHR_mesh_quantization
+// allows, as doubles.
+template <int N>
+std::vector<Eigen::Matrix<double, N, 1>> read_vectors(const tinygltf::Model& model, int index,
+                                                      const std::filesystem::path& path, const char* what) {
   if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size()) fail(path, std::string(what) + ": no accessor");
   const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
-  if (a.componentType != kFloat || tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)) != N)
-    fail(path, std::string(what) + ": expected " + std::to_string(N) + " floats per vertex");
-  const tinygltf::BufferView& view = model.bufferViews.at(static_cast<std::size_t>(a.bufferView));
+  if (tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)) != N)
+    fail(path, std::string(what) + ": expected " + std::to_string(N) + " components per vertex");
+  const int type = a.componentType;
+  if (type != kFloat && type != kByte && type != kUnsignedByte && type != kShort && type != kUnsignedShort)
+    fail(path, std::string(what) + ": a component type other than float, byte or short");
+  const std::size_t size = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(type)));
+  if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= model.bufferViews.size())
+    fail(path, std::string(what) + ": no buffer view");
+  const tinygltf::BufferView& view = model.bufferViews[static_cast<std::size_t>(a.bufferView)];
   const tinygltf::Buffer& buffer = model.buffers.at(static_cast<std::size_t>(view.buffer));
-  const std::size_t stride = view.byteStride != 0 ? view.byteStride : sizeof(T) * N;
+  const std::size_t stride = view.byteStride != 0 ? view.byteStride : size * N;
   const std::size_t begin = view.byteOffset + a.byteOffset;
-  if (a.count > 0 && begin + (a.count - 1) * stride + sizeof(T) * N > buffer.data.size())
+  if (a.count > 0 && begin + (a.count - 1) * stride + size * N > buffer.data.size())
     fail(path, std::string(what) + ": accessor runs past its buffer");
-  std::vector<Eigen::Matrix<T, N, 1>> out(a.count);
-  for (std::size_t i = 0; i < a.count; ++i) std::memcpy(out[i].data(), buffer.data.data() + begin + i * stride, sizeof(T) * N);
+  std::vector<Eigen::Matrix<double, N, 1>> out(a.count);
+  for (std::size_t i = 0; i < a.count; ++i)
+    for (int c = 0; c < N; ++c)
+      out[i](c) = component_value(buffer.data.data() + begin + i * stride + static_cast<std::size_t>(c) * size, type, a.normalized);
   return out;
+}
+
+// A node's translation and scale (glTF node properties; a rotation or matrix is refused).
+struct NodeTransform {
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+};
+
+NodeTransform transform_of(const tinygltf::Node& node, const std::filesystem::path& path) {
+  if (!node.matrix.empty() || !node.rotation.empty())
+    fail(path, "node '" + node.name + "' has a rotation or matrix (only a translation and scale are supported)");
+  NodeTransform t;
+  if (node.translation.size() == 3) t.translation = Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]);
+  if (node.scale.size() == 3) t.scale = Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]);
+  return t;
 }
 
 std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index, const std::filesystem::path& path) {
@@ -109,17 +162,36 @@ LodMesh read_lod_glb(const std::filesystem::path& path) {
     fail(path, "not a readable binary glTF file" + (err.empty() ? std::string() : " (" + err + ")"));
   LodMesh mesh;
   std::map<int, int> page_of_image;
+  std::vector<int> parent(model.nodes.size(), -1);
+  for (std::size_t n = 0; n < model.nodes.size(); ++n)
+    for (const int child : model.nodes[n].children) {
+      if (child < 0 || static_cast<std::size_t>(child) >= model.nodes.size() || parent[static_cast<std::size_t>(child)] >= 0 ||
+          static_cast<std::size_t>(child) == n)
+        fail(path, "node '" + model.nodes[n].name + "': a child that is not a node of a tree");
+      parent[static_cast<std::size_t>(child)] = static_cast<int>(n);
+    }
   bool first_node = true;
-  for (const auto& node : model.nodes) {
+  for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+    const tinygltf::Node& node = model.nodes[n];
     if (node.mesh < 0) continue;
-    if (!node.matrix.empty() || !node.rotation.empty() || !node.scale.empty())
-      fail(path, "node '" + node.name + "' has a rotation, scale or matrix (only a translation is supported)");
-    const Eigen::Vector3d translation =
-        node.translation.size() == 3 ? Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2])
-                                     : Eigen::Vector3d::Zero();
-    if (first_node) mesh.translation = translation;
-    else if (translation != mesh.translation) fail(path, "nodes with different translations");
+    // The root of the node's tree holds the scene's local origin; the nodes below it, down to this
+    // one, place its vertices relative to that (a quantized tile's grid offset and step).
+    std::vector<NodeTransform> below_root;
+    std::size_t root = n;
+    for (std::size_t depth = 0; parent[root] >= 0; ++depth) {
+      if (depth > model.nodes.size()) fail(path, "nodes that are their own ancestors");
+      below_root.push_back(transform_of(model.nodes[root], path));
+      root = static_cast<std::size_t>(parent[root]);
+    }
+    const NodeTransform origin = transform_of(model.nodes[root], path);
+    if (origin.scale != Eigen::Vector3d::Ones()) fail(path, "node '" + model.nodes[root].name + "' has a scale at the root");
+    if (first_node) mesh.translation = origin.translation;
+    else if (origin.translation != mesh.translation) fail(path, "nodes with different translations");
     first_node = false;
+    const auto place = [&](Eigen::Vector3d v) {
+      for (const NodeTransform& t : below_root) v = t.translation + t.scale.cwiseProduct(v);
+      return v;
+    };
     const tinygltf::Mesh& gmesh = model.meshes.at(static_cast<std::size_t>(node.mesh));
     for (const auto& prim : gmesh.primitives) {
       if (prim.mode != TINYGLTF_MODE_TRIANGLES) fail(path, "mesh '" + gmesh.name + "': a primitive that is not triangles");
@@ -129,11 +201,17 @@ LodMesh read_lod_glb(const std::filesystem::path& path) {
         const auto it = prim.attributes.find(name);
         return it == prim.attributes.end() ? -1 : it->second;
       };
-      for (const auto& v : read_vectors<float, 3>(model, attribute("POSITION"), path, "POSITION")) p.positions.push_back(v);
-      if (attribute("NORMAL") >= 0) p.normals = read_vectors<float, 3>(model, attribute("NORMAL"), path, "NORMAL");
+      for (const auto& v : read_vectors<3>(model, attribute("POSITION"), path, "POSITION"))
+        p.positions.push_back(place(v).cast<float>());
+      if (attribute("NORMAL") >= 0)
+        for (const auto& v : read_vectors<3>(model, attribute("NORMAL"), path, "NORMAL")) {
+          // A quantized normal is only near unit length; a uniform scale keeps its direction.
+          const double length = v.norm();
+          p.normals.push_back(length > 0 ? Eigen::Vector3f((v / length).cast<float>()) : Eigen::Vector3f(0, 1, 0));
+        }
       else p.normals.assign(p.positions.size(), Eigen::Vector3f(0, 1, 0));
       if (attribute("_VIEW") >= 0)
-        for (const auto& v : read_vectors<float, 1>(model, attribute("_VIEW"), path, "_VIEW")) p.views.push_back(v(0));
+        for (const auto& v : read_vectors<1>(model, attribute("_VIEW"), path, "_VIEW")) p.views.push_back(static_cast<float>(v(0)));
       else p.views.assign(p.positions.size(), -1.0f);
       p.indices = read_indices(model, prim.indices, path);
       if (p.normals.size() != p.positions.size() || p.views.size() != p.positions.size())
@@ -145,7 +223,7 @@ LodMesh read_lod_glb(const std::filesystem::path& path) {
       if (prim.material >= 0)
         texture = model.materials.at(static_cast<std::size_t>(prim.material)).pbrMetallicRoughness.baseColorTexture.index;
       if (texture >= 0 && attribute("TEXCOORD_0") >= 0) {
-        p.texcoords = read_vectors<float, 2>(model, attribute("TEXCOORD_0"), path, "TEXCOORD_0");
+        for (const auto& t : read_vectors<2>(model, attribute("TEXCOORD_0"), path, "TEXCOORD_0")) p.texcoords.push_back(t.cast<float>());
         if (p.texcoords.size() != p.positions.size()) fail(path, "mesh '" + gmesh.name + "': TEXCOORD_0 of another length");
         const int image = model.textures.at(static_cast<std::size_t>(texture)).source;
         if (image < 0 || static_cast<std::size_t>(image) >= model.images.size() || model.images[image].image.empty())
@@ -161,7 +239,46 @@ LodMesh read_lod_glb(const std::filesystem::path& path) {
   return mesh;
 }
 
-std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& path) {
+double position_grid_step(double max_step) {
+  if (!(max_step > 0) || !std::isfinite(max_step)) throw std::invalid_argument("position step must be positive");
+  return std::exp2(std::floor(std::log2(max_step)));
+}
+
+namespace {
+
+// Where a tile's positions lie on the grid: the lowest grid point (in steps) and whether every
+// position is within 65535 steps of it on each axis.
+struct TileGrid {
+  Eigen::Matrix<std::int64_t, 3, 1> low = Eigen::Matrix<std::int64_t, 3, 1>::Constant(INT64_MAX);
+  Eigen::Matrix<std::int64_t, 3, 1> high = Eigen::Matrix<std::int64_t, 3, 1>::Constant(INT64_MIN);
+  bool fits() const { return ((high - low).array() <= 65535).all(); }
+};
+
+Eigen::Matrix<std::int64_t, 3, 1> grid_point(const Eigen::Vector3f& p, double step) {
+  return {std::llround(p.x() / step), std::llround(p.y() / step), std::llround(p.z() / step)};
+}
+
+// The view's elements are `element` bytes, padded to `stride` (glTF aligns vertex elements to 4 bytes).
+template <class T>
+int add_strided_view(GlbBinaryChunk& bin, const std::vector<T>& values, int components, int stride, int target,
+                     nlohmann::json& views) {
+  const std::size_t count = values.size() / static_cast<std::size_t>(components);
+  std::vector<std::uint8_t> bytes(count * static_cast<std::size_t>(stride), 0);
+  for (std::size_t i = 0; i < count; ++i)
+    std::memcpy(bytes.data() + i * static_cast<std::size_t>(stride), values.data() + i * static_cast<std::size_t>(components),
+                sizeof(T) * static_cast<std::size_t>(components));
+  const int view = bin.add_view(bytes.data(), bytes.size(), target, views);
+  if (static_cast<std::size_t>(stride) != sizeof(T) * static_cast<std::size_t>(components)) views[view]["byteStride"] = stride;
+  return view;
+}
+
+std::int8_t normal_byte(float v) { return static_cast<std::int8_t>(std::lround(std::clamp(v, -1.0f, 1.0f) * 127.0f)); }
+
+}  // namespace
+
+std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& path, const LodEncoding& encoding) {
+  const bool quantized = encoding.geometry == GeometryCoding::quantized;
+  const double step = quantized ? position_grid_step(encoding.position_step) : 0.0;
   nlohmann::json gltf;
   gltf["asset"] = {{"version", "2.0"}, {"generator", "utexgen tileset"}};
   gltf["scene"] = 0;
@@ -172,39 +289,118 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
   GlbBinaryChunk bin;
   std::map<int, int> texture_of_page;
   std::map<std::string, std::size_t> mesh_of_tile;
+  std::map<std::string, TileGrid> grid_of_tile;
+  if (quantized)
+    for (const LodPrimitive& p : mesh.primitives) {
+      if (p.indices.empty()) continue;
+      TileGrid& grid = grid_of_tile[p.tile];
+      for (const auto& v : p.positions) {
+        const Eigen::Matrix<std::int64_t, 3, 1> k = grid_point(v, step);
+        grid.low = grid.low.cwiseMin(k);
+        grid.high = grid.high.cwiseMax(k);
+      }
+    }
+  // Quantized, the tiles' nodes hang below one that holds the origin (node 0).
+  if (quantized) {
+    nlohmann::json origin = {{"name", "origin"}, {"children", nlohmann::json::array()}};
+    if (!mesh.translation.isZero(0)) origin["translation"] = {mesh.translation.x(), mesh.translation.y(), mesh.translation.z()};
+    nodes.push_back(std::move(origin));
+  }
+  bool any_quantized = false;
   for (const LodPrimitive& p : mesh.primitives) {
     if (p.indices.empty()) continue;
     auto [slot, inserted] = mesh_of_tile.emplace(p.tile, meshes.size());
+    const TileGrid* grid = quantized ? &grid_of_tile.at(p.tile) : nullptr;
+    const bool short_positions = grid != nullptr && grid->fits();
     if (inserted) {
       meshes.push_back({{"name", p.tile}, {"primitives", nlohmann::json::array()}});
       nlohmann::json node = {{"name", p.tile}, {"mesh", slot->second}};
-      if (!mesh.translation.isZero(0))
+      if (short_positions) {
+        node["translation"] = {static_cast<double>(grid->low.x()) * step, static_cast<double>(grid->low.y()) * step,
+                               static_cast<double>(grid->low.z()) * step};
+        node["scale"] = {step, step, step};
+      } else if (!quantized && !mesh.translation.isZero(0)) {
         node["translation"] = {mesh.translation.x(), mesh.translation.y(), mesh.translation.z()};
+      }
+      if (quantized) nodes[0]["children"].push_back(nodes.size());
       nodes.push_back(std::move(node));
     }
-    Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
-    for (const auto& v : p.positions) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-    }
     const std::size_t n = p.positions.size();
-    const int position = add_gltf_accessor(accessors, bin.add_view(p.positions.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3");
-    accessors[position]["min"] = {lo.x(), lo.y(), lo.z()};
-    accessors[position]["max"] = {hi.x(), hi.y(), hi.z()};
-    nlohmann::json attributes = {
-        {"POSITION", position},
-        {"NORMAL", add_gltf_accessor(accessors, bin.add_view(p.normals.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3")},
-        {"_VIEW", add_gltf_accessor(accessors, bin.add_view(p.views.data(), n * 4, kArrayBuffer, views), kFloat, n, "SCALAR")}};
-    const int index = add_gltf_accessor(accessors, bin.add_view(p.indices.data(), p.indices.size() * 4, kElementArrayBuffer, views),
-                                   kUnsignedInt, p.indices.size(), "SCALAR");
+    nlohmann::json attributes;
+    if (short_positions) {
+      std::vector<std::uint16_t> q(3 * n);
+      Eigen::Vector3i lo = Eigen::Vector3i::Constant(65535), hi = Eigen::Vector3i::Zero();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Matrix<std::int64_t, 3, 1> k = grid_point(p.positions[i], step) - grid->low;
+        for (int c = 0; c < 3; ++c) {
+          q[3 * i + static_cast<std::size_t>(c)] = static_cast<std::uint16_t>(k[c]);
+          lo[c] = std::min(lo[c], static_cast<int>(k[c]));
+          hi[c] = std::max(hi[c], static_cast<int>(k[c]));
+        }
+      }
+      const int position = add_gltf_accessor(accessors, add_strided_view(bin, q, 3, 8, kArrayBuffer, views), kUnsignedShort, n, "VEC3");
+      accessors[position]["min"] = {lo.x(), lo.y(), lo.z()};
+      accessors[position]["max"] = {hi.x(), hi.y(), hi.z()};
+      attributes["POSITION"] = position;
+      any_quantized = true;
+    } else {
+      std::vector<Eigen::Vector3f> positions = p.positions;
+      if (quantized)  // too wide for 16 bits: floats, on the same grid as its neighbours' points
+        for (auto& v : positions) v = (grid_point(v, step).cast<double>() * step).cast<float>();
+      Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
+      for (const auto& v : positions) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      const int position = add_gltf_accessor(accessors, bin.add_view(positions.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3");
+      accessors[position]["min"] = {lo.x(), lo.y(), lo.z()};
+      accessors[position]["max"] = {hi.x(), hi.y(), hi.z()};
+      attributes["POSITION"] = position;
+    }
+    if (quantized) {
+      std::vector<std::int8_t> q(3 * n);
+      for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) q[3 * i + static_cast<std::size_t>(c)] = normal_byte(p.normals[i][c]);
+      const int normal = add_gltf_accessor(accessors, add_strided_view(bin, q, 3, 4, kArrayBuffer, views), kByte, n, "VEC3");
+      accessors[normal]["normalized"] = true;
+      attributes["NORMAL"] = normal;
+      any_quantized = true;
+    } else {
+      attributes["NORMAL"] =
+          add_gltf_accessor(accessors, bin.add_view(p.normals.data(), n * 12, kArrayBuffer, views), kFloat, n, "VEC3");
+    }
+    attributes["_VIEW"] = add_gltf_accessor(accessors, bin.add_view(p.views.data(), n * 4, kArrayBuffer, views), kFloat, n, "SCALAR");
+    int index = 0;
+    if (quantized && n <= 65535) {  // 65535 itself is the restart value glTF keeps out of indices
+      std::vector<std::uint16_t> q(p.indices.begin(), p.indices.end());
+      index = add_gltf_accessor(accessors, bin.add_view(q.data(), q.size() * 2, kElementArrayBuffer, views), kUnsignedShort,
+                                q.size(), "SCALAR");
+    } else {
+      index = add_gltf_accessor(accessors, bin.add_view(p.indices.data(), p.indices.size() * 4, kElementArrayBuffer, views),
+                                kUnsignedInt, p.indices.size(), "SCALAR");
+    }
     nlohmann::json material;
     if (p.page >= 0) {
-      attributes["TEXCOORD_0"] =
-          add_gltf_accessor(accessors, bin.add_view(p.texcoords.data(), n * 8, kArrayBuffer, views), kFloat, n, "VEC2");
+      const bool unit = std::all_of(p.texcoords.begin(), p.texcoords.end(), [](const Eigen::Vector2f& t) {
+        return t.x() >= 0 && t.x() <= 1 && t.y() >= 0 && t.y() <= 1;
+      });
+      if (quantized && unit) {
+        std::vector<std::uint16_t> q(2 * n);
+        for (std::size_t i = 0; i < n; ++i)
+          for (int c = 0; c < 2; ++c)
+            q[2 * i + static_cast<std::size_t>(c)] = static_cast<std::uint16_t>(std::lround(p.texcoords[i][c] * 65535.0f));
+        const int texcoord = add_gltf_accessor(accessors, bin.add_view(q.data(), q.size() * 2, kArrayBuffer, views), kUnsignedShort, n, "VEC2");
+        accessors[texcoord]["normalized"] = true;
+        attributes["TEXCOORD_0"] = texcoord;
+        any_quantized = true;
+      } else {
+        attributes["TEXCOORD_0"] =
+            add_gltf_accessor(accessors, bin.add_view(p.texcoords.data(), n * 8, kArrayBuffer, views), kFloat, n, "VEC2");
+      }
       auto [t, fresh] = texture_of_page.emplace(p.page, static_cast<int>(textures.size()));
       if (fresh) {
-        const auto& png = mesh.pages.at(static_cast<std::size_t>(p.page));
-        images.push_back({{"bufferView", bin.add_view(png.data(), png.size(), 0, views)}, {"mimeType", page_mime_type(png)}});
+        const auto& page = mesh.pages.at(static_cast<std::size_t>(p.page));
+        images.push_back({{"bufferView", bin.add_view(page.data(), page.size(), 0, views)}, {"mimeType", page_mime_type(page)}});
         textures.push_back({{"sampler", 0}, {"source", images.size() - 1}});
       }
       material = {{"pbrMetallicRoughness",
@@ -221,8 +417,13 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
   }
   if (meshes.empty()) throw std::runtime_error(path.string() + ": nothing to write (no faces)");
   bin.pad();
+  if (any_quantized) {
+    // A reader without the extension would take the integers for floats: it is required.
+    gltf["extensionsUsed"] = {"KHR_mesh_quantization"};
+    gltf["extensionsRequired"] = {"KHR_mesh_quantization"};
+  }
   nlohmann::json scene_nodes = nlohmann::json::array();
-  for (std::size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);
+  for (std::size_t i = 0; i < (quantized ? 1 : nodes.size()); ++i) scene_nodes.push_back(i);
   gltf["scenes"] = nlohmann::json::array({{{"nodes", scene_nodes}}});
   gltf["nodes"] = nodes;
   gltf["meshes"] = meshes;

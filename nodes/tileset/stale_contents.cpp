@@ -16,11 +16,11 @@ bool all_in(std::string_view text, std::string_view allowed) {
   return text.find_first_not_of(allowed) == std::string_view::npos;
 }
 
-// L<k>.glb with k >= 1 (level 0 is Bake's file under OUT/tiles, never here).
+// L<k>.glb, k without leading zeros.
 bool is_level_name(std::string_view name) {
   if (name.size() < 6 || name.front() != 'L' || !name.ends_with(".glb")) return false;
   const std::string_view digits = name.substr(1, name.size() - 5);
-  return !digits.empty() && digits.front() != '0' && all_in(digits, "0123456789");
+  return !digits.empty() && (digits.front() != '0' || digits == "0") && all_in(digits, "0123456789");
 }
 
 // r followed by quadrant digits 0-3, .glb.

@@ -128,6 +128,46 @@ tinygltf::Model load_model(const fs::path& path) {
   return model;
 }
 
+// What KHR_mesh_quantization and glTF 2.0 ask of a content written with the default (quantized)
+// geometry: the extension used and required, each attribute of a type the extension allows, every
+// accessor inside its buffer view and every view inside the buffer, vertex elements 4-byte aligned.
+void expect_valid_quantized_gltf(const tinygltf::Model& model, const fs::path& file) {
+  EXPECT_EQ(model.extensionsUsed, std::vector<std::string>{"KHR_mesh_quantization"}) << file;
+  EXPECT_EQ(model.extensionsRequired, std::vector<std::string>{"KHR_mesh_quantization"}) << file;
+  ASSERT_EQ(model.buffers.size(), 1u) << file;
+  for (const auto& view : model.bufferViews) {
+    EXPECT_LE(view.byteOffset + view.byteLength, model.buffers[0].data.size()) << file;
+    EXPECT_EQ(view.byteOffset % 4, 0u) << file;
+    EXPECT_EQ(view.byteStride % 4, 0u) << file;
+  }
+  for (const auto& mesh : model.meshes)
+    for (const auto& prim : mesh.primitives) {
+      const auto& position = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
+      EXPECT_EQ(position.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) << file;
+      EXPECT_FALSE(position.normalized) << file;
+      const auto& normal = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("NORMAL")));
+      EXPECT_EQ(normal.componentType, TINYGLTF_COMPONENT_TYPE_BYTE) << file;
+      EXPECT_TRUE(normal.normalized) << file;
+      if (prim.attributes.count("TEXCOORD_0")) {
+        const auto& uv = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("TEXCOORD_0")));
+        EXPECT_EQ(uv.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) << file;
+        EXPECT_TRUE(uv.normalized) << file;
+      }
+      const auto& indices = model.accessors.at(static_cast<std::size_t>(prim.indices));
+      EXPECT_EQ(indices.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) << file;  // fewer than 65535 vertices
+      for (const auto& [name, index] : prim.attributes) {
+        const auto& a = model.accessors.at(static_cast<std::size_t>(index));
+        const auto& view = model.bufferViews.at(static_cast<std::size_t>(a.bufferView));
+        const std::size_t element = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType)) *
+                                                             tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
+        const std::size_t stride = view.byteStride != 0 ? view.byteStride : element;
+        EXPECT_EQ(stride % 4, 0u) << file << " " << name;
+        EXPECT_GE(stride, element) << file << " " << name;
+        EXPECT_LE(a.byteOffset + (a.count - 1) * stride + element, view.byteLength) << file << " " << name;
+      }
+    }
+}
+
 struct BoxBounds {
   Eigen::Vector3d lo, hi;
 };
@@ -157,22 +197,28 @@ struct Walk {
     contents.emplace_back(file, d);
     const tinygltf::Model model = load_model(file);
     EXPECT_EQ(model.asset.version, "2.0");
-    EXPECT_TRUE(model.extensionsRequired.empty());
-    EXPECT_TRUE(model.extensionsUsed.empty());
+    expect_valid_quantized_gltf(model, file);
     const BoxBounds box = bounds_of(node);
     std::size_t faces = 0;
-    for (const auto& mesh : model.meshes)
-      for (const auto& prim : mesh.primitives) {
+    for (const auto& gnode : model.nodes) {
+      if (gnode.mesh < 0) continue;
+      // The tile's node places the quantized positions (its parent holds the origin, zero here).
+      const Eigen::Vector3d t(gnode.translation.at(0), gnode.translation.at(1), gnode.translation.at(2));
+      const Eigen::Vector3d scale(gnode.scale.at(0), gnode.scale.at(1), gnode.scale.at(2));
+      for (const auto& prim : model.meshes.at(static_cast<std::size_t>(gnode.mesh)).primitives) {
         faces += model.accessors.at(static_cast<std::size_t>(prim.indices)).count / 3;
         // glTF min/max are in the +Y-up frame: scene (x, y, z) = glTF (x, -z, y).
         const auto& pos = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
-        const Eigen::Vector3d lo(pos.minValues[0], -pos.maxValues[2], pos.minValues[1]);
-        const Eigen::Vector3d hi(pos.maxValues[0], -pos.minValues[2], pos.maxValues[1]);
+        const Eigen::Vector3d gmin = t + scale.cwiseProduct(Eigen::Vector3d(pos.minValues[0], pos.minValues[1], pos.minValues[2]));
+        const Eigen::Vector3d gmax = t + scale.cwiseProduct(Eigen::Vector3d(pos.maxValues[0], pos.maxValues[1], pos.maxValues[2]));
+        const Eigen::Vector3d lo(gmin.x(), -gmax.z(), gmin.y());
+        const Eigen::Vector3d hi(gmax.x(), -gmin.z(), gmax.y());
         for (int k = 0; k < 3; ++k) {
           EXPECT_GE(lo[k], box.lo[k] - 1e-5) << file;
           EXPECT_LE(hi[k], box.hi[k] + 1e-5) << file;
         }
       }
+    }
     const double error = node.at("geometricError");
     if (!node.contains("children")) {
       EXPECT_EQ(error, 0.0) << file;
@@ -234,7 +280,8 @@ void expect_borders_kept(CoarseAtlas atlas) {
   build_tileset(s.input, options, graph::no_interrupter());
   // The points of the shared edge x = 1 between tiles 0_0 and 1_0 (glTF: x = 1, z in [-1, 0]).
   std::set<Key> shared;
-  const LodMesh left0 = read_lod_glb(s.input.tiles[0].glb);
+  // The tileset's own level 0: the tile's points on the positions' grid.
+  const LodMesh left0 = read_lod_glb(s.input.out_dir / "tiles" / "0_0" / "L0.glb");
   for (const auto& k : borders(left0, "0_0"))
     if (k[0] == 1.0f) shared.insert(k);
   ASSERT_EQ(shared.size(), 49u);
@@ -284,9 +331,105 @@ TEST(Tileset, ContentsAreYUpAndPagesHalvePerLevel) {
         EXPECT_LE(v.x(), 2.0f);
         EXPECT_GE(v.z(), -2.0f);
         EXPECT_LE(v.z(), -1.0f);
-        EXPECT_NEAR(v.y(), height(v.x(), -v.z()), 1e-5);
+        // Positions on the 2^-10 m grid: x and z within half a step, so the height within a few.
+        EXPECT_NEAR(v.y(), height(v.x(), -v.z()), 3 * position_grid_step(TilesetOptions().position_step));
       }
   }
+}
+
+// Level 0 of the tileset is the tile's .glb re-encoded: the same faces, positions within half a
+// grid step, and JPEG pages that decode to the PNG's size and (where faces cover them) colours.
+TEST(Tileset, LevelZeroIsTheTileWithJpegPagesAndQuantizedGeometry) {
+  // One tile with a smooth page, as photos give.
+  Scene2x2 s;
+  s.out = fresh_dir("level0");
+  const fs::path dir = s.out / "tiles" / "0_0";
+  fs::create_directories(dir);
+  write_lod_glb(grid_tile("0_0", 0, 0, 48, dir, [](int i, int j, int c) { return static_cast<std::uint8_t>(2 * i + j + 30 * c); }),
+                dir / "0_0.glb");
+  s.input.tiles.push_back({"0_0", dir / "0_0.glb"});
+  s.input.out_dir = s.out / "3dtiles";
+  build_tileset(s.input, small_options(), graph::no_interrupter());
+  const LodMesh bake = read_lod_glb(s.input.tiles[0].glb);
+  const LodMesh level0 = read_lod_glb(s.input.out_dir / "tiles" / "0_0" / "L0.glb");
+  ASSERT_EQ(level0.primitives.size(), 1u);
+  const LodPrimitive &a = bake.primitives[0], &b = level0.primitives[0];
+  ASSERT_EQ(b.positions.size(), a.positions.size());
+  ASSERT_EQ(b.indices, a.indices);
+  const double half_step = 0.5 * position_grid_step(TilesetOptions().position_step);
+  for (std::size_t i = 0; i < a.positions.size(); ++i) {
+    EXPECT_LE((b.positions[i] - a.positions[i]).cwiseAbs().maxCoeff(), half_step + 1e-7) << i;
+    EXPECT_LE((b.texcoords[i] - a.texcoords[i]).cwiseAbs().maxCoeff(), 0.5 / 65535 + 1e-7) << i;
+    EXPECT_NEAR(b.normals[i].dot(a.normals[i]), 1.0, 1e-3) << i;
+    EXPECT_EQ(b.views[i], a.views[i]) << i;
+  }
+  ASSERT_EQ(level0.pages.size(), 1u);
+  EXPECT_EQ(page_mime_type(level0.pages[0]), "image/jpeg");
+  const DecodedPage png = decode_page(bake.pages[0]), jpeg = decode_page(level0.pages[0]);
+  ASSERT_EQ(jpeg.width, png.width);
+  ASSERT_EQ(jpeg.height, png.height);
+  int worst = 0;
+  for (std::size_t k = 0; k < png.srgb8.size(); ++k) worst = std::max(worst, std::abs(int{png.srgb8[k]} - int{jpeg.srgb8[k]}));
+  EXPECT_LE(worst, 4);
+  EXPECT_GT(file_bytes(s.input.tiles[0].glb).size(), file_bytes(s.input.out_dir / "tiles" / "0_0" / "L0.glb").size());
+}
+
+// With jpeg_quality 0 and float geometry, level 0 holds the tile's own pages and positions.
+TEST(Tileset, LevelZeroKeepsPngPagesAndFloatsWhenAsked) {
+  const Scene2x2 s = make_scene("level0_as_is");
+  TilesetOptions options = small_options();
+  options.jpeg_quality = 0;
+  options.geometry = GeometryCoding::floats;
+  build_tileset(s.input, options, graph::no_interrupter());
+  const LodMesh bake = read_lod_glb(s.input.tiles[0].glb);
+  const LodMesh level0 = read_lod_glb(s.input.out_dir / "tiles" / "0_0" / "L0.glb");
+  EXPECT_EQ(level0.pages, bake.pages);
+  ASSERT_EQ(level0.primitives.size(), 1u);
+  EXPECT_EQ(level0.primitives[0].positions, bake.primitives[0].positions);
+  EXPECT_TRUE(load_model(s.input.out_dir / "tiles" / "0_0" / "L0.glb").extensionsUsed.empty());
+}
+
+// Quantized positions: two tiles that share a point decode it to the same float, whether a tile
+// fits 16-bit steps or, wider than 65535 steps, keeps floats on the same grid; the origin
+// (translation) survives in double.
+TEST(LodMesh, QuantizedPositionsShareOneGridAcrossTiles) {
+  const fs::path dir = fresh_dir("quantized_grid");
+  LodMesh mesh;
+  mesh.translation = Eigen::Vector3d(500000.25, 30.5, -4200000.125);
+  const Eigen::Vector3f shared(10.123456f, 2.345678f, -7.654321f);
+  for (const double width : {20.0, 100.0}) {  // 100 m at 2^-10 m is more than 65535 steps
+    LodPrimitive p;
+    p.tile = width < 50 ? "narrow" : "wide";
+    p.positions = {shared, shared + Eigen::Vector3f(static_cast<float>(width), 0, 0), shared + Eigen::Vector3f(0, 0, 1.5f)};
+    p.normals.assign(3, Eigen::Vector3f(0, 1, 0));
+    p.views = {0, 1, -1};
+    p.indices = {0, 1, 2};
+    mesh.primitives.push_back(p);
+  }
+  LodEncoding encoding;
+  encoding.geometry = GeometryCoding::quantized;
+  write_lod_glb(mesh, dir / "q.glb", encoding);
+  const LodMesh back = read_lod_glb(dir / "q.glb");
+  EXPECT_EQ(back.translation, mesh.translation);
+  ASSERT_EQ(back.primitives.size(), 2u);
+  EXPECT_EQ(back.primitives[0].positions[0], back.primitives[1].positions[0]);
+  const double half_step = 0.5 * position_grid_step(encoding.position_step);
+  for (const auto& p : back.primitives) {
+    EXPECT_LE((p.positions[0] - shared).cwiseAbs().maxCoeff(), half_step + 1e-6);
+    EXPECT_EQ(p.views, (std::vector<float>{0, 1, -1}));
+  }
+  // The narrow tile's positions are 16-bit, the wide one's floats.
+  const tinygltf::Model model = load_model(dir / "q.glb");
+  int shorts = 0, floats = 0;
+  for (const auto& m : model.meshes)
+    for (const auto& prim : m.primitives) {
+      const int type = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION"))).componentType;
+      (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? shorts : floats) += 1;
+    }
+  EXPECT_EQ(shorts, 1);
+  EXPECT_EQ(floats, 1);
+  EXPECT_EQ(position_grid_step(0.001), std::exp2(-10.0));
+  EXPECT_EQ(position_grid_step(0.25), 0.25);
 }
 
 TEST(PageResample, HalvingAveragesEachBlockInLinearLight) {
@@ -312,18 +455,18 @@ TEST(Tileset, RerunRebuildsOnlyWhatChanged) {
   Scene2x2 s = make_scene("rerun");
   const TilesetResult first = build_tileset(s.input, small_options(), graph::no_interrupter());
   EXPECT_EQ(first.reused, 0u);
-  EXPECT_EQ(first.built, 4u * 2 + 1);
+  EXPECT_EQ(first.built, 4u * 3 + 1);
   const auto root_before = file_bytes(s.input.out_dir / "merged" / "r.glb");
   const TilesetResult again = build_tileset(s.input, small_options(), graph::no_interrupter());
   EXPECT_EQ(again.built, 0u);
-  EXPECT_EQ(again.reused, 4u * 2 + 1);
+  EXPECT_EQ(again.reused, 4u * 3 + 1);
   // One tile rebaked with different content: its levels and the root are rebuilt, nothing else.
   const fs::path dir = s.out / "tiles" / "1_0";
   write_lod_glb(grid_tile("1_0-changed", 1, 0, 40, dir), s.input.tiles[1].glb);
   const auto other_before = file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb");
   const TilesetResult changed = build_tileset(s.input, small_options(), graph::no_interrupter());
-  EXPECT_EQ(changed.built, 2u + 1);
-  EXPECT_EQ(changed.reused, 3u * 2);
+  EXPECT_EQ(changed.built, 3u + 1);
+  EXPECT_EQ(changed.reused, 3u * 3);
   EXPECT_NE(file_bytes(s.input.out_dir / "merged" / "r.glb"), root_before);
   EXPECT_EQ(file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb"), other_before);
   // A damaged content is noticed and rebuilt, not reused: that tile's chain is built again, to the
@@ -335,7 +478,7 @@ TEST(Tileset, RerunRebuildsOnlyWhatChanged) {
     damage << "x";
   }
   const TilesetResult repaired = build_tileset(s.input, small_options(), graph::no_interrupter());
-  EXPECT_EQ(repaired.built, 2u);
+  EXPECT_EQ(repaired.built, 3u);
   EXPECT_EQ(file_bytes(damaged), intact);
   EXPECT_EQ(file_bytes(s.input.out_dir / "tiles" / "0_0" / "L1.glb"), other_before);
 }
@@ -379,11 +522,12 @@ TEST(Tileset, RerunRemovesTheContentsItNoLongerReferencesAndKeepsUsersFiles) {
   fewer.min_faces = 2000;
   const TilesetResult rerun = build_tileset(s.input, fewer, graph::no_interrupter());
 
-  const std::set<std::string> expected = {"build.json",       "tileset.json",       "NOTES.txt",
-                                          "merged/r.glb",     "merged/readme.txt",  "tiles/0_0/L1.glb",
-                                          "tiles/0_0/L1.glb.bak", "tiles/0_1/L1.glb", "tiles/1_0/L1.glb"};
+  const std::set<std::string> expected = {
+      "build.json",       "tileset.json",         "NOTES.txt",        "merged/r.glb",     "merged/readme.txt",
+      "tiles/0_0/L0.glb", "tiles/0_0/L1.glb",     "tiles/0_0/L1.glb.bak", "tiles/0_1/L0.glb", "tiles/0_1/L1.glb",
+      "tiles/1_0/L0.glb", "tiles/1_0/L1.glb"};
   EXPECT_EQ(files_below(dir), expected);
-  EXPECT_EQ(rerun.removed, 3u + 2 + 2);  // three L2, 1_1's L1 and L2, r3 and the temporary
+  EXPECT_EQ(rerun.removed, 3u + 3 + 2);  // three L2, 1_1's L0, L1 and L2, r3 and the temporary
   EXPECT_FALSE(fs::exists(dir / "tiles" / "1_1"));  // emptied by the rerun, so removed
   // Every file the node owns is referenced by the new tileset.json, and every reference exists.
   std::set<std::string> uris;
@@ -418,7 +562,8 @@ TEST(Tileset, OwnContentNamesAreOnlyTheNamesItWrites) {
   EXPECT_TRUE(is_tileset_content_name("merged/r.glb"));
   EXPECT_TRUE(is_tileset_content_name("merged/r0312.glb"));
   EXPECT_TRUE(is_tileset_content_name("merged/r01.tmp4_7.glb"));
-  EXPECT_FALSE(is_tileset_content_name("tiles/0_0/L0.glb"));  // level 0 is Bake's, never here
+  EXPECT_TRUE(is_tileset_content_name("tiles/0_0/L0.glb"));
+  EXPECT_FALSE(is_tileset_content_name("tiles/0_0/L01.glb"));
   EXPECT_FALSE(is_tileset_content_name("tiles/0_0/L1.glb.bak"));
   EXPECT_FALSE(is_tileset_content_name("tiles/0_0/l1.glb"));
   EXPECT_FALSE(is_tileset_content_name("tiles/L1.glb"));
