@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <map>
 #include <stdexcept>
 
@@ -272,6 +273,45 @@ int add_strided_view(GlbBinaryChunk& bin, const std::vector<T>& values, int comp
   return view;
 }
 
+// A primitive of more vertices than 16-bit indices address, cut into primitives that each use at
+// most 65535 (faces in order; a vertex that two parts share is in both).
+std::vector<LodPrimitive> split_for_short_indices(const LodPrimitive& p) {
+  constexpr std::size_t kMaxVertices = 65535;
+  std::vector<LodPrimitive> parts;
+  std::vector<std::uint32_t> remap(p.positions.size(), UINT32_MAX);
+  std::vector<std::uint32_t> used;
+  LodPrimitive part;
+  const auto finish = [&] {
+    for (const std::uint32_t v : used) remap[v] = UINT32_MAX;
+    used.clear();
+    if (!part.indices.empty()) parts.push_back(std::move(part));
+    part = LodPrimitive();
+  };
+  for (std::size_t f = 0; f + 2 < p.indices.size(); f += 3) {
+    std::size_t fresh = 0;
+    for (int k = 0; k < 3; ++k) fresh += remap[p.indices[f + static_cast<std::size_t>(k)]] == UINT32_MAX ? 1 : 0;
+    if (used.size() + fresh > kMaxVertices) finish();
+    if (part.indices.empty()) {
+      part.tile = p.tile;
+      part.page = p.page;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = p.indices[f + static_cast<std::size_t>(k)];
+      if (remap[v] == UINT32_MAX) {
+        remap[v] = static_cast<std::uint32_t>(part.positions.size());
+        used.push_back(v);
+        part.positions.push_back(p.positions[v]);
+        part.normals.push_back(p.normals[v]);
+        part.views.push_back(p.views[v]);
+        if (!p.texcoords.empty()) part.texcoords.push_back(p.texcoords[v]);
+      }
+      part.indices.push_back(remap[v]);
+    }
+  }
+  finish();
+  return parts;
+}
+
 std::int8_t normal_byte(float v) { return static_cast<std::int8_t>(std::lround(std::clamp(v, -1.0f, 1.0f) * 127.0f)); }
 
 }  // namespace
@@ -306,8 +346,22 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
     if (!mesh.translation.isZero(0)) origin["translation"] = {mesh.translation.x(), mesh.translation.y(), mesh.translation.z()};
     nodes.push_back(std::move(origin));
   }
-  bool any_quantized = false;
+  // Quantized, a primitive too large for 16-bit indices is written as several that fit them.
+  std::deque<LodPrimitive> split;  // stays where it is as it grows
+  std::vector<const LodPrimitive*> primitives;
   for (const LodPrimitive& p : mesh.primitives) {
+    if (quantized && p.positions.size() > 65535) {
+      for (LodPrimitive& part : split_for_short_indices(p)) {
+        split.push_back(std::move(part));
+        primitives.push_back(&split.back());
+      }
+    } else {
+      primitives.push_back(&p);
+    }
+  }
+  bool any_quantized = false;
+  for (const LodPrimitive* primitive : primitives) {
+    const LodPrimitive& p = *primitive;
     if (p.indices.empty()) continue;
     auto [slot, inserted] = mesh_of_tile.emplace(p.tile, meshes.size());
     const TileGrid* grid = quantized ? &grid_of_tile.at(p.tile) : nullptr;
@@ -371,7 +425,7 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
     }
     attributes["_VIEW"] = add_gltf_accessor(accessors, bin.add_view(p.views.data(), n * 4, kArrayBuffer, views), kFloat, n, "SCALAR");
     int index = 0;
-    if (quantized && n <= 65535) {  // 65535 itself is the restart value glTF keeps out of indices
+    if (quantized) {  // at most 65535 vertices: 65535 itself, the restart value, is never an index
       std::vector<std::uint16_t> q(p.indices.begin(), p.indices.end());
       index = add_gltf_accessor(accessors, bin.add_view(q.data(), q.size() * 2, kElementArrayBuffer, views), kUnsignedShort,
                                 q.size(), "SCALAR");

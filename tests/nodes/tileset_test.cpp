@@ -432,6 +432,58 @@ TEST(LodMesh, QuantizedPositionsShareOneGridAcrossTiles) {
   EXPECT_EQ(position_grid_step(0.25), 0.25);
 }
 
+// A primitive with more vertices than 16-bit indices address is written as several that each
+// use at most 65535, with 16-bit indices; together they hold the same triangles.
+TEST(LodMesh, QuantizedPrimitiveOverSixtyFiveThousandVerticesIsSplit) {
+  const fs::path dir = fresh_dir("quantized_split");
+  constexpr int n = 300;  // 301^2 vertices
+  LodPrimitive p;
+  p.tile = "big";
+  p.page = 0;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      // On the 2^-10 m grid, so positions come back exactly.
+      p.positions.emplace_back(static_cast<float>(i * 0.0625), static_cast<float>((i + j) % 7 * 0.125), static_cast<float>(-j * 0.0625));
+      p.normals.emplace_back(0.0f, 1.0f, 0.0f);
+      p.texcoords.emplace_back(static_cast<float>(i) / n, static_cast<float>(j) / n);
+      p.views.push_back(static_cast<float>(i % 5));
+    }
+  const auto at = [](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      for (auto v : {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1)}) p.indices.push_back(v);
+  LodMesh mesh;
+  mesh.primitives.push_back(p);
+  mesh.pages.push_back(grid_tile("page", 0, 0, 1, dir).pages[0]);
+  LodEncoding encoding;
+  encoding.geometry = GeometryCoding::quantized;
+  write_lod_glb(mesh, dir / "big.glb", encoding);
+  const tinygltf::Model model = load_model(dir / "big.glb");
+  expect_valid_quantized_gltf(model, dir / "big.glb");
+  const LodMesh back = read_lod_glb(dir / "big.glb");
+  ASSERT_GE(back.primitives.size(), 2u);
+  using Corner = std::array<float, 6>;  // position, texture coordinates and view
+  const auto triangles = [](const LodPrimitive& q, std::multiset<std::array<Corner, 3>>& out) {
+    for (std::size_t f = 0; f < q.indices.size(); f += 3) {
+      std::array<Corner, 3> t;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = q.indices[f + static_cast<std::size_t>(k)];
+        t[static_cast<std::size_t>(k)] = {q.positions[v].x(), q.positions[v].y(), q.positions[v].z(),
+                                          std::round(q.texcoords[v].x() * 65535.0f), std::round(q.texcoords[v].y() * 65535.0f), q.views[v]};
+      }
+      out.insert(t);
+    }
+  };
+  std::multiset<std::array<Corner, 3>> expected, got;
+  triangles(p, expected);
+  for (const auto& q : back.primitives) {
+    EXPECT_LE(q.positions.size(), 65535u);
+    EXPECT_EQ(q.page, 0);
+    triangles(q, got);
+  }
+  EXPECT_EQ(got, expected);
+}
+
 TEST(PageResample, HalvingAveragesEachBlockInLinearLight) {
   // A 3 x 2 grey page: a black-and-white 2 x 2 block, then an odd column of two equal texels.
   const fs::path dir = fresh_dir("halve");
