@@ -135,6 +135,7 @@ class Builder {
     h.field(number_text(options.keep)).field(std::to_string(options.min_faces));
     h.field(std::to_string(options.min_page_side)).field(std::to_string(options.jpeg_quality));
     h.field(options.geometry == GeometryCoding::quantized ? "quantized" : "floats").field(number_text(options.position_step));
+    h.field(options.jpeg_chroma == JpegChroma::full ? "chroma 4:4:4" : "chroma 4:2:0");
     options_key_ = h.value();
     encoding_.geometry = options.geometry;
     encoding_.position_step = options.position_step;
@@ -219,6 +220,7 @@ class Builder {
       RebakeOptions rebake;
       rebake.keep = options_.keep;
       rebake.jpeg_quality = options_.jpeg_quality;
+      rebake.jpeg_chroma = options_.jpeg_chroma;
       rebake.max_kept = max_kept;
       return rebake_coarser_level(mesh, rebake);
     }
@@ -230,9 +232,9 @@ class Builder {
       // Level 0's pages were decoded and halved already: those pixels, unless min_page_side holds the page larger.
       if (decoded != nullptr && decoded->width == std::min(size.width, std::max(options_.min_page_side, (size.width + 1) / 2)) &&
           decoded->height == std::min(size.height, std::max(options_.min_page_side, (size.height + 1) / 2)))
-        r.mesh.pages[i] = encode_page(decoded->srgb8, decoded->width, decoded->height, options_.jpeg_quality);
+        r.mesh.pages[i] = encode_page(decoded->srgb8, decoded->width, decoded->height, options_.jpeg_quality, options_.jpeg_chroma);
       else
-        r.mesh.pages[i] = halve_page(r.mesh.pages[i], options_.min_page_side, options_.jpeg_quality);
+        r.mesh.pages[i] = halve_page(r.mesh.pages[i], options_.min_page_side, options_.jpeg_quality, options_.jpeg_chroma);
     });
     return r;
   }
@@ -274,7 +276,8 @@ class Builder {
 
   std::vector<Content> build_chain(const TilesetTile& tile, std::uint64_t key0) {
     LodMesh level = read_lod_glb(tile.glb);
-    encode_level0_pages(level, options_.jpeg_quality, level.faces() > static_cast<std::size_t>(options_.min_faces));
+    encode_level0_pages(level, options_.jpeg_quality, options_.jpeg_chroma,
+                        level.faces() > static_cast<std::size_t>(options_.min_faces));
     std::vector<Content> levels{write_content(level, level0_uri(tile), key0)};
     while (level.faces() > static_cast<std::size_t>(options_.min_faces)) {
       interrupter_.check_cancelled();
@@ -488,6 +491,9 @@ const graph::ParamTable<TilesetOptions>& tileset_option_params() {
           .integer("jpeg_quality", &TilesetOptions::jpeg_quality, 0, 100,
                    "every level's atlas pages as JPEG at this quality (level 0: the tiles' PNG pages re-encoded, JPEG "
                    "pages kept as they are); 0: level 0's pages as the tiles have them, coarser levels' as PNG")
+          .choice("jpeg_chroma", &TilesetOptions::jpeg_chroma, {{"full", JpegChroma::full}, {"half", JpegChroma::half}},
+                  "JPEG pages' colour: at every texel (full, 4:4:4) or at every other texel each way (half, 4:2:0: "
+                  "smaller, blurs colour edges)")
           .choice("geometry", &TilesetOptions::geometry,
                   {{"quantized", GeometryCoding::quantized}, {"floats", GeometryCoding::floats}},
                   "vertex data of the contents: quantized (KHR_mesh_quantization: 16-bit positions on a grid shared by "

@@ -52,7 +52,7 @@ std::vector<std::uint8_t> covered_texels(const LodMesh& mesh, int page, int widt
 
 }  // namespace
 
-void encode_level0_pages(LodMesh& mesh, int jpeg_quality, bool halve) {
+void encode_level0_pages(LodMesh& mesh, int jpeg_quality, JpegChroma chroma, bool halve) {
   if (halve) mesh.halved_pages.assign(mesh.pages.size(), {});
   tbb::parallel_for(std::size_t{0}, mesh.pages.size(), [&](std::size_t i) {
     std::vector<std::uint8_t>& bytes = mesh.pages[i];
@@ -66,7 +66,7 @@ void encode_level0_pages(LodMesh& mesh, int jpeg_quality, bool halve) {
       page.written = covered_texels(mesh, static_cast<int>(i), page.width, page.height);
       page.srgb8 = decoded.srgb8;
       fill_unwritten_texels(page);
-      bytes = encode_page(page.srgb8, page.width, page.height, jpeg_quality);
+      bytes = encode_page(page.srgb8, page.width, page.height, jpeg_quality, chroma);
     }
     // The PNG's own pixels (not the JPEG's), so the coarser levels carry no coding loss of level 0.
     if (halve) mesh.halved_pages[i] = halved(decoded);

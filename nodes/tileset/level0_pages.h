@@ -12,6 +12,6 @@ namespace utx::nodes::tileset {
 // `jpeg_quality` 0 keeps the pages as they are; a page already JPEG is always kept (encoding it
 // again would only add loss). With `halve`, sets mesh.halved_pages for every page. Throws
 // std::runtime_error when a page cannot be decoded or encoded.
-void encode_level0_pages(LodMesh& mesh, int jpeg_quality, bool halve);
+void encode_level0_pages(LodMesh& mesh, int jpeg_quality, JpegChroma chroma, bool halve);
 
 }  // namespace utx::nodes::tileset

@@ -135,7 +135,8 @@ DecodedPage halved(const DecodedPage& page) {
   return out;
 }
 
-std::vector<std::uint8_t> encode_page(const std::vector<std::uint8_t>& srgb8, int width, int height, int jpeg_quality) {
+std::vector<std::uint8_t> encode_page(const std::vector<std::uint8_t>& srgb8, int width, int height, int jpeg_quality,
+                                      JpegChroma chroma) {
   if (jpeg_quality <= 0) {
     try {
       return scene::encode_png8(width, height, 3, srgb8, kPngLevel);
@@ -149,12 +150,13 @@ std::vector<std::uint8_t> encode_page(const std::vector<std::uint8_t>& srgb8, in
   image.set_write_format(OIIO::TypeDesc::UINT8);
   image.set_write_ioproxy(&writer);
   image.specmod().attribute("Compression", "jpeg:" + std::to_string(std::min(jpeg_quality, 100)));
+  image.specmod().attribute("jpeg:subsampling", chroma == JpegChroma::full ? "4:4:4" : "4:2:0");
   if (!image.write("page.jpg", OIIO::TypeDesc::UINT8, "jpeg"))
     throw std::runtime_error("cannot encode an atlas page: " + image.geterror());
   return {encoded.begin(), encoded.end()};
 }
 
-std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality) {
+std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality, JpegChroma chroma) {
   const PageSize size = page_size(page);
   const int width = std::min(size.width, std::max(min_side, (size.width + 1) / 2));
   const int height = std::min(size.height, std::max(min_side, (size.height + 1) / 2));
@@ -166,7 +168,7 @@ std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int 
                       (height == size.height || height == (size.height + 1) / 2);
   if (halves) {
     const std::vector<std::uint8_t> box = box_halved(source, width, height);
-    return encode_page(box, width, height, jpeg_quality);
+    return encode_page(box, width, height, jpeg_quality, chroma);
   }
   const OIIO::ImageBuf full(OIIO::ImageSpec(source.width, source.height, 3, OIIO::TypeDesc::UINT8), source.srgb8.data());
   OIIO::ImageBuf resized = OIIO::ImageBufAlgo::resize(full, "", 0, OIIO::ROI(0, width, 0, height, 0, 1, 0, 3));
@@ -174,7 +176,7 @@ std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int 
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * 3);
   if (!resized.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, pixels.data()))
     throw std::runtime_error("cannot resize an atlas page: " + resized.geterror());
-  return encode_page(pixels, width, height, jpeg_quality);
+  return encode_page(pixels, width, height, jpeg_quality, chroma);
 }
 
 }  // namespace utx::nodes::tileset

@@ -11,6 +11,9 @@
 
 namespace utx::nodes::tileset {
 
+// JPEG's chroma: at every texel (4:4:4) or at every other texel each way (4:2:0, smaller).
+enum class JpegChroma { full, half };
+
 struct PageSize {
   int width = 0, height = 0;
 };
@@ -32,10 +35,12 @@ DecodedPage decode_page(const std::vector<std::uint8_t>& page);
 DecodedPage halved(const DecodedPage& page);
 // JPEG at `jpeg_quality` (1-100) through OpenImageIO; PNG when it is 0, through the encoder of
 // Bake's pages (scene/png_writer.h). Throws std::runtime_error when encoding fails.
-std::vector<std::uint8_t> encode_page(const std::vector<std::uint8_t>& srgb8, int width, int height, int jpeg_quality);
+std::vector<std::uint8_t> encode_page(const std::vector<std::uint8_t>& srgb8, int width, int height, int jpeg_quality,
+                                      JpegChroma chroma = JpegChroma::half);
 
 // The page at ceil(width / 2) x ceil(height / 2), never below `min_side` (nor above the input);
 // JPEG at `jpeg_quality` (1-100), PNG when it is 0.
-std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality);
+std::vector<std::uint8_t> halve_page(const std::vector<std::uint8_t>& page, int min_side, int jpeg_quality,
+                                     JpegChroma chroma = JpegChroma::half);
 
 }  // namespace utx::nodes::tileset

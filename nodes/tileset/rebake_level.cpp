@@ -248,7 +248,7 @@ RebakedTile rebake_tile(const LodMesh& finer, const SimplifiedTile& simplified, 
   out.pages.resize(pages.size());
   tbb::parallel_for(std::size_t{0}, pages.size(), [&](std::size_t i) {
     if (options.jpeg_quality > 0) fill_unwritten_texels(pages[i]);
-    out.pages[i] = encode_page(pages[i].srgb8, pages[i].width, pages[i].height, options.jpeg_quality);
+    out.pages[i] = encode_page(pages[i].srgb8, pages[i].width, pages[i].height, options.jpeg_quality, options.jpeg_chroma);
   });
   out.primitives.resize(pages.size());
   for (std::size_t i = 0; i < pages.size(); ++i) {

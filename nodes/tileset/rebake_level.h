@@ -19,6 +19,7 @@ struct RebakeOptions {
   int padding = 2;         // texels baked around each chart for texture filtering
   int max_page_side = 4096;
   int jpeg_quality = 90;   // pages as JPEG at this quality; 0: PNG
+  JpegChroma jpeg_chroma = JpegChroma::full;
   // A step whose simplification keeps more than this share of the faces is not baked.
   double max_kept = 1.0;
 };

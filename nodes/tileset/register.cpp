@@ -103,11 +103,12 @@ void register_tileset(graph::Registry& registry) {
   graph::NodeImpl d;
   d.type = "Tileset";
   d.impl = "quadtree_lod";
-  d.version = 2;
+  d.version = 3;  // 3: level 0 written under OUT/3dtiles, JPEG pages, quantized geometry
   d.default_impl = true;
   d.doc =
       "After the tiles: writes OUT/3dtiles/tileset.json, a 3D Tiles 1.1 tileset of the tiles' .glb files. Each tile "
-      "gets a pyramid of levels of detail (each about `keep` of the finer level's faces, simplified with "
+      "gets a pyramid of levels of detail (level 0 the tile's .glb with JPEG pages and quantized geometry "
+      "(KHR_mesh_quantization); each coarser one about `keep` of the finer level's faces, simplified with "
       "meshoptimizer with the borders of every tile and page locked, so neighbours meet at every level; atlas pages "
       "halved per level, JPEG); above the tiles a quadtree of nodes merges the coarsest levels of their children, one "
       "level coarser again. Bounding boxes per node, geometric errors from the measured simplification error and "

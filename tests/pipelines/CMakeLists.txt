@@ -22,6 +22,13 @@ utexgen_add_test(utexgen_view_server_tests SOURCES view_server_test.cpp view_pro
                  LIBS Threads::Threads)
 add_dependencies(utexgen_view_server_tests utexgen)
 set_tests_properties(utexgen_view_server_tests PROPERTIES TIMEOUT 600)
+# The run's tileset in CesiumJS (npm's cesium, which CI does not have: skipped there; installed by
+# `scripts/setup --with-cesium`), in headless Chromium: every content drawn, no console error.
+set(UTEXGEN_CESIUM_DIR "${PROJECT_SOURCE_DIR}/build/npm/node_modules/cesium" CACHE PATH "npm's cesium package, for the CesiumJS test")
+add_test(NAME utexgen_cesium_tileset_test
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/viewer/cesium_tileset_test.py $<TARGET_FILE:utexgen> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cesium_tileset ${UTEXGEN_CESIUM_DIR})
+set_tests_properties(utexgen_cesium_tileset_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 add_test(NAME utexgen_errors_doc_current
          COMMAND ${CMAKE_COMMAND} -DTESTS=${CMAKE_CURRENT_SOURCE_DIR}/faults_test.cpp -DDOC=${PROJECT_SOURCE_DIR}/docs/errors.md
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/errors_doc_test.cmake)
