@@ -135,10 +135,11 @@ class Builder {
     h.field(number_text(options.keep)).field(std::to_string(options.min_faces));
     h.field(std::to_string(options.min_page_side)).field(std::to_string(options.jpeg_quality));
     h.field(options.geometry == GeometryCoding::quantized ? "quantized" : "floats").field(number_text(options.position_step));
-    h.field(options.jpeg_chroma == JpegChroma::full ? "chroma 4:4:4" : "chroma 4:2:0");
+    h.field(options.jpeg_chroma == JpegChroma::full ? "chroma 4:4:4" : "chroma 4:2:0").field(options.unlit ? "unlit" : "normals");
     options_key_ = h.value();
     encoding_.geometry = options.geometry;
     encoding_.position_step = options.position_step;
+    encoding_.normals = !options.unlit;
     read_record();
   }
 
@@ -498,6 +499,9 @@ const graph::ParamTable<TilesetOptions>& tileset_option_params() {
                   {{"quantized", GeometryCoding::quantized}, {"floats", GeometryCoding::floats}},
                   "vertex data of the contents: quantized (KHR_mesh_quantization: 16-bit positions on a grid shared by "
                   "all tiles, byte normals, 16-bit texture coordinates and indices) or 32-bit floats")
+          .boolean("unlit", &TilesetOptions::unlit,
+                   "contents without vertex normals and with unlit materials (KHR_materials_unlit): the photos carry "
+                   "their own light; false: normals written, materials lit")
           .real("position_step", &TilesetOptions::position_step, 1e-5, 1.0,
                 "quantized: the positions' grid step is the largest power of two of metres not above this");
   return table;

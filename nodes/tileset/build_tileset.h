@@ -28,9 +28,10 @@ struct TilesetOptions {
   double keep = 0.25;      // faces of a coarser level, as a fraction of the finer one's
   int min_faces = 2048;    // a tile's pyramid ends at a level this small
   int min_page_side = 16;  // `halve`: atlas pages are never halved below this many texels a side
-  int jpeg_quality = 90;   // every level's pages as JPEG at this quality; 0: as Bake wrote them (level 0), PNG (coarser)
+  int jpeg_quality = 92;   // every level's pages as JPEG at this quality; 0: as Bake wrote them (level 0), PNG (coarser)
   JpegChroma jpeg_chroma = JpegChroma::full;
   GeometryCoding geometry = GeometryCoding::quantized;
+  bool unlit = true;  // contents without normals, materials KHR_materials_unlit
   double position_step = 0.001;  // quantized: grid step, metres (its largest power of two not above)
   // Why these are rejected, or empty.
   std::string check() const;

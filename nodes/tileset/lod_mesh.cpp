@@ -210,16 +210,27 @@ LodMesh read_lod_glb(const std::filesystem::path& path) {
           const double length = v.norm();
           p.normals.push_back(length > 0 ? Eigen::Vector3f((v / length).cast<float>()) : Eigen::Vector3f(0, 1, 0));
         }
-      else p.normals.assign(p.positions.size(), Eigen::Vector3f(0, 1, 0));
       if (attribute("_VIEW") >= 0)
         for (const auto& v : read_vectors<1>(model, attribute("_VIEW"), path, "_VIEW")) p.views.push_back(static_cast<float>(v(0)));
       else p.views.assign(p.positions.size(), -1.0f);
       p.indices = read_indices(model, prim.indices, path);
-      if (p.normals.size() != p.positions.size() || p.views.size() != p.positions.size())
+      const bool has_normals = attribute("NORMAL") >= 0;
+      if ((has_normals && p.normals.size() != p.positions.size()) || p.views.size() != p.positions.size())
         fail(path, "mesh '" + gmesh.name + "': attributes of different lengths");
       for (auto i : p.indices)
         if (i >= p.positions.size()) fail(path, "mesh '" + gmesh.name + "': an index beyond its vertices");
       if (p.indices.size() % 3 != 0) fail(path, "mesh '" + gmesh.name + "': index count not a multiple of 3");
+      if (!has_normals) {
+        // Unlit contents have none: the area-weighted mean of the faces' normals around each vertex.
+        std::vector<Eigen::Vector3d> sum(p.positions.size(), Eigen::Vector3d::Zero());
+        for (std::size_t f = 0; f + 2 < p.indices.size(); f += 3) {
+          const Eigen::Vector3d a = p.positions[p.indices[f]].cast<double>(), b = p.positions[p.indices[f + 1]].cast<double>(),
+                                c = p.positions[p.indices[f + 2]].cast<double>();
+          const Eigen::Vector3d n = (b - a).cross(c - a);
+          for (int k = 0; k < 3; ++k) sum[p.indices[f + static_cast<std::size_t>(k)]] += n;
+        }
+        for (const auto& n : sum) p.normals.push_back(n.norm() > 0 ? Eigen::Vector3f((n / n.norm()).cast<float>()) : Eigen::Vector3f(0, 1, 0));
+      }
       int texture = -1;
       if (prim.material >= 0)
         texture = model.materials.at(static_cast<std::size_t>(prim.material)).pbrMetallicRoughness.baseColorTexture.index;
@@ -411,7 +422,9 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
       accessors[position]["max"] = {hi.x(), hi.y(), hi.z()};
       attributes["POSITION"] = position;
     }
-    if (quantized) {
+    if (!encoding.normals) {
+      // No NORMAL: the materials are unlit.
+    } else if (quantized) {
       std::vector<std::int8_t> q(3 * n);
       for (std::size_t i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) q[3 * i + static_cast<std::size_t>(c)] = normal_byte(p.normals[i][c]);
@@ -465,6 +478,7 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
                     {"metallicFactor", 0.0},
                     {"roughnessFactor", 1.0}}}};
     }
+    if (!encoding.normals) material["extensions"] = {{"KHR_materials_unlit", nlohmann::json::object()}};
     materials.push_back(std::move(material));
     meshes[slot->second]["primitives"].push_back(
         {{"attributes", attributes}, {"indices", index}, {"material", materials.size() - 1}, {"mode", 4}});
@@ -473,9 +487,11 @@ std::uint64_t write_lod_glb(const LodMesh& mesh, const std::filesystem::path& pa
   bin.pad();
   if (any_quantized) {
     // A reader without the extension would take the integers for floats: it is required.
-    gltf["extensionsUsed"] = {"KHR_mesh_quantization"};
+    gltf["extensionsUsed"].push_back("KHR_mesh_quantization");
     gltf["extensionsRequired"] = {"KHR_mesh_quantization"};
   }
+  // Not required: a reader without it lights the surface with flat normals, as glTF asks of a mesh without NORMAL.
+  if (!encoding.normals) gltf["extensionsUsed"].push_back("KHR_materials_unlit");
   nlohmann::json scene_nodes = nlohmann::json::array();
   for (std::size_t i = 0; i < (quantized ? 1 : nodes.size()); ++i) scene_nodes.push_back(i);
   gltf["scenes"] = nlohmann::json::array({{{"nodes", scene_nodes}}});

@@ -65,6 +65,9 @@ enum class GeometryCoding {
 struct LodEncoding {
   GeometryCoding geometry = GeometryCoding::floats;
   double position_step = 0.001;  // quantized: the grid step is the largest power of two not above this, metres
+  // False: no NORMAL attribute, materials KHR_materials_unlit (the photos carry their own light);
+  // read back, normals are the faces' area-weighted mean.
+  bool normals = true;
 };
 
 // The largest power of two (metres) not above `max_step` (> 0).

@@ -131,8 +131,12 @@ tinygltf::Model load_model(const fs::path& path) {
 // What KHR_mesh_quantization and glTF 2.0 ask of a content written with the default (quantized)
 // geometry: the extension used and required, each attribute of a type the extension allows, every
 // accessor inside its buffer view and every view inside the buffer, vertex elements 4-byte aligned.
-void expect_valid_quantized_gltf(const tinygltf::Model& model, const fs::path& file) {
-  EXPECT_EQ(model.extensionsUsed, std::vector<std::string>{"KHR_mesh_quantization"}) << file;
+// Unlit by default: no NORMAL, every material KHR_materials_unlit (used, not required).
+void expect_valid_quantized_gltf(const tinygltf::Model& model, const fs::path& file, bool unlit = true) {
+  const std::vector<std::string> used = unlit ? std::vector<std::string>{"KHR_mesh_quantization", "KHR_materials_unlit"}
+                                              : std::vector<std::string>{"KHR_mesh_quantization"};
+  EXPECT_EQ(model.extensionsUsed, used) << file;
+  for (const auto& material : model.materials) EXPECT_EQ(material.extensions.count("KHR_materials_unlit"), unlit ? 1u : 0u) << file;
   EXPECT_EQ(model.extensionsRequired, std::vector<std::string>{"KHR_mesh_quantization"}) << file;
   ASSERT_EQ(model.buffers.size(), 1u) << file;
   for (const auto& view : model.bufferViews) {
@@ -145,9 +149,12 @@ void expect_valid_quantized_gltf(const tinygltf::Model& model, const fs::path& f
       const auto& position = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
       EXPECT_EQ(position.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) << file;
       EXPECT_FALSE(position.normalized) << file;
-      const auto& normal = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("NORMAL")));
-      EXPECT_EQ(normal.componentType, TINYGLTF_COMPONENT_TYPE_BYTE) << file;
-      EXPECT_TRUE(normal.normalized) << file;
+      EXPECT_EQ(prim.attributes.count("NORMAL"), unlit ? 0u : 1u) << file;
+      if (!unlit) {
+        const auto& normal = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("NORMAL")));
+        EXPECT_EQ(normal.componentType, TINYGLTF_COMPONENT_TYPE_BYTE) << file;
+        EXPECT_TRUE(normal.normalized) << file;
+      }
       if (prim.attributes.count("TEXCOORD_0")) {
         const auto& uv = model.accessors.at(static_cast<std::size_t>(prim.attributes.at("TEXCOORD_0")));
         EXPECT_EQ(uv.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) << file;
@@ -360,7 +367,6 @@ TEST(Tileset, LevelZeroIsTheTileWithJpegPagesAndQuantizedGeometry) {
   for (std::size_t i = 0; i < a.positions.size(); ++i) {
     EXPECT_LE((b.positions[i] - a.positions[i]).cwiseAbs().maxCoeff(), half_step + 1e-7) << i;
     EXPECT_LE((b.texcoords[i] - a.texcoords[i]).cwiseAbs().maxCoeff(), 0.5 / 65535 + 1e-7) << i;
-    EXPECT_NEAR(b.normals[i].dot(a.normals[i]), 1.0, 1e-3) << i;
     EXPECT_EQ(b.views[i], a.views[i]) << i;
   }
   ASSERT_EQ(level0.pages.size(), 1u);
@@ -374,18 +380,20 @@ TEST(Tileset, LevelZeroIsTheTileWithJpegPagesAndQuantizedGeometry) {
   EXPECT_GT(file_bytes(s.input.tiles[0].glb).size(), file_bytes(s.input.out_dir / "tiles" / "0_0" / "L0.glb").size());
 }
 
-// With jpeg_quality 0 and float geometry, level 0 holds the tile's own pages and positions.
+// With jpeg_quality 0, float geometry and normals, level 0 holds the tile's own pages, positions and normals.
 TEST(Tileset, LevelZeroKeepsPngPagesAndFloatsWhenAsked) {
   const Scene2x2 s = make_scene("level0_as_is");
   TilesetOptions options = small_options();
   options.jpeg_quality = 0;
   options.geometry = GeometryCoding::floats;
+  options.unlit = false;
   build_tileset(s.input, options, graph::no_interrupter());
   const LodMesh bake = read_lod_glb(s.input.tiles[0].glb);
   const LodMesh level0 = read_lod_glb(s.input.out_dir / "tiles" / "0_0" / "L0.glb");
   EXPECT_EQ(level0.pages, bake.pages);
   ASSERT_EQ(level0.primitives.size(), 1u);
   EXPECT_EQ(level0.primitives[0].positions, bake.primitives[0].positions);
+  EXPECT_EQ(level0.primitives[0].normals, bake.primitives[0].normals);
   EXPECT_TRUE(load_model(s.input.out_dir / "tiles" / "0_0" / "L0.glb").extensionsUsed.empty());
 }
 
@@ -459,7 +467,7 @@ TEST(LodMesh, QuantizedPrimitiveOverSixtyFiveThousandVerticesIsSplit) {
   encoding.geometry = GeometryCoding::quantized;
   write_lod_glb(mesh, dir / "big.glb", encoding);
   const tinygltf::Model model = load_model(dir / "big.glb");
-  expect_valid_quantized_gltf(model, dir / "big.glb");
+  expect_valid_quantized_gltf(model, dir / "big.glb", false);
   const LodMesh back = read_lod_glb(dir / "big.glb");
   ASSERT_GE(back.primitives.size(), 2u);
   using Corner = std::array<float, 6>;  // position, texture coordinates and view
@@ -482,6 +490,31 @@ TEST(LodMesh, QuantizedPrimitiveOverSixtyFiveThousandVerticesIsSplit) {
     triangles(q, got);
   }
   EXPECT_EQ(got, expected);
+}
+
+// Lit (unlit false): byte normals that come back within their rounding; unlit, none are written
+// and reading gives the faces' normals.
+TEST(LodMesh, NormalsAreBytesOrComputedWhenUnlit) {
+  const fs::path dir = fresh_dir("normals");
+  LodMesh mesh;
+  LodPrimitive p;
+  p.tile = "t";
+  p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0, -1}};  // glTF frame: a horizontal face, normal +y
+  p.normals = {Eigen::Vector3f(0.6f, 0.8f, 0), Eigen::Vector3f(0, 1, 0), Eigen::Vector3f(0, 0.8f, 0.6f)};
+  p.views = {0, 0, 0};
+  p.indices = {0, 1, 2};
+  mesh.primitives.push_back(p);
+  LodEncoding lit;
+  lit.geometry = GeometryCoding::quantized;
+  write_lod_glb(mesh, dir / "lit.glb", lit);
+  const LodMesh back = read_lod_glb(dir / "lit.glb");
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_GT(back.primitives[0].normals[i].dot(p.normals[i]), 0.9999f) << i;
+  LodEncoding unlit = lit;
+  unlit.normals = false;
+  write_lod_glb(mesh, dir / "unlit.glb", unlit);
+  EXPECT_EQ(load_model(dir / "unlit.glb").meshes[0].primitives[0].attributes.count("NORMAL"), 0u);
+  const LodMesh computed = read_lod_glb(dir / "unlit.glb");
+  for (const auto& n : computed.primitives[0].normals) EXPECT_GT(n.y(), 0.9999f);
 }
 
 TEST(PageResample, HalvingAveragesEachBlockInLinearLight) {
