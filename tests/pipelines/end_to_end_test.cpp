@@ -352,15 +352,18 @@ TEST_F(TinySurvey, SceneFarFromTheOriginTexturesAsTheSameSceneAtTheOrigin) {
     const json far_root = read_json(out / "3dtiles" / "tileset.json")["root"]["boundingVolume"]["box"];
     const json near_root = read_json(near / "3dtiles" / "tileset.json")["root"]["boundingVolume"]["box"];
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(far_root[a].get<double>() - offset[a], near_root[a].get<double>(), 1e-3);
-    // Every content (per-tile levels and merged nodes) carries the origin, on every node.
+    // Every content (per-tile levels and merged nodes) carries the origin, on every root node
+    // (quantized contents: the tiles' nodes below it hold their grid's offset and step).
     std::vector<json> stack = {read_json(out / "3dtiles" / "tileset.json")["root"]};
     std::size_t contents = 0;
     while (!stack.empty()) {
       const json node = stack.back();
       stack.pop_back();
       const json gltf = glb_json(out / "3dtiles" / node["content"]["uri"].get<std::string>());
-      for (const auto& gltf_node : gltf["nodes"])
-        EXPECT_EQ(gltf_node.value("translation", json()), json::array({offset.x(), offset.z(), -offset.y()}))
+      ASSERT_FALSE(gltf["scenes"][0]["nodes"].empty());
+      for (const auto& root_index : gltf["scenes"][0]["nodes"])
+        EXPECT_EQ(gltf["nodes"][root_index.get<std::size_t>()].value("translation", json()),
+                  json::array({offset.x(), offset.z(), -offset.y()}))
             << node["content"]["uri"];
       ++contents;
       for (const auto& child : node.value("children", json::array())) stack.push_back(child);
