@@ -1,5 +1,6 @@
 #include "nodes/bake/register.h"
 
+#include "nodes/bake/bake_ports.h"
 #include "nodes/bake/bake_tile.h"
 #include "nodes/bake/baked_tile.h"
 
@@ -12,8 +13,8 @@ class AtlasBake : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     BakedTile baked =
-        bake::bake_tile(ctx.in<SceneContext>("scene"), ctx.in<TileInput>("tile"), ctx.in<Labeling>("labeling"),
-                        ctx.in<TexturePatches>("patches"), options_, ctx, [&](const std::string& m) { ctx.warn(m); });
+        bake::bake_tile(ctx.in(ports::bake::kScene), ctx.in(ports::bake::kTile), ctx.in(ports::bake::kLabeling),
+                        ctx.in(ports::bake::kPatches), options_, ctx, [&](const std::string& m) { ctx.warn(m); });
     ctx.stat("bake_faces", static_cast<double>(baked.faces));
     ctx.stat("bake_delivered_faces", static_cast<double>(baked.delivered_faces));
     ctx.stat("bake_dropped_faces", static_cast<double>(baked.dropped_faces));
@@ -33,7 +34,7 @@ class AtlasBake : public graph::Node {
     ctx.stat("bake_sample_seconds", baked.sample_seconds);
     ctx.stat("bake_write_seconds", baked.write_seconds);
     ctx.stat("bake_seconds", baked.total_seconds);
-    ctx.out("result", std::move(baked));
+    ctx.out(ports::bake::kResult, std::move(baked));
   }
 
  private:
@@ -49,11 +50,8 @@ void register_bake(graph::Registry& registry) {
   t.doc = "Writes the tile's textured mesh: texture atlas pages and the mesh files that use them, into the tile's "
           "output folder.";
   t.scope = graph::Scope::PerTile;
-  t.inputs = {PortSpec::of<SceneContext>("scene", "cameras, photos and the image cache"),
-              PortSpec::of<TileInput>("tile", "the tile's mesh and output folder"),
-              PortSpec::of<Labeling>("labeling", "the view chosen for each face"),
-              PortSpec::of<TexturePatches>("patches", "texture patches with per-vertex colour adjustments")};
-  t.outputs = {PortSpec::of<BakedTile>("result", "written files, counts, atlas fill, timings")};
+  t.inputs = {ports::bake::kScene.spec(), ports::bake::kTile.spec(), ports::bake::kLabeling.spec(), ports::bake::kPatches.spec()};
+  t.outputs = {ports::bake::kResult.spec()};
   registry.add_type(std::move(t));
 
   graph::NodeImpl d;

@@ -15,6 +15,7 @@
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/coarse_visibility/visibility_stats.h"
 #include "nodes/common/depth_maps.h"
+#include "nodes/common/ports/coarse_visibility.h"
 #include "nodes/common/run_inputs.h"
 
 namespace utx::nodes {
@@ -45,9 +46,9 @@ class DepthMapVisibility : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
-    const TileInput& tile = ctx.in<TileInput>("tile");
-    const DepthMaps& depth = ctx.in<DepthMaps>("depth");
+    const scene::Scene& scene = *ctx.in(ports::coarse_visibility::kScene).scene;
+    const TileInput& tile = ctx.in(ports::coarse_visibility::kTile);
+    const DepthMaps& depth = ctx.in(ports::coarse_visibility::kDepth);
     if (depth.views.size() != scene.views.size())
       throw std::invalid_argument("CoarseVisibility: tile " + tile.id + ": " + std::to_string(depth.views.size()) +
                                   " depth maps for " + std::to_string(scene.views.size()) + " views");
@@ -100,7 +101,7 @@ class DepthMapVisibility : public graph::Node {
     Candidates cands = assemble_candidates(mesh, blocks, results);
     report_visibility_stats(ctx, geometric.load(), cands, start);
     ctx.stat("zone_of_uncertainty", zone);
-    ctx.out<Candidates>("candidates", std::move(cands));
+    ctx.out(ports::coarse_visibility::kCandidates, std::move(cands));
   }
 
  private:

@@ -19,6 +19,7 @@
 #include "nodes/coarse_visibility/face_view_test.h"
 #include "nodes/coarse_visibility/register.h"
 #include "nodes/coarse_visibility/visibility_stats.h"
+#include "nodes/common/ports/coarse_visibility.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/scene_index_packet.h"
 #include "nodes/common/segment_occlusion_params.h"
@@ -41,13 +42,13 @@ class RayVisibility : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const scene::Scene& scene = *ctx.in<SceneContext>("scene").scene;
-    const TileInput& tile = ctx.in<TileInput>("tile");
+    const scene::Scene& scene = *ctx.in(ports::coarse_visibility::kScene).scene;
+    const TileInput& tile = ctx.in(ports::coarse_visibility::kTile);
     const scene::TriangleMesh& mesh = *tile.mesh;
     scene::RayCaster tile_rays;
     tile_rays.add_mesh(mesh);
     tile_rays.commit();
-    const scene::SceneIndex* index = use_index_ ? ctx.in<SceneIndexPacket>("index").index.get() : nullptr;
+    const scene::SceneIndex* index = use_index_ ? ctx.in(ports::coarse_visibility::kIndex).index.get() : nullptr;
     const scene::Box3 box = tile.tile != nullptr ? tile.tile->box : mesh.bounds();
     const scene::SegmentOcclusion occlusion(&tile_rays, box, index, options_);
 
@@ -88,7 +89,7 @@ class RayVisibility : public graph::Node {
 
     Candidates cands = assemble_candidates(mesh, blocks, results);
     report_visibility_stats(ctx, geometric.load(), cands, start);
-    ctx.out<Candidates>("candidates", std::move(cands));
+    ctx.out(ports::coarse_visibility::kCandidates, std::move(cands));
   }
 
  private:

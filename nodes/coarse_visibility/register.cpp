@@ -2,6 +2,7 @@
 
 #include "nodes/common/candidates.h"
 #include "nodes/common/depth_maps.h"
+#include "nodes/common/ports/coarse_visibility.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/common/scene_index_packet.h"
 
@@ -22,11 +23,8 @@ void register_coarse_visibility(graph::Registry& registry) {
       "facing it within the angle limit, and not occluded. Pairs whose occlusion needs an exact test are left "
       "Undecided for RayRefine.";
   t.scope = graph::Scope::PerTile;
-  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene"),
-              graph::PortSpec::of<TileInput>("tile", "the tile's mesh and views"),
-              graph::PortSpec::of<DepthMaps>("depth", "global depth maps (DepthRender)", true),
-              graph::PortSpec::of<SceneIndexPacket>("index", "occupancy index of the whole scene", true)};
-  t.outputs = {graph::PortSpec::of<Candidates>("candidates", "candidate views per face and vertex")};
+  t.inputs = {ports::coarse_visibility::kScene.spec(), ports::coarse_visibility::kTile.spec(), ports::coarse_visibility::kDepth.spec(), ports::coarse_visibility::kIndex.spec()};
+  t.outputs = {ports::coarse_visibility::kCandidates.spec()};
   t.params = visibility_shared_params().specs();
   registry.add_type(std::move(t));
   register_depth_map_visibility(registry);

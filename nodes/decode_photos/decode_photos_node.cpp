@@ -22,6 +22,7 @@
 #include "core/hash.h"
 #include "graph/param_table.h"
 #include "graph/registry.h"
+#include "nodes/common/ports/decode_photos.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/decode_photos/register.h"
 #include "scene/decoded_photo.h"
@@ -75,9 +76,9 @@ class DecodePhotosNode : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const SceneContext& sc = ctx.in<SceneContext>("scene");
+    const SceneContext& sc = ctx.in(ports::decode_photos::kSceneIn);
     if (!sc.images) {  // nothing reads photos through a store here
-      ctx.out<SceneContext>("scene", sc);
+      ctx.out(ports::decode_photos::kScene, sc);
       return;
     }
     std::vector<std::filesystem::path> photos;
@@ -190,7 +191,7 @@ class DecodePhotosNode : public graph::Node {
     ctx.stat("left_for_space", static_cast<double>(left_for_space.load()));
     ctx.stat("copy_bytes", static_cast<double>(bytes));
     ctx.stat("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    ctx.out<SceneContext>("scene", sc);
+    ctx.out(ports::decode_photos::kScene, sc);
   }
 
  private:
@@ -206,9 +207,8 @@ void register_decode_photos(graph::Registry& registry) {
   t.doc = "Once per run: decodes every photo once, so that the tiles read windows of them without decoding "
           "them again; its scene output is the input scene with that store of decoded photos.";
   t.scope = graph::Scope::Global;
-  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: its views' photos")};
-  t.outputs = {graph::PortSpec::of<SceneContext>(
-      "scene", "the same scene, whose image store reads the decoded copies (same pixels, read faster)")};
+  t.inputs = {ports::decode_photos::kSceneIn.spec()};
+  t.outputs = {ports::decode_photos::kScene.spec()};
   registry.add_type(std::move(t));
 
   graph::NodeImpl compressed;

@@ -19,6 +19,7 @@
 #include "graph/param_table.h"
 #include "graph/registry.h"
 #include "nodes/common/depth_maps.h"
+#include "nodes/common/ports/depth_render.h"
 #include "nodes/common/run_inputs.h"
 #include "nodes/depth_render/depth_manifest.h"
 #include "nodes/depth_render/depth_rasteriser.h"
@@ -56,7 +57,7 @@ class DepthRenderNode : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const SceneContext& sc = ctx.in<SceneContext>("scene");
+    const SceneContext& sc = ctx.in(ports::depth_render::kScene);
     const scene::Scene& scene = *sc.scene;
     const std::filesystem::path dir = sc.global_dir / "depth";
     std::filesystem::create_directories(dir);
@@ -112,7 +113,7 @@ class DepthRenderNode : public graph::Node {
     ctx.stat("min_depth", maps->min_depth);
     ctx.stat("max_depth", maps->max_depth);
     ctx.stat("seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    ctx.out<DepthMaps>("depth", std::move(*maps));
+    ctx.out(ports::depth_render::kDepth, std::move(*maps));
   }
 
  private:
@@ -308,8 +309,8 @@ void register_depth_render(graph::Registry& registry) {
           "surface) in deflated tiled TIFF in global_dir/depth, and reused while cameras, meshes and parameters "
           "are unchanged and every map matches its checksum.";
   t.scope = graph::Scope::Global;
-  t.inputs = {graph::PortSpec::of<SceneContext>("scene", "the scene: views and tile meshes")};
-  t.outputs = {graph::PortSpec::of<DepthMaps>("depth", "one depth map per view, read through the image cache")};
+  t.inputs = {ports::depth_render::kScene.spec()};
+  t.outputs = {ports::depth_render::kDepth.spec()};
   t.params = depth_render_params().specs();
   registry.add_type(std::move(t));
   for (const bool ray_cast : {false, true}) {

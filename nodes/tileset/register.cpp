@@ -4,6 +4,7 @@
 
 #include "nodes/common/run_inputs.h"
 #include "nodes/tileset/build_tileset.h"
+#include "nodes/tileset/tileset_ports.h"
 #include "nodes/tileset/tileset_result.h"
 #include "nodes/tileset/viewer_files.h"
 #include "scene/georeference.h"
@@ -38,7 +39,7 @@ class QuadtreeLodTileset : public graph::Node {
 
   void process(graph::NodeContext& ctx) const override {
     const auto start = std::chrono::steady_clock::now();
-    const SceneContext& sc = ctx.in<SceneContext>("scene");
+    const SceneContext& sc = ctx.in(ports::tileset::kScene);
     if (sc.out_dir.empty()) throw std::invalid_argument("the scene packet names no output folder");
     tileset::TilesetInput input;
     input.out_dir = sc.out_dir / "3dtiles";
@@ -79,7 +80,7 @@ class QuadtreeLodTileset : public graph::Node {
     ctx.stat("tileset_coarse_bytes", static_cast<double>(result.coarse_bytes));
     ctx.stat("tileset_root_bytes", static_cast<double>(result.root_bytes));
     ctx.stat("tileset_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    ctx.out("tileset", std::move(result));
+    ctx.out(ports::tileset::kTileset, std::move(result));
   }
 
  private:
@@ -96,8 +97,8 @@ void register_tileset(graph::Registry& registry) {
   t.type = "Tileset";
   t.doc = "After the tiles: a streamable tileset of every tile's textured mesh, with levels of detail, under OUT.";
   t.scope = graph::Scope::AfterTiles;
-  t.inputs = {PortSpec::of<SceneContext>("scene", "the scene: its tiles, georeference and output folder")};
-  t.outputs = {PortSpec::of<tileset::TilesetResult>("tileset", "where tileset.json is; nodes, depth, bytes")};
+  t.inputs = {ports::tileset::kScene.spec()};
+  t.outputs = {ports::tileset::kTileset.spec()};
   registry.add_type(std::move(t));
 
   graph::NodeImpl d;
