@@ -215,7 +215,6 @@ void register_decode_photos(graph::Registry& registry) {
   compressed.type = "DecodePhotos";
   compressed.impl = "compressed_strips";
   compressed.version = kVersion;
-  compressed.default_impl = true;
   compressed.doc =
       "Sequential JPEG photos get no copy: the image store decodes the rows a window needs straight from the "
       "JPEG, skipping the rows above it without their inverse DCT. Every other PNG, scanline TIFF or "
@@ -236,6 +235,9 @@ void register_decode_photos(graph::Registry& registry) {
   raw.type = "DecodePhotos";
   raw.impl = "raw_rows";
   raw.version = kVersion;
+  // The default while reading windows straight from a 12 MP JPEG costs the tiles more than twice
+  // their time (docs/results.md, "Photo store"): disk is cheaper than a city's hours.
+  raw.default_impl = true;
   raw.doc =
       "Writes global_dir/photos/<photo>.<path hash>.strips for every JPEG, PNG or scanline TIFF photo: its "
       "native samples row by row, uncompressed (width x height x channels bytes, twice that for 16-bit: "

@@ -109,7 +109,7 @@ TEST(DecodePhotos, CompressedStripsCopyThePngsAndReadTheJpegStraightFromItsFile)
   const std::vector<std::string> names = {"a.png", "b.png", "c.jpg"};
   for (int i = 0; i < 3; ++i) write_photo(f.path / "photos" / names[i], i);
 
-  const Outcome first = run(scene_of(f.path, names));
+  const Outcome first = run(scene_of(f.path, names), 0.0, "compressed_strips");
   EXPECT_EQ(first.stats.at("photos"), 3);
   EXPECT_EQ(first.stats.at("decoded"), 2);
   EXPECT_EQ(first.stats.at("copies_used"), 2);
@@ -125,7 +125,7 @@ TEST(DecodePhotos, CompressedStripsCopyThePngsAndReadTheJpegStraightFromItsFile)
   EXPECT_EQ(first.scene.images->read_rgb(f.path / "photos" / "c.jpg").data(),
             direct.read_rgb(f.path / "photos" / "c.jpg").data());
 
-  const Outcome second = run(scene_of(f.path, names));
+  const Outcome second = run(scene_of(f.path, names), 0.0, "compressed_strips");
   EXPECT_EQ(second.stats.at("decoded"), 0);
   EXPECT_EQ(second.stats.at("copies_used"), 2);
   EXPECT_EQ(second.stats.at("recomputed"), 0);
@@ -135,23 +135,23 @@ TEST(DecodePhotos, ADamagedCompressedCopyIsNeverReadAndIsMadeAgain) {
   Folder f;
   std::filesystem::create_directories(f.path / "photos");
   write_photo(f.path / "photos" / "a.png", 3);
-  run(scene_of(f.path, {"a.png"}));
+  run(scene_of(f.path, {"a.png"}), 0.0, "compressed_strips");
   const auto copy = std::filesystem::directory_iterator(copies(f.path))->path();
   flip_byte(copy, 64 + 5);  // in the first strip's deflated bytes, past the header: found when it is read
 
-  const Outcome damaged = run(scene_of(f.path, {"a.png"}));
+  const Outcome damaged = run(scene_of(f.path, {"a.png"}), 0.0, "compressed_strips");
   EXPECT_EQ(damaged.stats.at("copies_used"), 1);  // its header and table are in order
   const scene::ImageRegion all = damaged.scene.images->read_rgb(f.path / "photos" / "a.png");
   for (int y = 0; y < 90; ++y)
     for (int x = 0; x < 120; ++x) ASSERT_FLOAT_EQ(all.pixel(x, y)[0], value_at(x, y, 0, 3)) << x << "," << y;
   EXPECT_FALSE(std::filesystem::exists(copy));  // removed when its strip failed
 
-  const Outcome again = run(scene_of(f.path, {"a.png"}));
+  const Outcome again = run(scene_of(f.path, {"a.png"}), 0.0, "compressed_strips");
   EXPECT_EQ(again.stats.at("decoded"), 1);
   EXPECT_TRUE(std::filesystem::exists(copy));
 
   flip_byte(copy, std::filesystem::file_size(copy) - 20);  // its checksum table: refused at once, made again
-  const Outcome table = run(scene_of(f.path, {"a.png"}));
+  const Outcome table = run(scene_of(f.path, {"a.png"}), 0.0, "compressed_strips");
   EXPECT_EQ(table.stats.at("decoded"), 1);
   ASSERT_EQ(table.warnings.size(), 1u);
   EXPECT_NE(table.warnings[0].find("checksum table; decoding the photo again"), std::string::npos) << table.warnings[0];
