@@ -211,45 +211,37 @@ void register_decode_photos(graph::Registry& registry) {
   t.outputs = {ports::decode_photos::kScene.spec()};
   registry.add_type(std::move(t));
 
-  graph::NodeImpl compressed;
-  compressed.type = "DecodePhotos";
-  compressed.impl = "compressed_strips";
-  compressed.version = kVersion;
-  compressed.doc =
-      "Sequential JPEG photos get no copy: the image store decodes the rows a window needs straight from the "
-      "JPEG, skipping the rows above it without their inverse DCT. Every other PNG, scanline TIFF or "
-      "progressive JPEG photo gets global_dir/photos/<photo>.<path hash>.strips: its native samples in strips, "
-      "each stored as differences from the pixel to the left and deflated (about the size of a PNG), with a "
-      "checksum per strip that is checked on every read (a copy that fails is removed and the photo decoded "
-      "instead). Copies are reused while the photo's size and modification time are unchanged; those of "
-      "photos no longer in the scene, or read straight from the JPEG, are removed. Split over the ranks of a "
-      "distributed run.";
-  compressed.params = decode_photos_params().specs();
-  compressed.concurrency = 1;
-  compressed.create = [](const graph::Params& p) {
-    return std::make_unique<DecodePhotosNode>(decode_photos_params().read(p), CopyPolicy{});
+  // The two impls differ only in what they copy and how.
+  const auto add_impl = [&registry](std::string name, CopyPolicy policy, bool default_impl, std::string doc) {
+    graph::NodeImpl d;
+    d.type = "DecodePhotos";
+    d.impl = std::move(name);
+    d.version = kVersion;
+    d.default_impl = default_impl;
+    d.doc = std::move(doc);
+    d.params = decode_photos_params().specs();
+    d.concurrency = 1;
+    d.create = [policy](const graph::Params& p) {
+      return std::make_unique<DecodePhotosNode>(decode_photos_params().read(p), policy);
+    };
+    registry.add_impl(std::move(d));
   };
-  registry.add_impl(std::move(compressed));
-
-  graph::NodeImpl raw;
-  raw.type = "DecodePhotos";
-  raw.impl = "raw_rows";
-  raw.version = kVersion;
+  add_impl("compressed_strips", CopyPolicy{}, false,
+           "Sequential JPEG photos get no copy: the image store decodes the rows a window needs straight from the "
+           "JPEG, skipping the rows above it without their inverse DCT. Every other PNG, scanline TIFF or "
+           "progressive JPEG photo gets global_dir/photos/<photo>.<path hash>.strips: its native samples in "
+           "strips, each stored as differences from the pixel to the left and deflated (about the size of a PNG), "
+           "with a checksum per strip that is checked on every read (a copy that fails is removed and the photo "
+           "decoded instead). Copies are reused while the photo's size and modification time are unchanged; those "
+           "of photos no longer in the scene, or read straight from the JPEG, are removed. Split over the ranks of "
+           "a distributed run.");
   // The default while reading windows straight from a 12 MP JPEG costs the tiles more than twice
   // their time (docs/results.md, "Photo store"): disk is cheaper than a city's hours.
-  raw.default_impl = true;
-  raw.doc =
-      "Writes global_dir/photos/<photo>.<path hash>.strips for every JPEG, PNG or scanline TIFF photo: its "
-      "native samples row by row, uncompressed (width x height x channels bytes, twice that for 16-bit: "
-      "several times the photos' size), with a checksum per strip that is checked on every read. The fastest "
-      "reads, for scenes whose photos' decoded size fits the disk easily; otherwise as compressed_strips.";
-  raw.params = decode_photos_params().specs();
-  raw.concurrency = 1;
-  raw.create = [](const graph::Params& p) {
-    return std::make_unique<DecodePhotosNode>(decode_photos_params().read(p),
-                                              CopyPolicy{scene::DecodedPhoto::Codec::Raw, /*copy_row_jpegs=*/true});
-  };
-  registry.add_impl(std::move(raw));
+  add_impl("raw_rows", CopyPolicy{scene::DecodedPhoto::Codec::Raw, /*copy_row_jpegs=*/true}, true,
+           "Writes global_dir/photos/<photo>.<path hash>.strips for every JPEG, PNG or scanline TIFF photo: its "
+           "native samples row by row, uncompressed (width x height x channels bytes, twice that for 16-bit: "
+           "several times the photos' size), with a checksum per strip that is checked on every read. The fastest "
+           "reads, for scenes whose photos' decoded size fits the disk easily; otherwise as compressed_strips.");
 }
 
 }  // namespace utx::nodes
