@@ -135,30 +135,32 @@ void Registry::add(NodeDescriptor d) {
   if (t == nullptr) {
     const std::string problems = descriptor_problems(d);
     if (!problems.empty()) throw std::invalid_argument("node descriptor " + label + ": " + problems);
-    types_.push_back(NodeType{d.type, {}, d.scope, d.inputs, d.outputs, {}});
-    add_merged(std::move(d));
-    return;
+    add_type(NodeType{d.type, {}, d.scope, d.inputs, d.outputs, {}, d.produced_on_first_rank});
+    t = type(d.type);
+  } else {
+    Problems problems = contract_differences("input", t->inputs, d.inputs);
+    const Problems outputs = contract_differences("output", t->outputs, d.outputs);
+    if (!outputs.empty()) add_problem(problems, outputs);
+    if (d.scope != t->scope)
+      add_problem(problems, "scope is " + scope_name(d.scope) + ", the type's is " + scope_name(t->scope));
+    if (!problems.empty())
+      throw std::invalid_argument("node " + label + " does not fit the contract of node type " + d.type + ": " + problems);
   }
-  Problems problems = contract_differences("input", t->inputs, d.inputs);
-  const Problems outputs = contract_differences("output", t->outputs, d.outputs);
-  if (!outputs.empty()) add_problem(problems, outputs);
-  if (d.scope != t->scope)
-    add_problem(problems, "scope is " + scope_name(d.scope) + ", the type's is " + scope_name(t->scope));
-  if (!problems.empty())
-    throw std::invalid_argument("node " + label + " does not fit the contract of node type " + d.type + ": " + problems);
-  for (const auto& p : d.params)
-    if (std::any_of(t->params.begin(), t->params.end(), [&](const ParamSpec& s) { return s.name == p.name; }))
-      throw std::invalid_argument("node " + label + ": parameter '" + p.name +
-                                  "' is one the type shares; declare only the implementation's own");
-  // The type's port order and docs; an input stays optional only where both say so.
-  std::vector<PortSpec> inputs = t->inputs;
-  for (auto& port : inputs) port.optional = port.optional && find_port(d.inputs, port.name)->optional;
-  d.inputs = std::move(inputs);
-  d.outputs = t->outputs;
-  std::vector<ParamSpec> params = t->params;
-  params.insert(params.end(), d.params.begin(), d.params.end());
-  d.params = std::move(params);
-  add_merged(std::move(d));
+  // From here it is an implementation like any other: what it adds to the type's contract.
+  NodeImpl impl;
+  impl.type = d.type;
+  impl.impl = std::move(d.impl);
+  impl.version = d.version;
+  impl.doc = std::move(d.doc);
+  for (const auto& port : d.inputs) {
+    const PortSpec* contract = find_port(t->inputs, port.name);
+    if (!port.optional && contract != nullptr && contract->optional) impl.required_inputs.push_back(port.name);
+  }
+  impl.params = std::move(d.params);
+  impl.concurrency = d.concurrency;
+  impl.default_impl = d.default_impl;
+  impl.create = std::move(d.create);
+  add_impl(std::move(impl));
 }
 
 void Registry::add_merged(NodeDescriptor descriptor) {

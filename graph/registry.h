@@ -24,7 +24,8 @@ class Registry {
   // A whole descriptor. For a type not registered yet, its scope and ports become the type's
   // contract (with no shared parameters). For a registered type they must be the type's (an input
   // optional in the type may be required here), and its params are its own: the registry rejects
-  // it otherwise, naming every port that differs.
+  // it otherwise, naming every port that differs. Built on add_type and add_impl: the descriptor
+  // becomes the type's contract (when new) and an implementation of it, checked as every other.
   void add(NodeDescriptor descriptor);
 
   // Null when unknown. An empty impl selects the type's default implementation.
